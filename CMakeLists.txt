@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(gaitcoach VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+# Debian ships single- and double-precision Bullet side by side; we want the float64 build.
+find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(msgpack REQUIRED CONFIG NAMES msgpack msgpackc-cxx PATHS /usr/lib/x86_64-linux-gnu/cmake/msgpackc-cxx)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Our own code is built with warnings as errors; third-party headers are SYSTEM.
+add_library(gaitcoach_warnings INTERFACE)
+target_compile_options(gaitcoach_warnings INTERFACE -Wall -Wextra -Werror)
+
+# Version and commit of the binary, for reports and the results history.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE GAITCOACH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GAITCOACH_GIT_COMMIT)
+  set(GAITCOACH_GIT_COMMIT "unknown")
+endif()
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(robot)
+add_subdirectory(sim)
+add_subdirectory(teacher_bot)
+add_subdirectory(reports)
+add_subdirectory(controller)
+add_subdirectory(tests)

@@ -1,0 +1,11 @@
+#pragma once
+
+#include <string>
+
+namespace gaitcoach {
+
+// The binary's version and the git commit it was built from, for reports and the history.
+std::string version();
+std::string git_commit();
+
+}  // namespace gaitcoach

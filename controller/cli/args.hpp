@@ -1,0 +1,49 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gaitcoach::cli {
+
+// A declared flag of one subcommand. Flags are `--name VALUE` or `--name=VALUE`; switches
+// (takes_value = false) are `--name`.
+struct FlagSpec {
+  std::string name;
+  std::string value_name;  // empty for a switch
+  std::string help;
+  std::string default_value;  // shown in --help; empty for none
+  bool repeatable = false;
+};
+
+// Parsed flags. Every accessor that converts a value names the flag in its error.
+class Args {
+ public:
+  Args(std::string command, std::vector<FlagSpec> specs);
+
+  // Throws InputError for an unknown flag, a missing value or a repeated single flag.
+  void parse(const std::vector<std::string>& argv);
+
+  bool has(const std::string& name) const;
+  std::string str(const std::string& name) const;  // the value, or the spec's default
+  std::optional<std::string> maybe(const std::string& name) const;
+  std::vector<std::string> all(const std::string& name) const;
+  double number(const std::string& name) const;
+  double positive(const std::string& name) const;
+  long integer(const std::string& name, long min_value, long max_value) const;
+  std::string choice(const std::string& name, const std::vector<std::string>& choices) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  std::string help_text(const std::string& summary, const std::string& usage) const;
+  const std::string& command() const { return command_; }
+
+ private:
+  const FlagSpec& spec(const std::string& name) const;
+  std::string command_;
+  std::vector<FlagSpec> specs_;
+  std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::string> positional_;
+};
+
+}  // namespace gaitcoach::cli

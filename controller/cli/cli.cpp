@@ -1,0 +1,77 @@
+#include "controller/cli/cli.hpp"
+
+#include <exception>
+#include <iostream>
+
+#include "controller/build_info.hpp"
+#include "controller/cli/command.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach::cli {
+
+std::vector<Command> all_commands() {
+  return {
+      stand_command(),
+  };
+}
+
+std::string version_string() {
+  return "gaitcoach " + version() + " (commit " + git_commit() + ")";
+}
+
+namespace {
+
+void print_overview(std::ostream& out) {
+  out << "usage: gaitcoach COMMAND [FLAGS]\n\n"
+         "gaitcoach teaches a Nao humanoid a more stable walk, unattended: it records a walk\n"
+         "engine, plays its walk cycle back, lets a synthetic teacher advise and correct it, learns\n"
+         "a correction policy, and measures distance walked before falling, on a Bullet Nao or on\n"
+         "the real robot over LoLA.\n\ncommands:\n";
+  for (const auto& c : all_commands()) {
+    std::string name = "  " + c.name;
+    name.resize(16, ' ');
+    out << name << c.summary << "\n";
+  }
+  out << "\n`gaitcoach COMMAND --help` explains every flag of a command.\n"
+         "  --version     print the version and commit\n";
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_overview(std::cout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << version_string() << "\n";
+    return 0;
+  }
+  for (const auto& command : all_commands()) {
+    if (command.name != args[0]) continue;
+    Args parsed(command.name, command.flags);
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    for (const auto& a : rest) {
+      if (a == "--help" || a == "-h") {
+        std::cout << parsed.help_text(command.summary + "\n\n" + command.description,
+                                      command.usage);
+        return 0;
+      }
+    }
+    try {
+      parsed.parse(rest);
+      return command.run(parsed);
+    } catch (const InputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "error: gaitcoach " << command.name << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "error: unknown command '" << args[0] << "' (see gaitcoach --help)\n";
+  return 2;
+}
+
+}  // namespace gaitcoach::cli

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "controller/cli/args.hpp"
+
+namespace gaitcoach::cli {
+
+struct Command {
+  std::string name;
+  std::string summary;  // one line for `gaitcoach --help`
+  std::string usage;    // after `gaitcoach NAME`
+  std::string description;  // a paragraph for `gaitcoach NAME --help`
+  std::vector<FlagSpec> flags;
+  std::function<int(const Args&)> run;
+};
+
+// Each subcommand lives in its own cmd_*.cpp.
+Command stand_command();
+
+// Every subcommand, in the order `gaitcoach --help` lists them.
+std::vector<Command> all_commands();
+
+std::string version_string();
+
+}  // namespace gaitcoach::cli

@@ -1,0 +1,344 @@
+// Loads a URDF (urdfdom) into gaitcoach's immutable RobotModel; collision meshes through assimp.
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <console_bridge/console.h>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "robot/error.hpp"
+#include "robot/model.hpp"
+
+namespace gaitcoach {
+namespace {
+
+// urdfdom reports its parse errors through console_bridge; collect them so that the error we
+// throw carries urdfdom's own words, and nothing is printed behind our back.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) {
+      first_error = text;
+    }
+  }
+  std::string first_error;
+};
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return t;
+}
+
+bool finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
+
+std::filesystem::path resolve_mesh(const std::string& uri, const std::string& source,
+                                   const std::string& link_name,
+                                   const std::filesystem::path& base_dir,
+                                   const LoadOptions& options) {
+  const std::string package_prefix = "package://";
+  const std::string file_prefix = "file://";
+  if (uri.rfind(package_prefix, 0) == 0) {
+    const std::string rest = uri.substr(package_prefix.size());
+    const auto slash = rest.find('/');
+    const std::string package = rest.substr(0, slash);
+    const auto it = options.package_paths.find(package);
+    if (it == options.package_paths.end()) {
+      throw InputError(source + ": link '" + link_name + "' uses mesh '" + uri +
+                       "' from unknown package '" + package + "' (give --package-path " +
+                       package + "=DIR, or --collision primitives)");
+    }
+    return slash == std::string::npos ? it->second : it->second / rest.substr(slash + 1);
+  }
+  if (uri.rfind(file_prefix, 0) == 0) return uri.substr(file_prefix.size());
+  const std::filesystem::path p(uri);
+  return p.is_absolute() ? p : base_dir / p;
+}
+
+void collect_vertices(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+                      const Eigen::Vector3d& scale, std::vector<Eigen::Vector3d>& out) {
+  const aiMatrix4x4 transform = parent * node->mTransformation;
+  for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+    const aiMesh* mesh = scene->mMeshes[node->mMeshes[i]];
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh->mVertices[v];
+      out.emplace_back(p.x * scale.x(), p.y * scale.y(), p.z * scale.z());
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) {
+    collect_vertices(scene, node->mChildren[c], transform, scale, out);
+  }
+}
+
+std::vector<Eigen::Vector3d> load_mesh_points(const std::filesystem::path& file,
+                                              const Eigen::Vector3d& scale,
+                                              const std::string& source,
+                                              const std::string& link_name) {
+  if (!std::filesystem::exists(file)) {
+    throw InputError(source + ": link '" + link_name + "': collision mesh '" + file.string() +
+                     "' does not exist (use --collision primitives to replace meshes)");
+  }
+  Assimp::Importer importer;
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    throw InputError(source + ": link '" + link_name + "': cannot read collision mesh '" +
+                     file.string() + "': " + importer.GetErrorString());
+  }
+  std::vector<Eigen::Vector3d> points;
+  collect_vertices(scene, scene->mRootNode, aiMatrix4x4(), scale, points);
+  if (points.size() < 4) {
+    throw InputError(source + ": link '" + link_name + "': collision mesh '" + file.string() +
+                     "' has fewer than 4 vertices");
+  }
+  return points;
+}
+
+CollisionShape convert_geometry(const urdf::Geometry& geometry, const urdf::Pose& origin,
+                                const std::string& source, const std::string& link_name,
+                                const std::filesystem::path& base_dir,
+                                const LoadOptions& options) {
+  CollisionShape shape;
+  shape.origin = to_isometry(origin);
+  switch (geometry.type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(geometry);
+      shape.kind = CollisionShape::Kind::kBox;
+      shape.box_size_m = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+      if (!(shape.box_size_m.array() > 0).all()) {
+        throw InputError(source + ": link '" + link_name + "': box collision size must be > 0");
+      }
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      shape.kind = CollisionShape::Kind::kSphere;
+      shape.radius_m = static_cast<const urdf::Sphere&>(geometry).radius;
+      if (!(shape.radius_m > 0)) {
+        throw InputError(source + ": link '" + link_name + "': sphere radius must be > 0");
+      }
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
+      shape.kind = CollisionShape::Kind::kCylinder;
+      shape.radius_m = cylinder.radius;
+      shape.length_m = cylinder.length;
+      if (!(shape.radius_m > 0 && shape.length_m > 0)) {
+        throw InputError(source + ": link '" + link_name +
+                         "': cylinder radius and length must be > 0");
+      }
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+      shape.kind = CollisionShape::Kind::kConvexHull;
+      const auto file = resolve_mesh(mesh.filename, source, link_name, base_dir, options);
+      shape.hull_points_m = load_mesh_points(
+          file, Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z), source, link_name);
+      break;
+    }
+  }
+  return shape;
+}
+
+// gaitcoach's own model names its capsules in the collision element's name attribute
+// ("capsule"): URDF has no capsule, so a cylinder so named is read as a capsule of that
+// radius whose total length is the cylinder's length.
+void apply_capsule_convention(const urdf::Collision& collision, CollisionShape& shape) {
+  if (shape.kind == CollisionShape::Kind::kCylinder && collision.name == "capsule") {
+    shape.kind = CollisionShape::Kind::kCapsule;
+    shape.length_m = std::max(0.0, shape.length_m - 2.0 * shape.radius_m);
+  }
+}
+
+}  // namespace
+
+std::pair<std::string, std::filesystem::path> parse_package_path(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+    throw InputError("--package-path expects NAME=DIR, got '" + spec + "'");
+  }
+  return {spec.substr(0, eq), std::filesystem::path(spec.substr(eq + 1))};
+}
+
+RobotModel load_urdf_file(const std::filesystem::path& path, const LoadOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open URDF file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return load_urdf_string(buffer.str(), path.string(), path.parent_path(), options);
+}
+
+RobotModel load_urdf_string(const std::string& xml, const std::string& source_name,
+                            const std::filesystem::path& base_dir, const LoadOptions& options) {
+  urdf::ModelInterfaceSharedPtr parsed;
+  {
+    static std::mutex console_mutex;  // console_bridge's handler is process-global
+    std::lock_guard lock(console_mutex);
+    CollectingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    parsed = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+    if (!parsed) {
+      throw InputError(source_name + ": not a valid URDF" +
+                       (handler.first_error.empty() ? std::string()
+                                                    : ": " + handler.first_error));
+    }
+  }
+  if (!parsed->getRoot()) throw InputError(source_name + ": URDF has no root link");
+
+  RobotModel model;
+  model.name = parsed->getName();
+  model.source = source_name;
+
+  // Links in depth-first order from the root, so that a parent always precedes its children.
+  std::vector<urdf::LinkConstSharedPtr> order;
+  std::vector<urdf::LinkConstSharedPtr> stack{parsed->getRoot()};
+  while (!stack.empty()) {
+    auto link = stack.back();
+    stack.pop_back();
+    order.push_back(link);
+    for (auto it = link->child_links.rbegin(); it != link->child_links.rend(); ++it) {
+      stack.push_back(*it);
+    }
+  }
+  std::map<std::string, int> link_index;
+  for (const auto& link : order) {
+    link_index[link->name] = static_cast<int>(model.links.size());
+    Link out;
+    out.name = link->name;
+    if (link->inertial) {
+      const auto& in = *link->inertial;
+      if (!std::isfinite(in.mass) || in.mass < 0) {
+        throw InputError(source_name + ": link '" + link->name + "' has mass " +
+                         std::to_string(in.mass) + " kg; a mass must be finite and >= 0");
+      }
+      out.mass_kg = in.mass;
+      Eigen::Matrix3d inertia;
+      inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const Eigen::Isometry3d frame = to_isometry(in.origin);
+      if (!inertia.allFinite() || !finite(frame)) {
+        throw InputError(source_name + ": link '" + link->name + "' has a non-finite inertial");
+      }
+      out.com_m = frame.translation();
+      out.inertia_kgm2 = frame.linear() * inertia * frame.linear().transpose();
+      if (out.mass_kg > 0) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(out.inertia_kgm2);
+        if (eig.eigenvalues().minCoeff() < 0) {
+          throw InputError(source_name + ": link '" + link->name +
+                           "' has an inertia tensor that is not positive semi-definite");
+        }
+      }
+    }
+    for (const auto& collision : link->collision_array) {
+      if (!collision || !collision->geometry) continue;
+      if (options.collision == CollisionMode::kPrimitives &&
+          collision->geometry->type == urdf::Geometry::MESH) {
+        continue;  // replaced below by gaitcoach's primitives for this link
+      }
+      auto shape = convert_geometry(*collision->geometry, collision->origin, source_name,
+                                    link->name, base_dir, options);
+      apply_capsule_convention(*collision, shape);
+      out.collisions.push_back(std::move(shape));
+    }
+    model.links.push_back(std::move(out));
+  }
+
+  if (options.collision == CollisionMode::kPrimitives) {
+    // The model's meshes give way to our primitive shapes of the link of the same name.
+    const RobotModel& ours = builtin_nao_model();
+    for (const auto& link : order) {
+      const bool had_mesh = std::any_of(
+          link->collision_array.begin(), link->collision_array.end(), [](const auto& c) {
+            return c && c->geometry && c->geometry->type == urdf::Geometry::MESH;
+          });
+      if (!had_mesh) continue;
+      if (const auto own = ours.find_link(link->name)) {
+        auto& target = model.links[static_cast<std::size_t>(link_index[link->name])].collisions;
+        const auto& shapes = ours.links[static_cast<std::size_t>(*own)].collisions;
+        target.insert(target.end(), shapes.begin(), shapes.end());
+      }
+    }
+  }
+
+  for (const auto& link : order) {
+    if (!link->parent_joint) continue;
+    const auto& j = *link->parent_joint;
+    ModelJoint out;
+    out.name = j.name;
+    out.parent_link = link_index.at(j.parent_link_name);
+    out.child_link = link_index.at(j.child_link_name);
+    out.origin = to_isometry(j.parent_to_joint_origin_transform);
+    if (!finite(out.origin)) {
+      throw InputError(source_name + ": joint '" + j.name + "' has a non-finite origin");
+    }
+    switch (j.type) {
+      case urdf::Joint::REVOLUTE:
+        out.type = ModelJoint::Type::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        out.type = ModelJoint::Type::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        out.type = ModelJoint::Type::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        out.type = ModelJoint::Type::kFixed;
+        break;
+      default:
+        throw InputError(source_name + ": joint '" + j.name +
+                         "' has a type gaitcoach does not simulate (floating or planar)");
+    }
+    if (out.type != ModelJoint::Type::kFixed) {
+      Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-9) {
+        throw InputError(source_name + ": joint '" + j.name + "' has a zero or invalid axis");
+      }
+      out.axis = axis.normalized();  // the V50 HipYawPitch axes are not unit length
+    }
+    if (out.type == ModelJoint::Type::kRevolute || out.type == ModelJoint::Type::kPrismatic) {
+      if (!j.limits) {
+        throw InputError(source_name + ": joint '" + j.name + "' has no <limit> element");
+      }
+      out.lower_rad = j.limits->lower;
+      out.upper_rad = j.limits->upper;
+      out.effort_nm = j.limits->effort;
+      out.velocity_radps = j.limits->velocity;
+      if (!(out.lower_rad <= out.upper_rad) || !(out.effort_nm >= 0) ||
+          !(out.velocity_radps >= 0)) {
+        throw InputError(source_name + ": joint '" + j.name +
+                         "' has invalid limits (need lower <= upper, effort and velocity >= 0)");
+      }
+    } else if (j.limits) {
+      out.effort_nm = j.limits->effort;
+      out.velocity_radps = j.limits->velocity;
+    }
+    if (j.mimic) {
+      out.mimic_of = j.mimic->joint_name;
+      out.mimic_multiplier = j.mimic->multiplier;
+      out.mimic_offset_rad = j.mimic->offset;
+    }
+    const int index = static_cast<int>(model.joints.size());
+    model.links[static_cast<std::size_t>(out.child_link)].parent_joint = index;
+    model.links[static_cast<std::size_t>(out.parent_link)].child_joints.push_back(index);
+    model.joints.push_back(std::move(out));
+  }
+  for (const auto& joint : model.joints) {
+    if (joint.mimic_of && !model.find_joint(*joint.mimic_of)) {
+      throw InputError(source_name + ": joint '" + joint.name + "' mimics unknown joint '" +
+                       *joint.mimic_of + "'");
+    }
+  }
+  return model;
+}
+
+}  // namespace gaitcoach

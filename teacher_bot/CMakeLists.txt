@@ -1,0 +1,8 @@
+file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(_sources)
+  add_library(gaitcoach_teacher_bot STATIC ${_sources})
+  target_link_libraries(gaitcoach_teacher_bot PUBLIC gaitcoach_robot PRIVATE gaitcoach_warnings)
+else()
+  add_library(gaitcoach_teacher_bot INTERFACE)
+  target_link_libraries(gaitcoach_teacher_bot INTERFACE gaitcoach_robot)
+endif()

@@ -1,0 +1,35 @@
+# One test executable per room (tests/<room>/test_*.cpp), discovered by ctest.
+# Each room's tests link only what that room may use, plus the command line for the rooms whose
+# tests drive the `gaitcoach` binary.
+set(_libs_robot gaitcoach_robot)
+set(_libs_sim gaitcoach_sim)
+set(_libs_teacher_bot gaitcoach_teacher_bot gaitcoach_controller)
+set(_libs_reports gaitcoach_reports)
+set(_libs_controller gaitcoach_cli)
+foreach(room robot sim controller teacher_bot reports)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
+  if(_tests)
+    add_executable(test_${room} ${_tests} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
+    target_include_directories(test_${room} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(test_${room} PRIVATE ${_libs_${room}} GTest::gtest GTest::gtest_main
+                                               GTest::gmock gaitcoach_warnings)
+    target_compile_definitions(test_${room} PRIVATE
+      GAITCOACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      GAITCOACH_BINARY="$<TARGET_FILE:gaitcoach>"
+      GAITCOACH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    if(room STREQUAL "controller")
+      add_dependencies(test_${room} gaitcoach)
+    endif()
+    gtest_discover_tests(test_${room} DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  endif()
+endforeach()
+
+# Benchmarks (Google Benchmark): built with everything, run by `make bench`, never by ctest.
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+foreach(_b IN LISTS _benches)
+  get_filename_component(_name ${_b} NAME_WE)
+  add_executable(${_name} ${_b})
+  target_link_libraries(${_name} PRIVATE gaitcoach_cli benchmark::benchmark gaitcoach_warnings)
+  set_target_properties(${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endforeach()

@@ -1,0 +1,44 @@
+#include "tests/support/test_support.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace gaitcoach::testing {
+
+std::filesystem::path source_dir() { return GAITCOACH_SOURCE_DIR; }
+std::filesystem::path shared_dir() { return GAITCOACH_SHARED_DIR; }
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const char* base = std::getenv("GAITCOACH_TEST_TMP");
+  std::filesystem::path dir = std::filesystem::path(base ? base : "/tmp/gaitcoach-test") / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunResult run_gaitcoach(const std::string& args) {
+  const auto dir = temp_dir("run-" + std::to_string(std::hash<std::string>{}(args)));
+  const auto out = dir / "stdout";
+  const auto err = dir / "stderr";
+  const std::string command = std::string("'") + GAITCOACH_BINARY + "' " + args + " >'" +
+                              out.string() + "' 2>'" + err.string() + "'";
+  const int raw = std::system(command.c_str());
+  RunResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  r.out = read_file(out);
+  r.err = read_file(err);
+  return r;
+}
+
+}  // namespace gaitcoach::testing

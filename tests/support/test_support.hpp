@@ -1,0 +1,24 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace gaitcoach::testing {
+
+// A fresh, empty directory for one test, under the build tree.
+std::filesystem::path temp_dir(const std::string& name);
+
+// Runs the gaitcoach binary with arguments (a shell command line after the binary); returns the
+// exit status and fills stdout/stderr.
+struct RunResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+RunResult run_gaitcoach(const std::string& args);
+
+std::filesystem::path source_dir();
+std::filesystem::path shared_dir();
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace gaitcoach::testing
