@@ -28,6 +28,11 @@ find_package(benchmark REQUIRED)
 # Our own code is built with warnings as errors; third-party headers are SYSTEM.
 add_library(gaitcoach_warnings INTERFACE)
 target_compile_options(gaitcoach_warnings INTERFACE -Wall -Wextra -Werror)
+# GCC 12 reports a false -Wrestrict inside libstdc++'s std::string concatenation at -O2
+# (GCC bug 105329); it is noise, not a finding in our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(gaitcoach_warnings INTERFACE -Wno-restrict)
+endif()
 
 # Version and commit of the binary, for reports and the results history.
 execute_process(COMMAND git rev-parse --short=12 HEAD

@@ -1,1 +1,634 @@
 #include "sim/sim_robot.hpp"
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCapsuleShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "robot/error.hpp"
+#include "sim/articulation.hpp"
+
+namespace gaitcoach {
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
+
+btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btTransform bt(const Eigen::Isometry3d& t) {
+  const Eigen::Quaterniond q(t.linear());
+  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(t.translation()));
+}
+Eigen::Isometry3d eig(const btTransform& t) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  const btQuaternion q = t.getRotation();
+  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
+  out.translation() = eig(t.getOrigin());
+  return out;
+}
+
+// Bullet 3.24 drops a gear constraint between links that have no collider (the pelvis links)
+// from its islands, silently: the two HipYawPitch angles then drift apart. The whole robot is
+// one island, so the constraint belongs to the base's.
+class CoupledHipConstraint : public btMultiBodyGearConstraint {
+ public:
+  using btMultiBodyGearConstraint::btMultiBodyGearConstraint;
+  int getIslandIdA() const override { return island(); }
+  int getIslandIdB() const override { return island(); }
+
+ private:
+  int island() const {
+    const btMultiBodyLinkCollider* base = m_bodyA->getBaseCollider();
+    if (base) return base->getIslandTag();
+    for (int i = 0; i < m_bodyA->getNumLinks(); ++i) {
+      if (m_bodyA->getLinkCollider(i)) return m_bodyA->getLinkCollider(i)->getIslandTag();
+    }
+    return -1;
+  }
+};
+
+struct ServoParams {
+  double kp = 0.0;
+  double kd = 0.0;
+  double stall_torque_nm = 0.0;
+  double no_load_speed_radps = 0.0;
+  double friction_nm_per_radps = 0.0;  // gear train viscous loss, present at any stiffness
+};
+
+bool is_roll_group(Joint j) {
+  return j == LHipYawPitch || j == RHipYawPitch || j == LHipRoll || j == RHipRoll ||
+         j == LAnkleRoll || j == RAnkleRoll;
+}
+
+}  // namespace
+
+struct SimRobot::Impl {
+  SimConfig config;
+  Articulation art;
+  std::string fsr_foot_link[2] = {"l_ankle", "r_ankle"};
+
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  std::unique_ptr<btCollisionObject> floor;
+  std::unique_ptr<btMultiBody> body;
+
+  // Bullet link index per Nao joint (-1: not simulated), and servo parameters.
+  JointArray<int> link_of_joint{};
+  JointArray<ServoParams> servo{};
+  JointCommand active{};
+  std::vector<JointCommand> pending;
+  JointCommand last_written{};
+
+  // Sensors.
+  std::mt19937_64 rng;
+  std::array<double, 3> accel_bias{};
+  std::array<double, 3> gyro_bias{};
+  Eigen::Vector3d imu_in_torso{-0.008, 0.00606, 0.027};
+  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
+  std::array<double, kFsrCount> fsr_accumulated_n{};
+  int fsr_samples = 0;
+  // FSR rectangle per foot in its ankle frame: x rear, x front, y right, y left.
+  std::array<std::array<double, 4>, 2> fsr_rect{};
+  std::array<bool, 2> foot_contact{};
+
+  int foot_body[2] = {-1, -1};
+  int torso_body = 0;
+  Eigen::Isometry3d torso_in_body = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d ankle_in_body[2];
+  Eigen::Isometry3d sole_in_body[2];
+
+  double time_s = 0.0;
+  long steps = 0;
+  bool started = false;
+  double total_mass = 0.0;
+
+  Impl(const RobotModel& model, const SimConfig& cfg);
+  void build(const RobotModel& model);
+  void apply_servo_torques();
+  void accumulate_fsr();
+  void step_cycle();
+  SensorFrame sense();
+  Eigen::Isometry3d body_world(int b) const;  // body frame (not COM) in the world
+  double joint_position(Joint j) const;
+  double noise(double sigma) {
+    if (!config.noise.enabled || sigma <= 0) return 0.0;
+    return std::normal_distribution<double>(0.0, sigma)(rng);
+  }
+};
+
+SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg) : config(cfg), rng(cfg.seed) {
+  if (!(config.physics_dt_s > 0) || !(config.control_dt_s >= config.physics_dt_s)) {
+    throw InputError("simulation: need 0 < physics_dt_s <= control_dt_s");
+  }
+  const double ratio = config.control_dt_s / config.physics_dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+    throw InputError("simulation: the control period must be a whole number of physics steps");
+  }
+  build(model);
+  for (int k = 0; k < 3; ++k) {
+    accel_bias[static_cast<std::size_t>(k)] = noise(config.noise.accelerometer_bias_sigma_mps2);
+    gyro_bias[static_cast<std::size_t>(k)] = noise(config.noise.gyroscope_bias_sigma_radps);
+  }
+}
+
+void SimRobot::Impl::build(const RobotModel& model) {
+  const ServoConfig& sc = config.servo;
+  JointArray<double> armature{};
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    if (is_leg_joint(j)) {
+      armature[j] = is_roll_group(j) ? sc.leg_armature_kgm2_roll : sc.leg_armature_kgm2_pitch;
+    } else {
+      armature[j] = sc.arm_armature_kgm2;
+    }
+  }
+  art = build_articulation(model, armature);
+  for (const auto& info : joint_table()) {
+    if (info.joint == RHipYawPitch || info.joint == LHand || info.joint == RHand) continue;
+    if (art.body_of_joint[info.joint] < 0) {
+      throw InputError(model.source + ": the model lacks the Nao joint '" +
+                       std::string(info.name) + "' that the simulation drives");
+    }
+  }
+
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+  broadphase = std::make_unique<btDbvtBroadphase>();
+  solver = std::make_unique<btMultiBodyConstraintSolver>();
+  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                     solver.get(), collision_config.get());
+  world->setGravity(btVector3(0, 0, -kGravity));
+  world->getSolverInfo().m_numIterations = config.solver_iterations;
+  world->getDispatchInfo().m_deterministicOverlappingPairs = true;
+
+  // Floor: an infinite carpet plane.
+  auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+  floor = std::make_unique<btCollisionObject>();
+  floor->setCollisionShape(plane.get());
+  floor->setFriction(config.floor.friction);
+  floor->setRollingFriction(config.floor.rolling_friction);
+  floor->setSpinningFriction(config.floor.spinning_friction);
+  floor->setRestitution(0.0);
+  floor->setContactStiffnessAndDamping(config.floor.contact_stiffness_npm,
+                                       config.floor.contact_damping_nspm);
+  shapes.push_back(std::move(plane));
+  world->addCollisionObject(floor.get(), btBroadphaseProxy::StaticFilter,
+                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+
+  const int num_links = static_cast<int>(art.bodies.size()) - 1;
+  const SimBody& base = art.bodies[0];
+  body = std::make_unique<btMultiBody>(num_links, base.mass_kg, bt(base.principal_inertia_kgm2),
+                                       false, false);
+  total_mass = base.mass_kg;
+  for (int i = 0; i < num_links; ++i) {
+    const SimBody& b = art.bodies[static_cast<std::size_t>(i + 1)];
+    const SimBody& p = art.bodies[static_cast<std::size_t>(b.parent_body)];
+    // Parent COM frame -> joint frame -> this COM frame, at q = 0.
+    const Eigen::Isometry3d parent_com_to_joint = p.body_to_com.inverse() * b.parent_to_joint;
+    const Eigen::Matrix3d r_parent_com_to_com = parent_com_to_joint.linear() * b.body_to_com.linear();
+    const Eigen::Quaterniond rot_parent_to_this(r_parent_com_to_com.transpose());
+    const Eigen::Vector3d axis_in_com = b.body_to_com.linear().transpose() * b.axis;
+    const Eigen::Vector3d pivot_in_parent_com = parent_com_to_joint.translation();
+    const Eigen::Vector3d pivot_to_com_in_com =
+        b.body_to_com.linear().transpose() * b.body_to_com.translation();
+    body->setupRevolute(i, b.mass_kg, bt(b.principal_inertia_kgm2), b.parent_body - 1,
+                        btQuaternion(rot_parent_to_this.x(), rot_parent_to_this.y(),
+                                     rot_parent_to_this.z(), rot_parent_to_this.w()),
+                        bt(axis_in_com), bt(pivot_in_parent_com), bt(pivot_to_com_in_com), true);
+    body->getLink(i).m_flags |= BT_MULTIBODYLINKFLAGS_DISABLE_ALL_PARENT_COLLISION;
+    total_mass += b.mass_kg;
+  }
+  body->finalizeMultiDof();
+  body->setLinearDamping(0.0);
+  body->setAngularDamping(0.0);
+  body->setUseGyroTerm(true);
+  body->setCanSleep(false);
+  body->setHasSelfCollision(true);
+  world->addMultiBody(body.get());
+
+  // Colliders, in each body's COM frame.
+  for (std::size_t bi = 0; bi < art.bodies.size(); ++bi) {
+    const SimBody& b = art.bodies[bi];
+    if (b.shapes.empty()) continue;
+    auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(b.shapes.size()));
+    for (const auto& s : b.shapes) {
+      std::unique_ptr<btCollisionShape> child;
+      switch (s.kind) {
+        case CollisionShape::Kind::kBox:
+          child = std::make_unique<btBoxShape>(bt(s.box_size_m * 0.5));
+          break;
+        case CollisionShape::Kind::kSphere:
+          child = std::make_unique<btSphereShape>(s.radius_m);
+          break;
+        case CollisionShape::Kind::kCylinder:
+          child = std::make_unique<btCylinderShapeZ>(
+              btVector3(s.radius_m, s.radius_m, s.length_m * 0.5));
+          break;
+        case CollisionShape::Kind::kCapsule:
+          child = std::make_unique<btCapsuleShapeZ>(s.radius_m, s.length_m);
+          break;
+        case CollisionShape::Kind::kConvexHull: {
+          auto hull = std::make_unique<btConvexHullShape>();
+          for (const auto& pt : s.hull_points_m) hull->addPoint(bt(pt), false);
+          hull->recalcLocalAabb();
+          hull->optimizeConvexHull();
+          child = std::move(hull);
+          break;
+        }
+      }
+      // Thin feet: Bullet's default 4 cm margin would float the robot on air.
+      child->setMargin(0.001);
+      compound->addChildShape(bt(b.body_to_com.inverse() * s.origin), child.get());
+      shapes.push_back(std::move(child));
+    }
+    const int link = static_cast<int>(bi) - 1;
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), link);
+    collider->setCollisionShape(compound.get());
+    collider->setFriction(1.0);  // the floor's coefficient is the combined one
+    collider->setRestitution(0.0);
+    collider->setRollingFriction(1.0);
+    collider->setSpinningFriction(1.0);
+    world->addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
+                              btBroadphaseProxy::AllFilter);
+    if (link < 0) {
+      body->setBaseCollider(collider.get());
+    } else {
+      body->getLink(link).m_collider = collider.get();
+    }
+    shapes.push_back(std::move(compound));
+    colliders.push_back(std::move(collider));
+  }
+
+  // Joint limits, servo parameters and the coupled HipYawPitch.
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const int b = art.body_of_joint[j];
+    link_of_joint[j] = b - 1;
+    if (b < 0) continue;
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body.get(), b - 1,
+                                                                   info.lower_rad, info.upper_rad);
+    world->addMultiBodyConstraint(limit.get());
+    constraints.push_back(std::move(limit));
+
+    ServoParams& p = servo[j];
+    const double inertia = art.bodies[static_cast<std::size_t>(b)].effective_inertia_kgm2;
+    if (is_leg_joint(j)) {
+      p.kp = sc.leg_kp_nm_per_rad;
+      // NAO6 datasheet: 65 mN·m stall through 201.3 (roll group) or 130.85 (pitch group).
+      p.stall_torque_nm = sc.torque_scale * (is_roll_group(j) ? 13.1 : 8.5);
+      p.no_load_speed_radps = is_roll_group(j) ? 4.53 : 6.96;
+    } else {
+      p.kp = (j == HeadYaw || j == HeadPitch) ? sc.head_kp_nm_per_rad : sc.arm_kp_nm_per_rad;
+      p.stall_torque_nm = info.urdf_effort_nm;
+      p.no_load_speed_radps = info.urdf_velocity_radps;
+    }
+    p.kd = 2.0 * sc.damping_ratio * std::sqrt(p.kp * inertia);
+    p.friction_nm_per_radps = 0.01;
+  }
+  if (art.mimic_follower_body > 0 && art.mimic_leader_body > 0) {
+    auto gear = std::make_unique<CoupledHipConstraint>(
+        body.get(), art.mimic_follower_body - 1, body.get(), art.mimic_leader_body - 1,
+        btVector3(0, 0, 0), btVector3(0, 0, 0), btMatrix3x3::getIdentity(),
+        btMatrix3x3::getIdentity());
+    gear->setGearRatio(-1.0);  // q̇_R + ratio·q̇_L = 0
+    gear->setErp(0.2);
+    gear->setMaxAppliedImpulse(50.0);
+    world->addMultiBodyConstraint(gear.get());
+    constraints.push_back(std::move(gear));
+  }
+
+  // Frames the sensors and the ground truth need.
+  const auto torso = art.locate("torso");
+  torso_body = torso.first;
+  torso_in_body = torso.second;
+  if (model.find_link("ImuTorsoAccelerometer_frame")) {
+    imu_in_torso = model.link_pose("ImuTorsoAccelerometer_frame").translation() -
+                   model.link_pose("torso").translation();
+  }
+  const char* soles[2] = {"l_sole", "r_sole"};
+  const char* prefixes[2] = {"L", "R"};
+  for (int f = 0; f < 2; ++f) {
+    const auto ankle = art.locate(fsr_foot_link[f]);
+    foot_body[f] = ankle.first;
+    ankle_in_body[f] = ankle.second;
+    sole_in_body[f] = art.locate(soles[f]).second;
+    // The FSR rectangle, from the model's FSR frames where it has them (published defaults).
+    const Eigen::Isometry3d ankle0 = model.link_pose(fsr_foot_link[f]);
+    auto fsr_xy = [&](const std::string& corner, double dx, double dy) {
+      const std::string name = std::string(prefixes[f]) + "Fsr" + corner + "_frame";
+      if (!model.find_link(name)) return Eigen::Vector2d(dx, dy);
+      const Eigen::Vector3d p = ankle0.inverse() * model.link_pose(name).translation();
+      return Eigen::Vector2d(p.x(), p.y());
+    };
+    const double side = f == 0 ? 1.0 : -1.0;
+    const Eigen::Vector2d fl = fsr_xy("FL", 0.07025, side > 0 ? 0.0299 : 0.0231);
+    const Eigen::Vector2d fr = fsr_xy("FR", 0.07025, side > 0 ? -0.0231 : -0.0299);
+    const Eigen::Vector2d rl = fsr_xy("RL", -0.03025, side > 0 ? 0.0299 : 0.0191);
+    const Eigen::Vector2d rr = fsr_xy("RR", -0.02965, side > 0 ? -0.0191 : -0.0299);
+    fsr_rect[static_cast<std::size_t>(f)] = {0.5 * (rl.x() + rr.x()), 0.5 * (fl.x() + fr.x()),
+                                             0.5 * (fr.y() + rr.y()), 0.5 * (fl.y() + rl.y())};
+  }
+}
+
+Eigen::Isometry3d SimRobot::Impl::body_world(int b) const {
+  btTransform com;
+  if (b == 0) {
+    com = body->getBaseWorldTransform();
+  } else {
+    // From the current joint state, not a cache that only some of Bullet's paths refresh.
+    com.setOrigin(body->localPosToWorld(b - 1, btVector3(0, 0, 0)));
+    com.setBasis(body->localFrameToWorld(b - 1, btMatrix3x3::getIdentity()));
+  }
+  return eig(com) * art.bodies[static_cast<std::size_t>(b)].body_to_com.inverse();
+}
+
+double SimRobot::Impl::joint_position(Joint j) const {
+  if (j == LHand || j == RHand) return last_written.position_rad[j];
+  const int link = link_of_joint[j];
+  if (link < 0) return 0.0;
+  return body->getJointPos(link);
+}
+
+void SimRobot::Impl::apply_servo_torques() {
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const int link = link_of_joint[j];
+    if (link < 0) continue;
+    const double qd = body->getJointVel(link);
+    const ServoParams& p = servo[j];
+    double tau = -p.friction_nm_per_radps * qd;
+    if (j != RHipYawPitch) {  // driven through the gear constraint by LHipYawPitch's motor
+      const double q = body->getJointPos(link);
+      const double stiffness = std::clamp(active.stiffness[j], 0.0, 1.0);
+      const double pd = p.kp * (active.position_rad[j] - q) - p.kd * qd;
+      // The motor's torque-speed line: less torque the faster it already turns that way.
+      double cap = stiffness * p.stall_torque_nm;
+      if (pd * qd > 0) cap *= std::max(0.0, 1.0 - std::abs(qd) / p.no_load_speed_radps);
+      tau += std::clamp(pd, -cap, cap);
+    }
+    body->addJointTorque(link, tau);
+  }
+}
+
+void SimRobot::Impl::accumulate_fsr() {
+  foot_contact = {false, false};
+  const int manifolds = dispatcher->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    const btCollisionObject* other = a == floor.get() ? b : (b == floor.get() ? a : nullptr);
+    if (other == nullptr) continue;
+    for (int f = 0; f < 2; ++f) {
+      const int link = foot_body[f] - 1;
+      if (other != body->getLinkCollider(link)) continue;
+      const Eigen::Isometry3d ankle_world = body_world(foot_body[f]) * ankle_in_body[f];
+      const Eigen::Isometry3d world_to_ankle = ankle_world.inverse();
+      const auto& rect = fsr_rect[static_cast<std::size_t>(f)];
+      for (int c = 0; c < manifold->getNumContacts(); ++c) {
+        const btManifoldPoint& pt = manifold->getContactPoint(c);
+        const double force_n = pt.getAppliedImpulse() / config.physics_dt_s;
+        if (force_n <= 0) continue;
+        foot_contact[static_cast<std::size_t>(f)] = true;
+        const btVector3 on_foot = a == floor.get() ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA();
+        const Eigen::Vector3d local = world_to_ankle * eig(on_foot);
+        const double u = std::clamp((local.x() - rect[0]) / (rect[1] - rect[0]), 0.0, 1.0);
+        const double v = std::clamp((local.y() - rect[2]) / (rect[3] - rect[2]), 0.0, 1.0);
+        const std::size_t o = static_cast<std::size_t>(4 * f);
+        fsr_accumulated_n[o + LFsrFL] += force_n * u * v;
+        fsr_accumulated_n[o + LFsrFR] += force_n * u * (1 - v);
+        fsr_accumulated_n[o + LFsrRL] += force_n * (1 - u) * v;
+        fsr_accumulated_n[o + LFsrRR] += force_n * (1 - u) * (1 - v);
+      }
+    }
+  }
+  ++fsr_samples;
+}
+
+void SimRobot::Impl::step_cycle() {
+  const int latency = std::max(0, config.servo.latency_cycles);
+  while (static_cast<int>(pending.size()) > latency) {
+    active = pending.front();
+    pending.erase(pending.begin());
+  }
+  const int substeps = static_cast<int>(std::lround(config.control_dt_s / config.physics_dt_s));
+  fsr_accumulated_n.fill(0.0);
+  fsr_samples = 0;
+  for (int s = 0; s < substeps; ++s) {
+    apply_servo_torques();
+    world->stepSimulation(config.physics_dt_s, 0, config.physics_dt_s);
+    accumulate_fsr();
+    ++steps;
+  }
+  time_s += config.control_dt_s;
+}
+
+SensorFrame SimRobot::Impl::sense() {
+  SensorFrame f;
+  f.time_s = time_s;
+  const unsigned bits = static_cast<unsigned>(std::clamp(config.noise.encoder_bits, 1, 30));
+  const double quantum = 2.0 * M_PI / static_cast<double>(1u << bits);
+  for (const auto& info : joint_table()) {
+    const double q = joint_position(info.joint);
+    f.joint_position_rad[info.joint] = config.noise.enabled ? std::round(q / quantum) * quantum : q;
+  }
+  const Eigen::Isometry3d torso = body_world(torso_body) * torso_in_body;
+  const Eigen::Matrix3d r = torso.linear();
+  const Eigen::Vector3d omega = eig(body->getBaseOmega());
+  // Base velocity is at the base COM; move it to the IMU point.
+  const Eigen::Vector3d base_com = eig(body->getBasePos());
+  const Eigen::Vector3d imu_world = torso * imu_in_torso;
+  const Eigen::Vector3d imu_velocity = eig(body->getBaseVel()) + omega.cross(imu_world - base_com);
+  Eigen::Vector3d specific_force = Eigen::Vector3d(0, 0, kGravity);
+  if (started) {
+    specific_force += (imu_velocity - previous_imu_velocity) / config.control_dt_s;
+  }
+  previous_imu_velocity = imu_velocity;
+  const Eigen::Vector3d acc = r.transpose() * specific_force;
+  const Eigen::Vector3d gyro = r.transpose() * omega;
+  const auto& n = config.noise;
+  for (int k = 0; k < 3; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    f.accelerometer_mps2[kk] = acc[k] + (n.enabled ? accel_bias[kk] : 0.0) +
+                               noise(n.accelerometer_sigma_mps2);
+    f.gyroscope_radps[kk] = gyro[k] + (n.enabled ? gyro_bias[kk] : 0.0) +
+                            noise(n.gyroscope_sigma_radps);
+  }
+  f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + noise(n.angle_sigma_rad);
+  f.torso_angle_rad[1] = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + noise(n.angle_sigma_rad);
+  for (std::size_t k = 0; k < kFsrCount; ++k) {
+    const double mean_n = fsr_samples > 0 ? fsr_accumulated_n[k] / fsr_samples : 0.0;
+    f.fsr_kg[k] = std::clamp(mean_n / kGravity + noise(n.fsr_sigma_kg), 0.0, kFsrSaturationKg);
+  }
+  f.battery_charge = 1.0;
+  return f;
+}
+
+SimRobot::SimRobot(const RobotModel& model, const SimConfig& config)
+    : impl_(std::make_unique<Impl>(model, config)) {
+  reset_posture(standing_posture());
+}
+
+SimRobot::~SimRobot() = default;
+
+JointArray<double> SimRobot::standing_posture() {
+  JointArray<double> q{};
+  q[LShoulderPitch] = q[RShoulderPitch] = 1.5;
+  q[LShoulderRoll] = 0.15;
+  q[RShoulderRoll] = -0.15;
+  q[LElbowYaw] = -1.2;
+  q[RElbowYaw] = 1.2;
+  q[LElbowRoll] = -0.5;
+  q[RElbowRoll] = 0.5;
+  for (Joint side : {LHipPitch, RHipPitch}) q[side] = -0.4;
+  for (Joint side : {LKneePitch, RKneePitch}) q[side] = 0.8;
+  for (Joint side : {LAnklePitch, RAnklePitch}) q[side] = -0.4;
+  return q;
+}
+
+void SimRobot::reset_posture(const JointArray<double>& posture_rad) {
+  Impl& s = *impl_;
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const double q = std::clamp(j == RHipYawPitch ? posture_rad[LHipYawPitch] : posture_rad[j],
+                                info.lower_rad, info.upper_rad);
+    s.active.position_rad[j] = q;
+    s.active.stiffness[j] = 1.0;
+    const int link = s.link_of_joint[j];
+    if (link >= 0) {
+      s.body->setJointPos(link, q);
+      s.body->setJointVel(link, 0.0);
+    }
+  }
+  s.last_written = s.active;
+  s.pending.clear();
+  // Place the base so that the lower sole touches the floor, torso upright above the origin.
+  s.body->setBaseWorldTransform(bt(s.art.bodies[0].body_to_com));
+  s.body->setBaseVel(btVector3(0, 0, 0));
+  s.body->setBaseOmega(btVector3(0, 0, 0));
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  s.body->forwardKinematics(scratch_q, scratch_m);
+  const Eigen::Isometry3d torso0 = s.body_world(s.torso_body) * s.torso_in_body;
+  double lowest = 0.0;
+  for (int f = 0; f < 2; ++f) {
+    lowest = std::min(lowest, (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation().z());
+  }
+  Eigen::Isometry3d base = s.art.bodies[0].body_to_com;
+  base.pretranslate(Eigen::Vector3d(-torso0.translation().x(), -torso0.translation().y(),
+                                    -lowest + 1e-4));
+  s.body->setBaseWorldTransform(bt(base));
+  s.body->forwardKinematics(scratch_q, scratch_m);
+  s.body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  s.previous_imu_velocity.setZero();
+  s.started = false;
+}
+
+SensorFrame SimRobot::read() {
+  Impl& s = *impl_;
+  if (s.started) s.step_cycle();
+  SensorFrame f = s.sense();
+  s.started = true;
+  return f;
+}
+
+void SimRobot::write(const JointCommand& command) {
+  Impl& s = *impl_;
+  JointCommand c = command;
+  c.position_rad[RHipYawPitch] = c.position_rad[LHipYawPitch];
+  c.stiffness[RHipYawPitch] = c.stiffness[LHipYawPitch];
+  s.last_written = c;
+  s.pending.push_back(c);
+}
+
+double SimRobot::cycle_s() const { return impl_->config.control_dt_s; }
+
+GroundTruth SimRobot::ground_truth() const {
+  const Impl& s = *impl_;
+  GroundTruth g;
+  g.time_s = s.time_s;
+  const Eigen::Isometry3d torso = s.body_world(s.torso_body) * s.torso_in_body;
+  g.torso_position_m = torso.translation();
+  g.torso_orientation = Eigen::Quaterniond(torso.linear());
+  const Eigen::Vector3d omega = eig(s.body->getBaseOmega());
+  g.torso_velocity_mps = eig(s.body->getBaseVel()) +
+                         omega.cross(torso.translation() - eig(s.body->getBasePos()));
+  g.torso_angular_velocity_radps = omega;
+  for (int f = 0; f < 2; ++f) {
+    const Eigen::Vector3d sole = (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation();
+    (f == 0 ? g.left_sole_m : g.right_sole_m) = sole;
+  }
+  g.left_contact = s.foot_contact[0];
+  g.right_contact = s.foot_contact[1];
+  const Eigen::Matrix3d& r = torso.linear();
+  g.torso_roll_rad = std::atan2(r(2, 1), r(2, 2));
+  g.torso_pitch_rad = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2)));
+  const double tilt = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
+  g.fallen = tilt > s.config.fall_tilt_rad || torso.translation().z() < s.config.fall_height_m;
+  for (const auto& info : joint_table()) g.joint_position_rad[info.joint] = s.joint_position(info.joint);
+  return g;
+}
+
+std::vector<BodyPose> SimRobot::body_poses() const {
+  const Impl& s = *impl_;
+  std::vector<BodyPose> out;
+  for (std::size_t b = 0; b < s.art.bodies.size(); ++b) {
+    const Eigen::Isometry3d world = s.body_world(static_cast<int>(b));
+    for (const auto& [name, pose] : s.art.bodies[b].links) out.push_back({name, world * pose});
+  }
+  return out;
+}
+
+double SimRobot::total_mass_kg() const { return impl_->total_mass; }
+
+long SimRobot::physics_steps() const { return impl_->steps; }
+
+std::uint64_t SimRobot::state_hash() const {
+  const Impl& s = *impl_;
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  const btTransform base = s.body->getBaseWorldTransform();
+  for (int k = 0; k < 3; ++k) {
+    mix(base.getOrigin()[k]);
+    mix(s.body->getBaseVel()[k]);
+    mix(s.body->getBaseOmega()[k]);
+  }
+  const btQuaternion q = base.getRotation();
+  for (int k = 0; k < 4; ++k) mix(q[k]);
+  for (int l = 0; l < s.body->getNumLinks(); ++l) {
+    mix(s.body->getJointPos(l));
+    mix(s.body->getJointVel(l));
+  }
+  return h;
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,58 @@
+#include "controller/cli/model_flags.hpp"
+
+#include <cmath>
+
+#include "robot/error.hpp"
+
+namespace gaitcoach::cli {
+
+std::vector<FlagSpec> model_flags() {
+  return {
+      {"urdf", "FILE", "robot model to load instead of gaitcoach's own Nao (robot/models/nao.urdf)",
+       ""},
+      {"package-path", "NAME=DIR", "where package://NAME/... in the URDF points", "", true},
+      {"collision", "MODE",
+       "model: the URDF's own collision geometry (meshes through assimp); primitives: "
+       "gaitcoach's boxes and capsules in place of collision meshes",
+       "model"},
+  };
+}
+
+RobotModel load_model(const Args& args) {
+  LoadOptions options;
+  for (const auto& spec : args.all("package-path")) {
+    const auto [name, dir] = parse_package_path(spec);
+    options.package_paths[name] = dir;
+  }
+  options.collision = args.choice("collision", {"model", "primitives"}) == "primitives"
+                          ? CollisionMode::kPrimitives
+                          : CollisionMode::kModel;
+  if (const auto urdf = args.maybe("urdf")) return load_urdf_file(*urdf, options);
+  return builtin_nao_model();
+}
+
+std::vector<FlagSpec> sim_flags() {
+  return {
+      {"seed", "N", "seed of every random source in the simulation", "1"},
+      {"physics-dt", "S", "physics step in seconds", "0.001"},
+      {"control-dt", "S", "control cycle in seconds (0.02 ALMotion, 0.01 DCM, 0.012 LoLA)",
+       "0.02"},
+      {"no-noise", "", "switch sensor noise off", ""},
+  };
+}
+
+SimConfig sim_config(const Args& args) {
+  SimConfig c;
+  c.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 2147483647L));
+  c.physics_dt_s = args.positive("physics-dt");
+  c.control_dt_s = args.positive("control-dt");
+  if (c.physics_dt_s > 0.01) throw InputError("--physics-dt must be at most 0.01 s");
+  const double ratio = c.control_dt_s / c.physics_dt_s;
+  if (ratio < 1 || std::abs(ratio - std::round(ratio)) > 1e-6) {
+    throw InputError("--control-dt must be a whole multiple of --physics-dt");
+  }
+  c.noise.enabled = !args.has("no-noise");
+  return c;
+}
+
+}  // namespace gaitcoach::cli
