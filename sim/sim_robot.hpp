@@ -6,28 +6,13 @@
 #include <vector>
 
 #include "robot/model.hpp"
-#include "robot/robot_interface.hpp"
+#include "robot/observation.hpp"
 #include "sim/sim_config.hpp"
 
 namespace gaitcoach {
 
-// The simulation's ground truth: what a person watching the robot sees. Only the evaluation
-// harness and the synthetic teacher's eyes use it; a controller never does.
-struct GroundTruth {
-  double time_s = 0.0;
-  Eigen::Vector3d torso_position_m = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond torso_orientation = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d torso_velocity_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d torso_angular_velocity_radps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d left_sole_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d right_sole_m = Eigen::Vector3d::Zero();
-  bool left_contact = false;
-  bool right_contact = false;
-  double torso_roll_rad = 0.0;
-  double torso_pitch_rad = 0.0;
-  bool fallen = false;
-  JointArray<double> joint_position_rad{};  // true positions, before the encoder
-};
+// The simulation's ground truth: what a person watching the robot sees.
+using GroundTruth = Observation;
 
 // A pose of every simulated body, for rendering a trial.
 struct BodyPose {
@@ -37,7 +22,7 @@ struct BodyPose {
 
 // The Bullet Nao. Implements RobotInterface: read() advances the world by one control cycle
 // (after the first call) and returns the sensor frame; write() queues the command.
-class SimRobot : public RobotInterface {
+class SimRobot : public ObservedRobot {
  public:
   SimRobot(const RobotModel& model, const SimConfig& config);
   ~SimRobot() override;
@@ -53,6 +38,7 @@ class SimRobot : public RobotInterface {
   void reset_posture(const JointArray<double>& posture_rad);
 
   GroundTruth ground_truth() const;
+  Observation observe() const override { return ground_truth(); }
   std::vector<BodyPose> body_poses() const;
   double total_mass_kg() const;
   long physics_steps() const;
