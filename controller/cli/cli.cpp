@@ -12,6 +12,7 @@ namespace gaitcoach::cli {
 std::vector<Command> all_commands() {
   return {
       stand_command(),
+      walk_command(),
   };
 }
 

@@ -19,6 +19,7 @@ struct Command {
 
 // Each subcommand lives in its own cmd_*.cpp.
 Command stand_command();
+Command walk_command();
 
 // Every subcommand, in the order `gaitcoach --help` lists them.
 std::vector<Command> all_commands();

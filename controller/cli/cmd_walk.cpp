@@ -1,0 +1,135 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/parallel.hpp"
+#include "controller/walk_trials.hpp"
+#include "reports/atomic_write.hpp"
+#include "robot/error.hpp"
+#include "sim/sim_robot.hpp"
+
+namespace gaitcoach::cli {
+namespace {
+
+nlohmann::json parse_params(const std::vector<std::string>& specs) {
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& spec : specs) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("--param expects NAME=NUMBER, got '" + spec + "'");
+    }
+    const std::string value = spec.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size()) {
+      throw InputError("--param " + spec.substr(0, eq) + ": '" + value + "' is not a number");
+    }
+    o[spec.substr(0, eq)] = v;
+  }
+  return o;
+}
+
+int run_walk(const Args& args) {
+  WalkTrialSpec spec;
+  spec.engine.engine = args.choice("engine", {"zmp", "sine"});
+  spec.engine.speed_mps = args.positive("speed");
+  spec.engine.overrides = parse_params(args.all("param"));
+  spec.distance_m = args.positive("distance");
+  spec.max_time_s = args.positive("max-seconds");
+  const long trials = args.integer("trials", 1, 10000);
+  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 0, 2147483647L));
+  const int threads = static_cast<int>(args.integer("threads", 1, 256));
+  const std::filesystem::path out_dir = args.str("out");
+  const RobotModel model = load_model(args);
+  SimConfig config = sim_config(args);
+  spec.engine.cycle_s = config.control_dt_s;
+  make_walk_engine(spec.engine);  // refuse bad parameters before simulating anything
+
+  RobotFactory factory = [&](std::uint64_t trial_seed) -> std::unique_ptr<ObservedRobot> {
+    SimConfig c = config;
+    c.seed = trial_seed;
+    return std::make_unique<SimRobot>(model, c);
+  };
+  std::vector<std::uint64_t> seeds;
+  for (long i = 0; i < trials; ++i) seeds.push_back(seed + static_cast<std::uint64_t>(i));
+  const bool tty = isatty(STDERR_FILENO);
+  const auto outcomes = run_walk_trials(factory, spec, seeds, threads, [&](std::size_t d, std::size_t n) {
+    if (tty) std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "") << std::flush;
+  });
+
+  std::filesystem::create_directories(out_dir);
+  nlohmann::ordered_json summary;
+  summary["engine"] = spec.engine.engine;
+  summary["speed_mps"] = spec.engine.speed_mps;
+  summary["distance_m"] = spec.distance_m;
+  summary["seed"] = seed;
+  summary["control_dt_s"] = config.control_dt_s;
+  summary["physics_dt_s"] = config.physics_dt_s;
+  summary["parameters"] = make_walk_engine(spec.engine)->parameters();
+  summary["trials"] = nlohmann::ordered_json::array();
+  int completed = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const auto& o = outcomes[i];
+    char name[64];
+    std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
+    write_csv(out_dir / name, o.record);
+    nlohmann::ordered_json t;
+    t["seed"] = o.seed;
+    t["file"] = name;
+    t["distance_m"] = o.distance_m;
+    t["fell"] = o.fell;
+    t["completed"] = o.completed;
+    t["duration_s"] = o.duration_s;
+    t["walking_time_s"] = o.walking_time_s;
+    t["mean_speed_mps"] = o.mean_speed_mps;
+    t["lateral_drift_m"] = o.lateral_drift_m;
+    t["single_support_phases"] = o.single_support_phases;
+    t["median_foot_slip_mm"] = o.median_foot_slip_mm;
+    t["p95_foot_slip_mm"] = o.p95_foot_slip_mm;
+    t["torso_height_range_m"] = o.torso_height_range_m;
+    summary["trials"].push_back(t);
+    if (o.completed) ++completed;
+    std::cout << name << "  seed " << o.seed << "  " << (o.fell ? "FELL" : (o.completed ? "done" : "stopped"))
+              << " after " << o.distance_m << " m in " << o.duration_s << " s, speed "
+              << o.mean_speed_mps << " m/s, slip median " << o.median_foot_slip_mm << " mm\n";
+  }
+  summary["completed"] = completed;
+  write_file_atomic(out_dir / "summary.json", summary.dump(2) + "\n");
+  std::cout << completed << "/" << outcomes.size() << " trials walked " << spec.distance_m
+            << " m without falling; wrote " << (out_dir / "summary.json").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command walk_command() {
+  Command c;
+  c.name = "walk";
+  c.summary = "record seeded trials of a walk engine on the simulated Nao";
+  c.usage = "--engine zmp|sine --speed V --distance D --trials N --seed S --out DIR";
+  c.description =
+      "Each trial starts from standing, walks straight forward until the torso has covered the\n"
+      "distance, then stops and stands. Writes DIR/trial_NNN.csv (one row per control cycle:\n"
+      "commands, measured joints, sensors, ground truth, the engine's phase; docs/recordings.md)\n"
+      "and DIR/summary.json.";
+  c.flags = {{"engine", "NAME", "zmp (preview control, the papers' W2) or sine (open loop, W1)", "zmp"},
+             {"speed", "V", "forward speed in m/s", "0.1"},
+             {"distance", "D", "metres to walk in each trial", "3"},
+             {"trials", "N", "number of seeded trials", "10"},
+             {"threads", "N", "trials run in parallel on this many threads", std::to_string(default_threads())},
+             {"max-seconds", "S", "simulated time limit per trial", "120"},
+             {"param", "NAME=VALUE", "override an engine parameter", "", true},
+             {"out", "DIR", "output directory", ""}};
+  append(c.flags, model_flags());
+  append(c.flags, sim_flags());
+  c.run = run_walk;
+  return c;
+}
+
+}  // namespace gaitcoach::cli

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "controller/walk/walk_engine.hpp"
+#include "reports/csv.hpp"
+#include "robot/observation.hpp"
+
+namespace gaitcoach {
+
+struct WalkTrialSpec {
+  WalkEngineOptions engine;
+  double distance_m = 3.0;    // walk until the torso has covered this, then stop cleanly
+  double max_time_s = 120.0;  // give up after this much simulated time
+  double stop_time_s = 3.0;   // time allowed for coming back to standing
+  bool record = true;
+};
+
+struct WalkTrialOutcome {
+  std::uint64_t seed = 0;
+  double distance_m = 0.0;  // torso ground-truth displacement along x
+  bool fell = false;
+  bool completed = false;  // covered the distance and came back to standing without falling
+  double duration_s = 0.0;
+  double walking_time_s = 0.0;  // from the first step to the request to stop
+  double mean_speed_mps = 0.0;
+  double lateral_drift_m = 0.0;
+  int single_support_phases = 0;
+  double median_foot_slip_mm = 0.0;  // per stance phase: how far the planted sole moved
+  double p95_foot_slip_mm = 0.0;
+  double torso_height_range_m = 0.0;  // max - min while walking
+  CsvTable record;
+};
+
+WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const WalkTrialSpec& spec,
+                                std::uint64_t seed);
+
+// Seeded trials in parallel; outcomes in seed order, identical at any thread count.
+std::vector<WalkTrialOutcome> run_walk_trials(
+    const RobotFactory& factory, const WalkTrialSpec& spec, const std::vector<std::uint64_t>& seeds,
+    int threads, const std::function<void(std::size_t done, std::size_t total)>& progress = {});
+
+}  // namespace gaitcoach
