@@ -18,7 +18,7 @@ struct FloorConfig {
 // Position servos as on the Nao: a PD loop at the physics rate with the torque capped by the
 // motor's torque-speed line, scaled by stiffness 0..1 as on NAOqi and LoLA.
 struct ServoConfig {
-  double leg_kp_nm_per_rad = 60.0;
+  double leg_kp_nm_per_rad = 100.0;
   double arm_kp_nm_per_rad = 12.0;
   double head_kp_nm_per_rad = 8.0;
   double damping_ratio = 0.8;  // kd follows from kp and each joint's effective inertia
