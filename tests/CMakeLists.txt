@@ -33,3 +33,23 @@ foreach(_b IN LISTS _benches)
   target_link_libraries(${_name} PRIVATE gaitcoach_cli benchmark::benchmark gaitcoach_warnings)
   set_target_properties(${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+
+# libFuzzer target for the LoLA decoders, built only with clang and -DGAITCOACH_FUZZ=ON
+# (`make fuzz` configures build-fuzz that way). gaitcoach_robot is instrumented for coverage
+# and AddressSanitizer; only the fuzzer itself links libFuzzer's main.
+option(GAITCOACH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(GAITCOACH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GAITCOACH_FUZZ=ON needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}; "
+                        "use a fresh build directory.")
+  endif()
+  target_compile_options(gaitcoach_robot PRIVATE -fsanitize=fuzzer-no-link,address)
+  target_link_options(gaitcoach_robot INTERFACE -fsanitize=address)
+  add_executable(lola_decoder_fuzz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lola_decoder_fuzz.cc)
+  target_include_directories(lola_decoder_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(lola_decoder_fuzz PRIVATE -fsanitize=fuzzer,address)
+  target_link_options(lola_decoder_fuzz PRIVATE -fsanitize=fuzzer,address)
+  target_link_libraries(lola_decoder_fuzz PRIVATE gaitcoach_robot gaitcoach_warnings)
+  set_target_properties(lola_decoder_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                     ${PROJECT_BINARY_DIR}/fuzz)
+endif()
