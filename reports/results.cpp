@@ -50,7 +50,8 @@ DistanceSummary summarize(const Evaluation& evaluation) {
   std::vector<double> d;
   for (const auto& t : evaluation.trials) {
     d.push_back(t.distance_cm);
-    if (!t.fell) ++s.finished;
+    // A trial finishes when it covers the course; one stopped by a time limit has not.
+    if (!t.fell && t.distance_cm >= evaluation.course_cm - 1e-6) ++s.finished;
   }
   s.trials = static_cast<int>(d.size());
   if (d.empty()) return s;

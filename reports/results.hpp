@@ -25,7 +25,7 @@ struct Evaluation {
   std::string policy;  // "open-loop", "advised", "closed-loop", "sensor-joint", "hand-tuned", ...
   std::string engine;  // the engine the cycle came from: "zmp" or "sine"
   std::string trained_on;  // engine the policy was learned on, empty for none
-  std::string cycle;   // the cycle directory
+  std::string cycle;       // the cycle directory
   double course_cm = 1130.0;
   std::uint64_t seed = 0;
   std::string uncertainty = "default";
@@ -33,7 +33,7 @@ struct Evaluation {
 };
 
 // Distance statistics of an evaluation, over all trials (finished trials count with their
-// distance, the course length). Quartiles by linear interpolation between order statistics
+// distance, the course length; `finished` counts trials that covered the course). Quartiles by linear interpolation between order statistics
 // (the "type 7" definition used by R, NumPy and most plotting libraries).
 struct DistanceSummary {
   int trials = 0;

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "controller/policy.hpp"
+#include "reports/csv.hpp"
+#include "reports/results.hpp"
+#include "robot/observation.hpp"
+
+namespace gaitcoach {
+
+// The papers' yardstick: distance walked before falling, over seeded trials.
+struct EvaluationSpec {
+  double course_m = 11.3;  // the longest distance of the papers' field
+  int trials = 10;
+  std::uint64_t seed = 1;  // trial i runs with seed + i
+  int threads = 1;
+  double max_time_s = 600.0;  // a trial that neither falls nor finishes stops here
+  // Recording of each trial: "path" keeps the torso's path (every 5th cycle); "full" every
+  // cycle with the 12 Joints' commands and positions and the sensors; "none" nothing.
+  std::string record = "path";
+};
+
+struct EvaluatedTrial {
+  TrialResult result;
+  bool timed_out = false;
+  CsvTable record;
+};
+
+struct EvaluationRun {
+  Evaluation evaluation;
+  std::vector<EvaluatedTrial> trials;
+};
+
+// Runs policy on robots made by factory. Trials run in parallel; the results are identical at
+// any thread count (each trial depends on its seed alone).
+EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
+                       const EvaluationSpec& spec,
+                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// One trial, for callers that want the controller and the robot in hand.
+EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& robot,
+                                    const EvaluationSpec& spec, std::uint64_t seed);
+
+FallDirection fall_direction(const Observation& at_fall);
+
+}  // namespace gaitcoach

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "robot/robot_interface.hpp"
+
+namespace gaitcoach {
+
+// The controller of one trial: called once per control cycle with that cycle's sensor frame,
+// returns the command to write.
+class CycleController {
+ public:
+  virtual ~CycleController() = default;
+  virtual JointCommand step(const SensorFrame& frame) = 0;
+  // The walk-cycle position t of the last command, or -1 while coming from standing.
+  virtual int cycle_position() const = 0;
+};
+
+// A policy in the papers' sense, as the evaluation harness runs it: open-loop playback, advised
+// open-loop, closed-loop with a learned correction policy, the sensor-joint policy, the
+// hand-tuned one. It is the extension point of the harness: a new policy is a new subclass,
+// and the harness does not change.
+class WalkPolicy {
+ public:
+  virtual ~WalkPolicy() = default;
+  virtual std::string name() const = 0;
+  // A fresh controller for a trial on a robot with this control period.
+  virtual std::unique_ptr<CycleController> start(double cycle_s) const = 0;
+  virtual nlohmann::json describe() const { return {{"policy", name()}}; }
+};
+
+}  // namespace gaitcoach
