@@ -1,0 +1,22 @@
+#pragma once
+
+#include <array>
+
+namespace gaitcoach {
+
+// C = {C_X^left, C_Y^left, C_X^right, C_Y^right}: displacements of the feet along the torso's X
+// and Y, in millimetres, as the teacher's Wiimote gives them and a learned policy returns them.
+// Plain data, shared by the controller and the teacher.
+struct FootCorrection {
+  double left_x_mm = 0.0;
+  double left_y_mm = 0.0;
+  double right_x_mm = 0.0;
+  double right_y_mm = 0.0;
+  bool is_zero() const {
+    return left_x_mm == 0 && left_y_mm == 0 && right_x_mm == 0 && right_y_mm == 0;
+  }
+  std::array<double, 4> as_array() const { return {left_x_mm, left_y_mm, right_x_mm, right_y_mm}; }
+  static FootCorrection from_array(const std::array<double, 4>& a) { return {a[0], a[1], a[2], a[3]}; }
+};
+
+}  // namespace gaitcoach
