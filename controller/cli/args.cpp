@@ -67,6 +67,13 @@ void Args::parse(const std::vector<std::string>& argv) {
   }
 }
 
+bool Args::declared(const std::string& name) const {
+  for (const auto& s : specs_) {
+    if (s.name == name) return true;
+  }
+  return false;
+}
+
 bool Args::has(const std::string& name) const {
   spec(name);
   return values_.count(name) > 0;

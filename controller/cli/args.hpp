@@ -26,6 +26,7 @@ class Args {
   void parse(const std::vector<std::string>& argv);
 
   bool has(const std::string& name) const;
+  bool declared(const std::string& name) const;
   std::string str(const std::string& name) const;  // the value, or the spec's default
   std::optional<std::string> maybe(const std::string& name) const;
   std::vector<std::string> all(const std::string& name) const;

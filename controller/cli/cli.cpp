@@ -13,6 +13,10 @@ std::vector<Command> all_commands() {
   return {
       stand_command(),
       walk_command(),
+      capture_command(),
+      demonstrate_command(),
+      evaluate_command(),
+      report_command(),
   };
 }
 

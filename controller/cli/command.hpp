@@ -20,6 +20,10 @@ struct Command {
 // Each subcommand lives in its own cmd_*.cpp.
 Command stand_command();
 Command walk_command();
+Command capture_command();
+Command demonstrate_command();
+Command evaluate_command();
+Command report_command();
 
 // Every subcommand, in the order `gaitcoach --help` lists them.
 std::vector<Command> all_commands();

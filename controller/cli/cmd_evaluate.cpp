@@ -1,0 +1,116 @@
+#include <unistd.h>
+
+#include <iostream>
+
+#include "controller/build_info.hpp"
+#include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/cli/sim_factory.hpp"
+#include "controller/evaluation.hpp"
+#include "controller/parallel.hpp"
+#include "controller/policy_factory.hpp"
+#include "reports/evaluation_io.hpp"
+#include "reports/history.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach::cli {
+namespace {
+
+int run_evaluate(const Args& args) {
+  const std::filesystem::path cycle_dir = args.str("cycle");
+  const CycleDirectory cycle = load_cycle_directory(cycle_dir);
+  const std::string policy_name = args.str("policy");
+  std::optional<std::filesystem::path> policy_dir;
+  if (const auto p = args.maybe("policy-dir")) policy_dir = *p;
+  const auto policy = make_policy(policy_name, cycle, policy_dir);
+
+  EvaluationSpec spec;
+  spec.trials = static_cast<int>(args.integer("trials", 1, 100000));
+  spec.course_m = args.positive("course");
+  spec.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 2147483647L));
+  spec.threads = static_cast<int>(args.integer("threads", 1, 256));
+  spec.max_time_s = args.positive("max-seconds");
+  spec.record = args.choice("record", {"none", "path", "full"});
+  const std::filesystem::path out = args.str("out");
+  const std::filesystem::path db = args.str("db");
+  const RobotModel model = load_model(args);
+  const SimConfig config = sim_config(args);
+  History history = History::open(db);  // open first: a bad database fails before hours of work
+
+  const bool tty = isatty(STDERR_FILENO);
+  EvaluationRun run = evaluate(*policy, sim_factory(model, config), spec,
+                               [&](std::size_t d, std::size_t n) {
+                                 if (tty) std::cerr << "\revaluate " << policy_name << ": " << d << "/" << n << " trials" << (d == n ? "\n" : "") << std::flush;
+                               });
+  run.evaluation.cycle = cycle_dir.string();
+  run.evaluation.engine = cycle.info.value("engine", nlohmann::json("")).is_string() ? cycle.info.value("engine", std::string()) : "";
+  run.evaluation.uncertainty = args.declared("uncertainty") ? args.str("uncertainty") : "default";
+  if (const auto t = args.maybe("trained-on")) run.evaluation.trained_on = *t;
+
+  nlohmann::json extra = {{"gaitcoach", version()}, {"commit", git_commit()},
+                          {"timed_out", 0}, {"control_dt_s", config.control_dt_s},
+                          {"physics_dt_s", config.physics_dt_s}};
+  int timed_out = 0;
+  for (std::size_t i = 0; i < run.trials.size(); ++i) {
+    if (run.trials[i].timed_out) ++timed_out;
+    if (!run.trials[i].record.columns.empty()) {
+      char name[64];
+      std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
+      write_csv(out / "trials" / name, run.trials[i].record);
+    }
+  }
+  extra["timed_out"] = timed_out;
+  write_evaluation(out, run.evaluation, extra);
+
+  RunInfo info;
+  info.run_time = iso_now();
+  info.git_commit = git_commit();
+  nlohmann::ordered_json cfg = {{"cycle", cycle_dir.string()}, {"policy", policy_name},
+                                {"policy_dir", policy_dir ? policy_dir->string() : ""},
+                                {"trials", spec.trials}, {"course_m", spec.course_m},
+                                {"seed", spec.seed}, {"uncertainty", run.evaluation.uncertainty},
+                                {"physics_dt_s", config.physics_dt_s}, {"control_dt_s", config.control_dt_s}};
+  info.config_hash = config_hash(cfg.dump());
+  info.scenario = args.str("scenario");
+  info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
+  const auto run_id = history.record(run.evaluation, info);
+
+  const DistanceSummary s = summarize(run.evaluation);
+  std::cout << policy_name << " on " << cycle_dir.string() << ": median " << s.median_cm
+            << " cm (q1 " << s.q1_cm << ", q3 " << s.q3_cm << ", min " << s.min_cm << ", max "
+            << s.max_cm << "), " << s.finished << "/" << s.trials << " finished the "
+            << spec.course_m << " m course; run " << run_id << " in " << db.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command evaluate_command() {
+  Command c;
+  c.name = "evaluate";
+  c.summary = "measure distance walked before falling over seeded trials";
+  c.usage = "--cycle CYCLE_DIR --policy NAME [--trials 10] [--course 11.3] [--seed S] [--threads N] --out DIR";
+  c.description =
+      "Each trial plays the cycle with the policy until the robot falls or its torso has covered\n"
+      "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
+      "appends the run to the results history (an SQLite database).";
+  c.flags = {{"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
+             {"policy", "NAME", "open-loop, advised, closed-loop, sensor-joint or hand-tuned", "open-loop"},
+             {"policy-dir", "DIR", "the learned policy (closed-loop, sensor-joint)", ""},
+             {"trials", "N", "number of seeded trials", "10"},
+             {"course", "M", "course length in metres", "11.3"},
+             {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
+             {"max-seconds", "S", "simulated time limit of a trial", "600"},
+             {"record", "MODE", "per-trial recording: path, full or none", "path"},
+             {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
+             {"db", "PATH", "the results history", "gaitcoach.db"},
+             {"scenario", "NAME", "label of the run in the history", "adhoc"},
+             {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},
+             {"out", "DIR", "output directory", ""}};
+  append(c.flags, model_flags());
+  append(c.flags, sim_flags());
+  c.run = run_evaluate;
+  return c;
+}
+
+}  // namespace gaitcoach::cli

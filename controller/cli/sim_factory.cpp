@@ -1,0 +1,39 @@
+#include "controller/cli/sim_factory.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include "sim/sim_robot.hpp"
+
+namespace gaitcoach::cli {
+
+RobotFactory sim_factory(const RobotModel& model, const SimConfig& config) {
+  return [&model, config](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
+    SimConfig c = config;
+    c.seed = seed;
+    return std::make_unique<SimRobot>(model, c);
+  };
+}
+
+std::string iso_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buffer;
+}
+
+std::string config_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+}  // namespace gaitcoach::cli

@@ -1,0 +1,114 @@
+#include "reports/evaluation_io.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "reports/atomic_write.hpp"
+#include "reports/csv.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+
+nlohmann::ordered_json evaluation_to_json(const Evaluation& e, const nlohmann::json& extra) {
+  nlohmann::ordered_json j;
+  j["policy"] = e.policy;
+  j["engine"] = e.engine;
+  j["trained_on"] = e.trained_on.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(e.trained_on);
+  j["cycle"] = e.cycle;
+  j["course_cm"] = e.course_cm;
+  j["seed"] = e.seed;
+  j["uncertainty"] = e.uncertainty;
+  j["trials"] = nlohmann::ordered_json::array();
+  for (const auto& t : e.trials) {
+    j["trials"].push_back({{"seed", t.seed},
+                           {"distance_cm", t.distance_cm},
+                           {"fell", t.fell},
+                           {"time_s", t.time_s},
+                           {"fall_direction", to_string(t.fall_direction)}});
+  }
+  if (!e.trials.empty()) {
+    const DistanceSummary s = summarize(e);
+    j["median_cm"] = s.median_cm;
+    j["q1_cm"] = s.q1_cm;
+    j["q3_cm"] = s.q3_cm;
+    j["min_cm"] = s.min_cm;
+    j["max_cm"] = s.max_cm;
+    j["finished"] = s.finished;
+  }
+  for (const auto& [k, v] : extra.items()) j[k] = v;
+  return j;
+}
+
+namespace {
+
+template <typename T>
+T field(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key)) throw InputError(where + ": missing field \"" + key + "\"");
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + ": field \"" + key + "\" has the wrong type");
+  }
+}
+
+}  // namespace
+
+Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError(source + ": not a JSON object");
+  Evaluation e;
+  e.policy = field<std::string>(j, "policy", source);
+  e.engine = j.contains("engine") && j["engine"].is_string() ? j["engine"].get<std::string>() : "";
+  e.trained_on = j.contains("trained_on") && j["trained_on"].is_string() ? j["trained_on"].get<std::string>() : "";
+  e.cycle = j.contains("cycle") && j["cycle"].is_string() ? j["cycle"].get<std::string>() : "";
+  e.course_cm = field<double>(j, "course_cm", source);
+  e.seed = j.contains("seed") ? field<std::uint64_t>(j, "seed", source) : 0;
+  e.uncertainty = j.contains("uncertainty") && j["uncertainty"].is_string() ? j["uncertainty"].get<std::string>() : "";
+  if (!j.contains("trials") || !j["trials"].is_array()) {
+    throw InputError(source + ": missing \"trials\" array");
+  }
+  int index = 0;
+  for (const auto& t : j["trials"]) {
+    const std::string where = source + ": trial " + std::to_string(index++);
+    TrialResult r;
+    r.seed = field<std::uint64_t>(t, "seed", where);
+    if (!t.contains("distance_cm") || !t["distance_cm"].is_number()) {
+      throw InputError(where + ": distance_cm is missing or not a number (NaN is written as null)");
+    }
+    r.distance_cm = t["distance_cm"].get<double>();
+    if (!std::isfinite(r.distance_cm)) throw InputError(where + ": distance_cm is not finite");
+    r.fell = field<bool>(t, "fell", where);
+    r.time_s = field<double>(t, "time_s", where);
+    r.fall_direction = fall_direction_from_string(field<std::string>(t, "fall_direction", where));
+    e.trials.push_back(r);
+  }
+  return e;
+}
+
+void write_evaluation(const std::filesystem::path& dir, const Evaluation& e,
+                      const nlohmann::json& extra) {
+  std::filesystem::create_directories(dir);
+  CsvTable table;
+  table.columns = {"seed", "distance_cm", "fell", "time_s", "fall_direction"};
+  for (const auto& t : e.trials) {
+    table.rows.push_back({static_cast<double>(t.seed), t.distance_cm, t.fell ? 1.0 : 0.0, t.time_s,
+                          static_cast<double>(static_cast<int>(t.fall_direction))});
+  }
+  // trials.csv is numeric; fall_direction codes: 0 none, 1 forward, 2 backward, 3 left, 4 right.
+  write_csv(dir / "trials.csv", table);
+  write_file_atomic(dir / "evaluation.json", evaluation_to_json(e, extra).dump(2) + "\n");
+}
+
+Evaluation read_evaluation(const std::filesystem::path& dir) {
+  const auto path = std::filesystem::is_directory(dir) ? dir / "evaluation.json" : dir;
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": missing (not an evaluation directory?)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& ex) {
+    throw InputError(path.string() + ": not valid JSON: " + ex.what());
+  }
+  return evaluation_from_json(j, path.string());
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "reports/results.hpp"
+
+namespace gaitcoach {
+
+// evaluation.json: {"policy", "engine", "trained_on", "cycle", "course_cm", "seed",
+// "uncertainty", "trials": [{"seed", "distance_cm", "fell", "time_s", "fall_direction"}...],
+// "median_cm", "q1_cm", "q3_cm", "min_cm", "max_cm", "finished"} plus whatever `extra` holds.
+nlohmann::ordered_json evaluation_to_json(const Evaluation& evaluation,
+                                          const nlohmann::json& extra = nlohmann::json::object());
+// Throws InputError naming the source and the field for a missing or mistyped field or a
+// non-finite distance.
+Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& source);
+
+// Writes DIR/evaluation.json and DIR/trials.csv (one row per trial), each atomically.
+void write_evaluation(const std::filesystem::path& dir, const Evaluation& evaluation,
+                      const nlohmann::json& extra = nlohmann::json::object());
+// Reads DIR/evaluation.json (DIR may also be the file itself).
+Evaluation read_evaluation(const std::filesystem::path& dir);
+
+}  // namespace gaitcoach
