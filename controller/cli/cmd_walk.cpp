@@ -1,15 +1,14 @@
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/parallel.hpp"
-#include "controller/walk_trials.hpp"
+#include "controller/walk_recording.hpp"
+#include "controller/cli/sim_factory.hpp"
 #include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"
@@ -51,11 +50,7 @@ int run_walk(const Args& args) {
   spec.engine.cycle_s = config.control_dt_s;
   make_walk_engine(spec.engine);  // refuse bad parameters before simulating anything
 
-  RobotFactory factory = [&](std::uint64_t trial_seed) -> std::unique_ptr<ObservedRobot> {
-    SimConfig c = config;
-    c.seed = trial_seed;
-    return std::make_unique<SimRobot>(model, c);
-  };
+  const RobotFactory factory = sim_factory(model, config);
   std::vector<std::uint64_t> seeds;
   for (long i = 0; i < trials; ++i) seeds.push_back(seed + static_cast<std::uint64_t>(i));
   const bool tty = isatty(STDERR_FILENO);
@@ -63,44 +58,18 @@ int run_walk(const Args& args) {
     if (tty) std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "") << std::flush;
   });
 
-  std::filesystem::create_directories(out_dir);
-  nlohmann::ordered_json summary;
-  summary["engine"] = spec.engine.engine;
-  summary["speed_mps"] = spec.engine.speed_mps;
-  summary["distance_m"] = spec.distance_m;
-  summary["seed"] = seed;
-  summary["control_dt_s"] = config.control_dt_s;
-  summary["physics_dt_s"] = config.physics_dt_s;
-  summary["parameters"] = make_walk_engine(spec.engine)->parameters();
-  summary["trials"] = nlohmann::ordered_json::array();
+  nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s}};
+  const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra);
   int completed = 0;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const auto& o = outcomes[i];
-    char name[64];
-    std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
-    write_csv(out_dir / name, o.record);
-    nlohmann::ordered_json t;
-    t["seed"] = o.seed;
-    t["file"] = name;
-    t["distance_m"] = o.distance_m;
-    t["fell"] = o.fell;
-    t["completed"] = o.completed;
-    t["duration_s"] = o.duration_s;
-    t["walking_time_s"] = o.walking_time_s;
-    t["mean_speed_mps"] = o.mean_speed_mps;
-    t["lateral_drift_m"] = o.lateral_drift_m;
-    t["single_support_phases"] = o.single_support_phases;
-    t["median_foot_slip_mm"] = o.median_foot_slip_mm;
-    t["p95_foot_slip_mm"] = o.p95_foot_slip_mm;
-    t["torso_height_range_m"] = o.torso_height_range_m;
-    summary["trials"].push_back(t);
-    if (o.completed) ++completed;
-    std::cout << name << "  seed " << o.seed << "  " << (o.fell ? "FELL" : (o.completed ? "done" : "stopped"))
-              << " after " << o.distance_m << " m in " << o.duration_s << " s, speed "
-              << o.mean_speed_mps << " m/s, slip median " << o.median_foot_slip_mm << " mm\n";
+  for (const auto& t : summary["trials"]) {
+    const bool done = t["completed"].get<bool>();
+    completed += done ? 1 : 0;
+    std::cout << t["file"].get<std::string>() << "  seed " << t["seed"] << "  "
+              << (t["fell"].get<bool>() ? "FELL" : (done ? "done" : "stopped")) << " after "
+              << t["distance_m"].get<double>() << " m in " << t["duration_s"].get<double>()
+              << " s, speed " << t["mean_speed_mps"].get<double>() << " m/s, slip median "
+              << t["median_foot_slip_mm"].get<double>() << " mm\n";
   }
-  summary["completed"] = completed;
-  write_file_atomic(out_dir / "summary.json", summary.dump(2) + "\n");
   std::cout << completed << "/" << outcomes.size() << " trials walked " << spec.distance_m
             << " m without falling; wrote " << (out_dir / "summary.json").string() << "\n";
   return 0;

@@ -21,7 +21,7 @@ struct ZmpWalkParams {
   double foot_separation_m = 0.10;
   double com_height_m = 0.26;     // the cart-table model's height
   double torso_height_m = 0.300;  // torso origin above the soles
-  double com_x_offset_m = 0.0;  // the centre of mass this far ahead of the torso origin
+  double com_x_offset_m = -0.01;  // the centre of mass this far ahead of the torso origin
   double foot_lift_m = 0.02;
   double torso_pitch_rad = 0.0;
   double preview_horizon_s = 1.6;
