@@ -15,8 +15,10 @@ std::vector<Command> all_commands() {
       walk_command(),
       capture_command(),
       demonstrate_command(),
+      train_command(),
       evaluate_command(),
       report_command(),
+      pipeline_command(),
   };
 }
 

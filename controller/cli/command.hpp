@@ -22,8 +22,10 @@ Command stand_command();
 Command walk_command();
 Command capture_command();
 Command demonstrate_command();
+Command train_command();
 Command evaluate_command();
 Command report_command();
+Command pipeline_command();
 
 // Every subcommand, in the order `gaitcoach --help` lists them.
 std::vector<Command> all_commands();

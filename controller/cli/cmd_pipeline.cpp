@@ -1,0 +1,68 @@
+#include <unistd.h>
+
+#include <iostream>
+
+#include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/cli/sim_factory.hpp"
+#include "controller/parallel.hpp"
+#include "controller/pipeline.hpp"
+
+namespace gaitcoach::cli {
+namespace {
+
+int run_pipeline_command(const Args& args) {
+  PipelineOptions o;
+  if (args.has("quick")) o.apply_quick();
+  o.out = args.str("out");
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 2147483647L));
+  o.threads = static_cast<int>(args.integer("threads", 1, 256));
+  o.speed_mps = args.positive("speed");
+  if (args.has("trials")) o.evaluation_trials = static_cast<int>(args.integer("trials", 1, 10000));
+  if (args.has("course")) o.course_m = args.positive("course");
+  if (args.has("db")) o.db = args.str("db");
+  o.uncertainty = args.declared("uncertainty") ? args.str("uncertainty") : "default";
+  o.run_time = iso_now();
+  const RobotModel model = load_model(args);
+  const SimConfig config = sim_config(args);
+  const auto summary = run_pipeline(o, sim_factory(model, config), [](const std::string& line) {
+    std::cerr << "pipeline: " << line << "\n";
+  });
+  std::cout << "policy            engine  trials  median_cm  min_cm  max_cm  finished\n";
+  for (const auto& p : summary["policies"]) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%-17s %-7s %6d %10.1f %7.1f %7.1f %9d\n",
+                  p["label"].get<std::string>().c_str(), p["engine"].get<std::string>().c_str(),
+                  p["trials"].get<int>(), p["median_cm"].get<double>(), p["min_cm"].get<double>(),
+                  p["max_cm"].get<double>(), p["finished"].get<int>());
+    std::cout << line;
+  }
+  std::cout << "wrote " << (o.out / "summary.json").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command pipeline_command() {
+  Command c;
+  c.name = "pipeline";
+  c.summary = "run the papers' whole study unattended: record, capture, advise, demonstrate, train, evaluate";
+  c.usage = "--out DIR [--quick] [--seed S] [--threads N]";
+  c.description =
+      "Records both walk engines, captures their walk cycles, lets the synthetic teacher advise\n"
+      "and correct the ZMP cycle, learns the correction policies, and evaluates every policy\n"
+      "with the same seeds on the course. Writes every artefact under DIR and DIR/summary.json.";
+  c.flags = {{"out", "DIR", "where everything goes", ""},
+             {"quick", "", "a smoke run of a few minutes (fewer trials, a 2 m course)", ""},
+             {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
+             {"speed", "V", "walking speed of the engines in m/s", "0.1"},
+             {"trials", "N", "evaluation trials per policy (default 10, 3 with --quick)", ""},
+             {"course", "M", "course length in metres (default 11.3, 2 with --quick)", ""},
+             {"db", "PATH", "results history (default DIR/gaitcoach.db)", ""}};
+  append(c.flags, model_flags());
+  append(c.flags, sim_flags());
+  c.run = run_pipeline_command;
+  return c;
+}
+
+}  // namespace gaitcoach::cli

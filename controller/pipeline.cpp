@@ -1,0 +1,154 @@
+#include "controller/pipeline.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "controller/build_info.hpp"
+#include "controller/capture.hpp"
+#include "controller/evaluation.hpp"
+#include "controller/playback.hpp"
+#include "controller/walk_recording.hpp"
+#include "reports/atomic_write.hpp"
+#include "reports/evaluation_io.hpp"
+#include "reports/history.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+
+void PipelineOptions::apply_quick() {
+  quick = true;
+  walk_trials = 3;
+  walk_distance_m = 2.0;
+  evaluation_trials = 3;
+  course_m = 2.0;
+  demonstration_minutes = 1.0;
+  demonstration_sessions = 1;
+  advice_rounds = 2;
+  advice_trials = 2;
+}
+
+namespace {
+
+struct Stage {
+  const PipelineOptions& options;
+  const RobotFactory& factory;
+  const std::function<void(const std::string&)>& log;
+  History& history;
+  nlohmann::ordered_json policies = nlohmann::ordered_json::array();
+
+  std::filesystem::path path(const std::string& relative) const { return options.out / relative; }
+
+  // Records one engine's walks and captures its cycle.
+  CycleDirectory record_and_capture(const std::string& engine) {
+    WalkTrialSpec spec;
+    spec.engine.engine = engine;
+    spec.engine.speed_mps = options.speed_mps;
+    spec.engine.cycle_s = factory(options.seed)->cycle_s();
+    spec.distance_m = options.walk_distance_m;
+    std::vector<std::uint64_t> seeds;
+    for (int i = 0; i < options.walk_trials; ++i) seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
+    const auto outcomes = run_walk_trials(factory, spec, seeds, options.threads);
+    const auto walk_dir = path("walks/" + engine);
+    const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes);
+    log("walks/" + engine + ": " + std::to_string(summary["completed"].get<int>()) + "/" +
+        std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) + " m");
+
+    nlohmann::json loaded_summary;
+    std::vector<std::string> skipped;
+    const auto trials = load_completed_trials(walk_dir, loaded_summary, skipped);
+    CaptureResult captured = capture_cycle(trials, CaptureOptions{});
+    captured.cycle.info["engine"] = engine;
+    captured.cycle.info["parameters"] = loaded_summary["parameters"];
+    captured.cycle.info["trials_used"] = trials.size();
+    captured.cycle.info["trials_left_out"] = skipped.size();
+    save_cycle_directory(path("cycles/" + engine), captured.cycle);
+    log("cycles/" + engine + ": T = " + std::to_string(captured.cycle.cycle.T()) + " from " +
+        std::to_string(captured.cycles_averaged) + " cycles (" + captured.method + ")");
+    return captured.cycle;
+  }
+
+  Evaluation evaluate_policy(const WalkPolicy& policy, const std::string& label,
+                             const std::string& engine, const std::string& cycle_dir,
+                             const std::string& trained_on) {
+    EvaluationSpec spec;
+    spec.course_m = options.course_m;
+    spec.trials = options.evaluation_trials;
+    spec.seed = options.seed + 1000;  // the same seeds for every policy, apart from the walks'
+    spec.threads = options.threads;
+    EvaluationRun run = evaluate(policy, factory, spec);
+    run.evaluation.engine = engine;
+    run.evaluation.cycle = cycle_dir;
+    run.evaluation.trained_on = trained_on;
+    run.evaluation.uncertainty = options.uncertainty;
+    const auto dir = path("evaluations/" + label);
+    for (std::size_t i = 0; i < run.trials.size(); ++i) {
+      char name[64];
+      std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
+      write_csv(dir / "trials" / name, run.trials[i].record);
+    }
+    write_evaluation(dir, run.evaluation, {{"label", label}, {"commit", git_commit()}});
+    RunInfo info;
+    info.run_time = options.run_time;
+    info.git_commit = git_commit();
+    info.config_hash = "pipeline";
+    info.scenario = "pipeline";
+    info.cell = label;
+    history.record(run.evaluation, info);
+
+    const DistanceSummary s = summarize(run.evaluation);
+    nlohmann::ordered_json p;
+    p["name"] = policy.name();
+    p["label"] = label;
+    p["engine"] = engine;
+    p["trained_on"] = trained_on.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(trained_on);
+    p["trials"] = s.trials;
+    p["distances_cm"] = nlohmann::ordered_json::array();
+    for (const auto& t : run.evaluation.trials) p["distances_cm"].push_back(t.distance_cm);
+    p["median_cm"] = s.median_cm;
+    p["q1_cm"] = s.q1_cm;
+    p["q3_cm"] = s.q3_cm;
+    p["min_cm"] = s.min_cm;
+    p["max_cm"] = s.max_cm;
+    p["finished"] = s.finished;
+    p["evaluation"] = "evaluations/" + label;
+    policies.push_back(p);
+    std::ostringstream line;
+    line << "evaluations/" << label << ": median " << s.median_cm << " cm, " << s.finished << "/"
+         << s.trials << " finished";
+    log(line.str());
+    return run.evaluation;
+  }
+
+};
+
+}  // namespace
+
+nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotFactory& factory,
+                                    const std::function<void(const std::string&)>& log) {
+  if (options.out.empty()) throw InputError("pipeline: --out is required");
+  std::filesystem::create_directories(options.out);
+  History history = History::open(options.db.empty() ? options.out / "gaitcoach.db" : std::filesystem::path(options.db));
+  Stage stage{options, factory, log, history};
+
+  // Phase 1: both engines' walks, both cycles, open-loop playback.
+  const CycleDirectory zmp = stage.record_and_capture("zmp");
+  const CycleDirectory sine = stage.record_and_capture("sine");
+  stage.evaluate_policy(OpenLoopPolicy(zmp.cycle), "zmp-open-loop", "zmp",
+                        (options.out / "cycles/zmp").string(), "");
+  stage.evaluate_policy(OpenLoopPolicy(sine.cycle), "sine-open-loop", "sine",
+                        (options.out / "cycles/sine").string(), "");
+
+  nlohmann::ordered_json summary;
+  summary["course_cm"] = 100.0 * options.course_m;
+  summary["seed"] = options.seed;
+  summary["quick"] = options.quick;
+  summary["uncertainty"] = options.uncertainty;
+  summary["gaitcoach"] = version();
+  summary["commit"] = git_commit();
+  summary["policies"] = stage.policies;
+  write_file_atomic(options.out / "summary.json", summary.dump(2) + "\n");
+  log("wrote " + (options.out / "summary.json").string());
+  return summary;
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "robot/observation.hpp"
+
+namespace gaitcoach {
+
+// The papers' study from nothing, unattended (docs/pipeline.md):
+//   1. record both engines' walks (zmp: the papers' W2, sine: W1),
+//   2. capture both cycles (phase 1),
+//   3. advise the ZMP cycle with the synthetic teacher (phase 2),
+//   4. demonstrate corrections on the advised cycle, select good examples, train (phase 3),
+//   5. evaluate every policy with the same seeds on the course.
+// Everything it makes goes under `out`; `summary.json` lists every policy's distances.
+struct PipelineOptions {
+  std::filesystem::path out;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  bool quick = false;  // a smoke run of a few minutes: fewer trials, a shorter course
+  double speed_mps = 0.1;
+  int walk_trials = 10;
+  double walk_distance_m = 3.0;
+  int evaluation_trials = 10;
+  double course_m = 11.3;
+  double demonstration_minutes = 18.0;
+  int demonstration_sessions = 2;
+  int advice_rounds = 6;
+  int advice_trials = 5;
+  std::string uncertainty = "default";  // recorded with the results
+  std::string db;  // results history; empty: OUT/gaitcoach.db
+  std::string run_time = "1970-01-01T00:00:00Z";  // ISO-8601, for the results history only
+  void apply_quick();
+};
+
+// Runs the pipeline; `log` receives one line per stage. Returns the summary written to
+// OUT/summary.json.
+nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotFactory& factory,
+                                    const std::function<void(const std::string&)>& log);
+
+}  // namespace gaitcoach
