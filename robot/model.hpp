@@ -51,7 +51,9 @@ struct ModelJoint {
 
 enum class CollisionMode {
   kModel,       // the URDF's own collision geometry (meshes load through assimp)
-  kPrimitives,  // gaitcoach's primitive shapes, by link name, in place of collision meshes
+  // gaitcoach's primitive shapes, by link name, in place of all collision geometry of the links
+  // our model has, and in place of collision meshes elsewhere
+  kPrimitives,
 };
 
 struct LoadOptions {

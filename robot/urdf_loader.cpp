@@ -239,10 +239,16 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
         }
       }
     }
+    // With primitives, a link that gaitcoach's model also has takes our shapes in place of all
+    // of its own (the official model's 1 cm FSR pads reach 2.5 mm below the sole: the robot
+    // would stand on eight pads instead of two soles); any other link keeps its primitives and
+    // loses only its meshes.
+    const bool replaced = options.collision == CollisionMode::kPrimitives &&
+                          builtin_nao_model().find_link(link->name).has_value();
     for (const auto& collision : link->collision_array) {
       if (!collision || !collision->geometry) continue;
-      if (options.collision == CollisionMode::kPrimitives &&
-          collision->geometry->type == urdf::Geometry::MESH) {
+      if (replaced || (options.collision == CollisionMode::kPrimitives &&
+                       collision->geometry->type == urdf::Geometry::MESH)) {
         continue;  // replaced below by gaitcoach's primitives for this link
       }
       auto shape = convert_geometry(*collision->geometry, collision->origin, source_name,
@@ -254,14 +260,9 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
   }
 
   if (options.collision == CollisionMode::kPrimitives) {
-    // The model's meshes give way to our primitive shapes of the link of the same name.
+    // The model's shapes give way to our primitive shapes of the link of the same name.
     const RobotModel& ours = builtin_nao_model();
     for (const auto& link : order) {
-      const bool had_mesh = std::any_of(
-          link->collision_array.begin(), link->collision_array.end(), [](const auto& c) {
-            return c && c->geometry && c->geometry->type == urdf::Geometry::MESH;
-          });
-      if (!had_mesh) continue;
       if (const auto own = ours.find_link(link->name)) {
         auto& target = model.links[static_cast<std::size_t>(link_index[link->name])].collisions;
         const auto& shapes = ours.links[static_cast<std::size_t>(*own)].collisions;

@@ -1,0 +1,121 @@
+// Speed of the Bullet Nao: a standing robot's control cycles at 1 and 2 ms physics steps, and
+// what each trial pays to set up. Run through scripts/run-benchmarks (`make bench`).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "robot/model.hpp"
+#include "sim/sim_robot.hpp"
+
+namespace gaitcoach {
+namespace {
+
+// The shared directory sits beside the checkout (as for the tests); GAITCOACH_SHARED_DIR in the
+// environment points elsewhere.
+std::filesystem::path official_urdf() {
+  const char* env = std::getenv("GAITCOACH_SHARED_DIR");
+  const std::filesystem::path shared =
+      env ? std::filesystem::path(env)
+          : std::filesystem::path(__FILE__).parent_path() / "../../../shared";
+  return shared / "reference/nao_description_v50.urdf";
+}
+
+JointCommand standing_command() {
+  JointCommand c;
+  c.position_rad = SimRobot::standing_posture();
+  c.stiffness.fill(1.0);
+  return c;
+}
+
+// One iteration = one 20 ms control cycle (read, then write) of a robot standing on carpet.
+// Counters: physics steps per wall second, and simulated seconds per wall second.
+void run_standing(benchmark::State& state, const RobotModel& model) {
+  SimConfig config;
+  config.physics_dt_s = static_cast<double>(state.range(0)) * 1e-6;
+  SimRobot robot(model, config);
+  const JointCommand command = standing_command();
+  // Let the robot settle on the carpet first: contact at rest is what trials mostly see.
+  for (int k = 0; k < 25; ++k) {
+    robot.read();
+    robot.write(command);
+  }
+  const long steps_before = robot.physics_steps();
+  const double time_before_s = robot.ground_truth().time_s;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(robot.read());
+    robot.write(command);
+  }
+  const GroundTruth truth = robot.ground_truth();
+  if (truth.fallen) {
+    state.SkipWithError("the robot fell: the numbers would not be standing speed");
+    return;
+  }
+  state.counters["steps_per_second"] = benchmark::Counter(
+      static_cast<double>(robot.physics_steps() - steps_before), benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(truth.time_s - time_before_s, benchmark::Counter::kIsRate);
+}
+
+void BM_StandControlCycle(benchmark::State& state) {
+  run_standing(state, builtin_nao_model());
+}
+// Physics step in microseconds: 1 ms (the default) and 2 ms.
+BENCHMARK(BM_StandControlCycle)
+    ->ArgName("physics_dt_us")
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_StandControlCycleOfficialUrdf(benchmark::State& state) {
+  const auto path = official_urdf();
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("no official URDF in the shared directory");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  LoadOptions options;
+  options.collision = CollisionMode::kPrimitives;
+  run_standing(state, load_urdf_file(path, options));
+}
+BENCHMARK(BM_StandControlCycleOfficialUrdf)
+    ->ArgName("physics_dt_us")
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
+
+// What each seeded trial pays before its first cycle: the Bullet world and the articulation.
+void BM_SimRobotConstruct(benchmark::State& state) {
+  const RobotModel& model = builtin_nao_model();
+  const SimConfig config;
+  for (auto _ : state) {
+    SimRobot robot(model, config);
+    benchmark::DoNotOptimize(robot.total_mass_kg());
+  }
+}
+BENCHMARK(BM_SimRobotConstruct)->Unit(benchmark::kMicrosecond);
+
+// Parsing gaitcoach's own URDF (urdfdom), once per process.
+void BM_LoadBuiltinUrdf(benchmark::State& state) {
+  const std::string& xml = builtin_nao_urdf();
+  for (auto _ : state) {
+    RobotModel model = load_urdf_string(xml, "builtin:nao.urdf", {});
+    benchmark::DoNotOptimize(model.links.data());
+  }
+}
+BENCHMARK(BM_LoadBuiltinUrdf)->Unit(benchmark::kMicrosecond);
+
+// The ground truth the evaluation harness and the teacher read every cycle.
+void BM_GroundTruth(benchmark::State& state) {
+  SimRobot robot(builtin_nao_model(), SimConfig{});
+  robot.read();
+  robot.write(standing_command());
+  for (auto _ : state) benchmark::DoNotOptimize(robot.ground_truth());
+}
+BENCHMARK(BM_GroundTruth);
+
+}  // namespace
+}  // namespace gaitcoach
+
+BENCHMARK_MAIN();

@@ -1,0 +1,172 @@
+// `gaitcoach stand` as a user runs it: one JSON object on success, one clear line on bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/support/test_support.hpp"
+
+namespace gaitcoach {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+namespace fs = std::filesystem;
+
+std::string nao_urdf() {
+  return testing::read_file(testing::source_dir() / "robot/models/nao.urdf");
+}
+
+// Our own URDF with one piece of text replaced, written where a test can point --urdf at it.
+fs::path nao_urdf_with(const std::string& test, const std::string& from, const std::string& to) {
+  std::string text = nao_urdf();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "robot/models/nao.urdf no longer contains: " << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const fs::path path = testing::temp_dir(test) / "nao.urdf";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const std::string kFootBox = "<geometry><box size=\"0.157 0.088 0.025\"/></geometry>";
+
+// A failed run: a non-zero status that is not a signal, and exactly one line on stderr that
+// starts with "error:" and contains every one of `words`.
+void expect_one_line_error(const testing::RunResult& r, const std::vector<std::string>& words) {
+  EXPECT_NE(r.status, 0) << r.err;
+  EXPECT_LT(r.status, 128) << "killed by a signal: " << r.err;
+  EXPECT_THAT(r.err, StartsWith("error:"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const auto& w : words) EXPECT_THAT(r.err, HasSubstr(w));
+  EXPECT_TRUE(r.out.empty()) << "a failed run printed: " << r.out;
+}
+
+TEST(CliStand, JsonIsOneObjectWithTheDocumentedFields) {
+  const auto r = testing::run_gaitcoach("stand --seconds 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(r.out)) << r.out;  // one value, nothing after it
+  ASSERT_TRUE(j.is_object());
+  for (const char* field : {"fallen", "seconds", "torso_height_m", "total_mass_kg", "fsr_total_kg",
+                            "accelerometer", "steps_per_second"}) {
+    EXPECT_TRUE(j.contains(field)) << field;
+  }
+  EXPECT_EQ(j["fallen"], false);
+  EXPECT_NEAR(j["seconds"].get<double>(), 1.0, 0.021);
+  ASSERT_TRUE(j["accelerometer"].is_array());
+  ASSERT_EQ(j["accelerometer"].size(), 3u);
+  for (const auto& a : j["accelerometer"]) EXPECT_TRUE(a.is_number());
+  EXPECT_NEAR(j["accelerometer"][2].get<double>(), 9.81, 0.3);
+  const double mass_kg = j["total_mass_kg"].get<double>();
+  EXPECT_NEAR(mass_kg, 5.3054, 0.01);
+  EXPECT_NEAR(j["fsr_total_kg"].get<double>(), mass_kg, 0.1 * mass_kg);
+  EXPECT_GT(j["torso_height_m"].get<double>(), 0.25);
+  EXPECT_GT(j["steps_per_second"].get<double>(), 0.0);
+}
+
+TEST(CliStand, OfficialUrdfWithPrimitivesStands) {
+  const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
+  if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;
+  const auto r = testing::run_gaitcoach("stand --seconds 1 --json --collision primitives --urdf '" +
+                                        official.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["fallen"], false);
+  EXPECT_NEAR(j["total_mass_kg"].get<double>(), 5.3054, 0.01);
+}
+
+TEST(CliStand, OfficialUrdfWithoutMeshesNamesThePackage) {
+  const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
+  if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;
+  const auto r = testing::run_gaitcoach("stand --seconds 1 --urdf '" + official.string() + "'");
+  expect_one_line_error(r, {official.string(), "unknown package 'nao_meshes'"});
+}
+
+TEST(CliStand, HelpExplainsEveryFlag) {
+  const auto r = testing::run_gaitcoach("stand --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* flag : {"--seconds", "--urdf", "--package-path", "--collision", "--seed",
+                           "--json", "--physics-dt", "--control-dt"}) {
+    EXPECT_THAT(r.out, HasSubstr(flag));
+  }
+}
+
+TEST(CliStand, UnknownFlagIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --no-such-flag"),
+                        {"--no-such-flag"});
+}
+
+TEST(CliStand, BadSecondsIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds abc"), {"--seconds", "abc"});
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds -2"), {"--seconds"});
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds"), {"--seconds"});
+}
+
+TEST(CliStand, BadCollisionModeIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --collision spheres"),
+                        {"--collision", "spheres"});
+}
+
+TEST(CliStand, MissingUrdfFileIsAOneLineError) {
+  const fs::path path = testing::temp_dir("cli-missing-urdf") / "absent.urdf";
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+                        {path.string()});
+}
+
+TEST(CliStand, MalformedUrdfIsAOneLineError) {
+  const std::string text = nao_urdf();
+  const fs::path path = testing::temp_dir("cli-malformed") / "truncated.urdf";
+  std::ofstream(path) << text.substr(0, text.size() / 3);
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+                        {path.string(), "not a valid URDF"});
+}
+
+TEST(CliStand, MissingMeshIsAOneLineError) {
+  const fs::path path =
+      nao_urdf_with("cli-missing-mesh", kFootBox,
+                    "<geometry><mesh filename=\"meshes/no_such_foot.stl\"/></geometry>");
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+                        {path.string(), "'l_ankle'", "no_such_foot.stl"});
+}
+
+TEST(CliStand, UnknownPackageIsAOneLineError) {
+  const fs::path path =
+      nao_urdf_with("cli-unknown-package", kFootBox,
+                    "<geometry><mesh filename=\"package://no_such_pkg/foot.stl\"/></geometry>");
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+                        {path.string(), "unknown package 'no_such_pkg'", "--package-path"});
+}
+
+TEST(CliStand, BadPackagePathSpecIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --package-path nameonly"),
+                        {"--package-path", "nameonly"});
+}
+
+TEST(CliStand, NegativeMassIsAOneLineError) {
+  const fs::path path =
+      nao_urdf_with("cli-negative-mass", "<mass value=\"0.38968\"/>", "<mass value=\"-0.38968\"/>");
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+                        {path.string(), "'LThigh'", "mass"});
+}
+
+TEST(CliStand, JointWithoutLimitsIsAOneLineError) {
+  const fs::path path = nao_urdf_with(
+      "cli-no-limits",
+      "<limit lower=\"-0.0923279\" upper=\"2.11255\" effort=\"3.023\" velocity=\"6.40239\"/>", "");
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+                        {path.string(), "LKneePitch", "limit"});
+}
+
+TEST(CliStand, BadPhysicsStepIsAOneLineError) {
+  expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --physics-dt 0.003 --control-dt 0.02"),
+      {"--control-dt"});
+}
+
+}  // namespace
+}  // namespace gaitcoach
