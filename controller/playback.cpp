@@ -34,7 +34,7 @@ JointArray<double> CyclePlayer::next(const SensorFrame& frame) {
   const auto& b = cycle_.at(t + 1);
   for (std::size_t j = 0; j < q.size(); ++j) {
     const double wc = frac < 1e-12 ? a[j] : (1 - frac) * a[j] + frac * b[j];
-    q[j] = mean_[j] + amplitude_ * (wc - mean_[j]);
+    q[j] = amplitude_ >= 1.0 ? wc : mean_[j] + amplitude_ * (wc - mean_[j]);
   }
   return q;
 }

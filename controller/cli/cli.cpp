@@ -14,8 +14,6 @@ std::vector<Command> all_commands() {
       stand_command(),
       walk_command(),
       capture_command(),
-      demonstrate_command(),
-      train_command(),
       evaluate_command(),
       report_command(),
       pipeline_command(),
