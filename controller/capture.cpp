@@ -92,14 +92,22 @@ double autocorrelation_period(const CsvTable& t, const std::vector<std::size_t>&
   const std::size_t max_lag = n / 2;
   std::vector<double> r(max_lag + 1, 0.0);
   for (std::size_t lag = 1; lag <= max_lag; ++lag) r[lag] = corr(lag);
-  // The first peak after the correlation has gone negative: the fundamental, not a harmonic.
+  // The first peak after the correlation has gone negative: the fundamental, not a harmonic
+  // (a later multiple of a period that is not a whole number of rows can correlate a little
+  // better, so take the first local maximum that comes close to the best one).
   std::size_t lag = 1;
   while (lag < max_lag && r[lag] > 0) ++lag;
+  double top = 0.0;
+  for (std::size_t l = lag; l < max_lag; ++l) top = std::max(top, r[l]);
+  if (top < 0.5) return 0.0;
   std::size_t best = 0;
-  for (std::size_t l = lag; l < max_lag; ++l) {
-    if (best == 0 || r[l] > r[best]) best = l;
+  for (std::size_t l = std::max<std::size_t>(lag, 1); l + 1 < max_lag; ++l) {
+    if (r[l] >= 0.9 * top && r[l] >= r[l - 1] && r[l] >= r[l + 1]) {
+      best = l;
+      break;
+    }
   }
-  if (best == 0 || r[best] < 0.5) return 0.0;
+  if (best == 0) return 0.0;
   const double y0 = r[best - 1], y1 = r[best], y2 = r[best + 1];
   const double denom = y0 - 2 * y1 + y2;
   return static_cast<double>(best) + (std::abs(denom) > 1e-12 ? 0.5 * (y0 - y2) / denom : 0.0);

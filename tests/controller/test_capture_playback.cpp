@@ -1,0 +1,225 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "controller/capture.hpp"
+#include "controller/evaluation.hpp"
+#include "controller/playback.hpp"
+#include "controller/trial_record.hpp"
+#include "robot/error.hpp"
+#include "sim/sim_robot.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gaitcoach {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+// A synthetic recording: the 12 Joints move on sines of a known period, the sensors are a known
+// mean plus seeded noise of a known spread.
+RecordedTrial synthetic_trial(double period_rows, int rows, bool with_phase, std::uint64_t seed,
+                              double noise_sigma) {
+  RecordedTrial trial;
+  trial.name = "synthetic-" + std::to_string(seed);
+  trial.table.columns = trial_columns();
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, noise_sigma);
+  const auto& cols = trial.table.columns;
+  auto index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  for (int i = 0; i < rows; ++i) {
+    std::vector<double> row(cols.size(), 0.0);
+    const double phase = std::fmod(i / period_rows, 1.0);
+    row[index("time_s")] = 0.02 * i;
+    row[index("phase")] = with_phase ? phase : -1.0;
+    int k = 0;
+    for (Joint j : paper_joints()) {
+      row[index(command_column(j))] = 0.1 * (k + 1) * std::sin(kTwoPi * phase + 0.3 * k);
+      ++k;
+    }
+    row[index(command_column(LShoulderPitch))] = 1.4 + 0.05 * std::sin(kTwoPi * phase);
+    row[index("acc_x_mps2")] = 0.5 * std::sin(kTwoPi * phase) + noise(rng);
+    row[index("acc_z_mps2")] = 9.81 + noise(rng);
+    trial.table.rows.push_back(std::move(row));
+  }
+  return trial;
+}
+
+TEST(Capture, RecoversPeriodAndMeanByPhase) {
+  std::vector<RecordedTrial> trials{synthetic_trial(50, 1000, true, 1, 0.0),
+                                    synthetic_trial(50, 800, true, 2, 0.0)};
+  const CaptureResult r = capture_cycle(trials, {});
+  EXPECT_EQ(r.method, "phase");
+  EXPECT_EQ(r.cycle.cycle.T(), 50);
+  EXPECT_NEAR(r.period_s, 1.0, 1e-9);
+  // Every cycle equals the generating sines, so the mean does too.
+  for (int t = 0; t < 50; ++t) {
+    const double expected = 0.1 * std::sin(kTwoPi * t / 50.0);
+    EXPECT_NEAR(r.cycle.cycle.at(t)[LShoulderRoll], expected, 1e-9) << t;
+    // A joint outside the 12 holds its mean.
+    EXPECT_NEAR(r.cycle.cycle.at(t)[LShoulderPitch], 1.4, 1e-3);
+  }
+}
+
+TEST(Capture, RecoversPeriodByPeriodicityWithoutPhase) {
+  std::vector<RecordedTrial> trials{synthetic_trial(37.5, 900, false, 3, 0.0)};
+  const CaptureResult r = capture_cycle(trials, {});
+  EXPECT_EQ(r.method, "periodicity");
+  EXPECT_NEAR(r.period_s, 0.02 * 37.5, 0.02 * 0.5);
+  EXPECT_GE(r.cycle.cycle.T(), 37);
+  EXPECT_LE(r.cycle.cycle.T(), 38);
+  // The captured cycle starts somewhere in the gait; its shape must still be the sine's: the
+  // hip roll (amplitude 0.3) spans 0.6.
+  double lo = 1e9, hi = -1e9;
+  for (int t = 0; t < r.cycle.cycle.T(); ++t) {
+    lo = std::min(lo, r.cycle.cycle.at(t)[LHipRoll]);
+    hi = std::max(hi, r.cycle.cycle.at(t)[LHipRoll]);
+  }
+  EXPECT_NEAR(hi - lo, 0.6, 0.02);
+}
+
+TEST(Capture, SensorModelGivesKnownMeanAndSigma) {
+  std::vector<RecordedTrial> trials;
+  for (std::uint64_t s = 1; s <= 6; ++s) trials.push_back(synthetic_trial(50, 2000, true, s, 0.2));
+  const CaptureResult r = capture_cycle(trials, {});
+  ASSERT_EQ(r.cycle.sensors.T(), 50);
+  EXPECT_GT(r.cycles_averaged, 200);
+  double sigma_sum = 0.0;
+  for (int t = 0; t < 50; ++t) {
+    const auto& mean = r.cycle.sensors.mean[static_cast<std::size_t>(t)];
+    EXPECT_NEAR(mean[kAccX], 0.5 * std::sin(kTwoPi * t / 50.0), 0.06) << t;
+    EXPECT_NEAR(mean[kAccZ], 9.81, 0.06);
+    sigma_sum += r.cycle.sensors.sigma[static_cast<std::size_t>(t)][kAccZ];
+  }
+  // Resampling at a fraction of a row averages two noisy samples; σ lies between 0.2/√2 and 0.2.
+  EXPECT_GT(sigma_sum / 50, 0.13);
+  EXPECT_LT(sigma_sum / 50, 0.21);
+}
+
+TEST(Capture, RefusesNoTrialsAndNoCycles) {
+  EXPECT_THROW(capture_cycle({}, {}), InputError);
+  std::vector<RecordedTrial> flat{synthetic_trial(1e9, 100, false, 1, 0.0)};
+  EXPECT_THROW(capture_cycle(flat, {}), InputError);
+}
+
+CycleDirectory small_cycle() {
+  std::vector<RecordedTrial> trials{synthetic_trial(50, 600, true, 1, 0.1)};
+  return capture_cycle(trials, {}).cycle;
+}
+
+TEST(CycleDirectory, RoundTripsAndRefusesBrokenFiles) {
+  const auto dir = testing::temp_dir("cycle-dir") / "cycle";
+  const CycleDirectory c = small_cycle();
+  save_cycle_directory(dir, c);
+  const CycleDirectory back = load_cycle_directory(dir);
+  ASSERT_EQ(back.cycle.T(), c.cycle.T());
+  for (int t = 0; t < c.cycle.T(); ++t) EXPECT_EQ(back.cycle.at(t), c.cycle.at(t));
+  EXPECT_EQ(back.sensors.mean, c.sensors.mean);
+
+  const auto broken = testing::temp_dir("cycle-dir-broken");
+  auto copy = [&](const std::string& name) {
+    const auto d = broken / name;
+    std::filesystem::copy(dir, d, std::filesystem::copy_options::recursive);
+    return d;
+  };
+  const auto missing = copy("missing");
+  std::filesystem::remove(missing / "sensor_model.csv");
+  EXPECT_THROW(load_cycle_directory(missing), InputError);
+
+  const auto truncated = copy("truncated");
+  {
+    std::string text = testing::read_file(truncated / "walk_cycle.csv");
+    text.resize(text.size() / 2);
+    std::ofstream(truncated / "walk_cycle.csv") << text;
+  }
+  EXPECT_THROW(load_cycle_directory(truncated), InputError);
+
+  const auto column = copy("column");
+  {
+    std::string text = testing::read_file(column / "walk_cycle.csv");
+    text.replace(text.find("LHipRoll_rad"), 12, "LHipRule_rad");
+    std::ofstream(column / "walk_cycle.csv") << text;
+  }
+  try {
+    load_cycle_directory(column);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("LHipRoll_rad"), std::string::npos) << e.what();
+  }
+
+  const auto nan = copy("nan");
+  {
+    std::string text = testing::read_file(nan / "sensor_model.csv");
+    const auto line = text.find('\n') + 1;
+    const auto comma = text.find(',', line);
+    text.replace(line, comma - line, "nan");
+    std::ofstream(nan / "sensor_model.csv") << text;
+  }
+  EXPECT_THROW(load_cycle_directory(nan), InputError);
+  EXPECT_THROW(load_cycle_directory(broken / "nowhere"), InputError);
+}
+
+TEST(Playback, RepeatsTheCycleExactly) {
+  const CycleDirectory c = small_cycle();
+  const int T = c.cycle.T();
+  CyclePlayer player(c.cycle, c.cycle.timestep_s, {0.2, 0.0});  // no amplitude ramp
+  SensorFrame frame;
+  std::vector<JointArray<double>> commands;
+  std::vector<int> positions;
+  for (int k = 0; k < 10 + 3 * T; ++k) {
+    commands.push_back(player.next(frame));
+    positions.push_back(player.position());
+  }
+  const int first = 10;  // 0.2 s of blending at 20 ms
+  ASSERT_EQ(positions[static_cast<std::size_t>(first)], 0);
+  for (int k = first; k < first + 2 * T; ++k) {
+    EXPECT_EQ(commands[static_cast<std::size_t>(k)], commands[static_cast<std::size_t>(k + T)]) << k;
+    EXPECT_EQ(positions[static_cast<std::size_t>(k)], (k - first) % T);
+    EXPECT_EQ(commands[static_cast<std::size_t>(k)], c.cycle.at(k - first));
+  }
+}
+
+TEST(Playback, KeepsTheCycleTimingAtTwelveMilliseconds) {
+  const CycleDirectory c = small_cycle();
+  CyclePlayer player(c.cycle, 0.012, {0.0, 0.0});
+  SensorFrame frame;
+  // 250 steps of 12 ms are three cycles of 1 s: the player is back at t = 0.
+  ASSERT_NEAR(c.cycle.duration_s(), 1.0, 1e-9);
+  const int steps = 250;
+  JointArray<double> first = player.next(frame);
+  JointArray<double> q{};
+  for (int k = 0; k < steps; ++k) q = player.next(frame);
+  for (std::size_t j = 0; j < q.size(); ++j) EXPECT_NEAR(q[j], first[j], 1e-9);
+}
+
+TEST(Evaluation, IdenticalWithOneAndTwoThreads) {
+  const CycleDirectory c = small_cycle();
+  OpenLoopPolicy policy(c.cycle);
+  const RobotModel& model = builtin_nao_model();
+  RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
+    SimConfig config;
+    config.seed = seed;
+    return std::make_unique<SimRobot>(model, config);
+  };
+  EvaluationSpec spec;
+  spec.trials = 3;
+  spec.course_m = 0.5;
+  spec.max_time_s = 6.0;
+  spec.threads = 1;
+  const EvaluationRun one = evaluate(policy, factory, spec);
+  spec.threads = 2;
+  const EvaluationRun two = evaluate(policy, factory, spec);
+  ASSERT_EQ(one.evaluation.trials.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(one.evaluation.trials[i].distance_cm, two.evaluation.trials[i].distance_cm);
+    EXPECT_EQ(one.evaluation.trials[i].time_s, two.evaluation.trials[i].time_s);
+    EXPECT_EQ(one.evaluation.trials[i].fell, two.evaluation.trials[i].fell);
+    EXPECT_EQ(one.trials[i].record.rows, two.trials[i].record.rows);
+  }
+}
+
+}  // namespace
+}  // namespace gaitcoach
