@@ -1,0 +1,122 @@
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/demonstration.hpp"
+#include "controller/lwr_policy.hpp"
+#include "controller/sensor_joint_policy.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach::cli {
+namespace {
+
+double fraction(const Args& args, const std::string& name) {
+  const double v = args.number(name);
+  if (!(v >= 0 && v < 1)) {
+    throw InputError("gaitcoach train: --" + name + " must be in [0, 1), got " + args.str(name));
+  }
+  return v;
+}
+
+int run_train(const Args& args) {
+  const std::filesystem::path demo_dir = args.str("demos");
+  const std::filesystem::path out_dir = args.str("out");
+  if (demo_dir.empty()) throw InputError("gaitcoach train: --demos DEMO_DIR is required");
+  if (out_dir.empty()) throw InputError("gaitcoach train: --out POLICY_DIR is required");
+
+  SelectionOptions selection;
+  selection.horizon_cycles = args.positive("horizon-cycles");
+  selection.min_recovery = fraction(args, "min-recovery");
+  selection.min_deviation_sigma = args.number("min-deviation");
+  if (selection.min_deviation_sigma < 0) {
+    throw InputError("gaitcoach train: --min-deviation must be >= 0, got " +
+                     args.str("min-deviation"));
+  }
+  selection.no_fall_s = args.number("no-fall-seconds");
+  if (selection.no_fall_s < 0) {
+    throw InputError("gaitcoach train: --no-fall-seconds must be >= 0, got " +
+                     args.str("no-fall-seconds"));
+  }
+  const bool select = !args.has("keep-all");
+
+  const DemoDirectory demo = load_demo_directory(demo_dir);
+  const std::filesystem::path cycle_dir = resolved_cycle_dir(demo_dir, demo);
+  const CycleDirectory cycle = load_cycle_directory(cycle_dir);
+  const int T = cycle.cycle.T();
+  for (std::size_t i = 0; i < demo.demonstrations.size(); ++i) {
+    if (demo.demonstrations.points[i].t >= T) {
+      throw InputError((demo_dir / "demonstrations.csv").string() + ":" + std::to_string(i + 2) +
+                       ": column 't': " + std::to_string(demo.demonstrations.points[i].t) +
+                       " is outside the walk cycle of " + cycle_dir.string() +
+                       " (T = " + std::to_string(T) + ")");
+    }
+  }
+
+  Selection chosen;
+  if (select) {
+    chosen =
+        select_good_examples(demo.demonstrations, cycle.sensors, cycle.cycle.timestep_s, selection);
+  } else {
+    chosen.kept = demo.demonstrations;
+    chosen.report.total = chosen.report.kept = demo.demonstrations.size();
+  }
+  const LwrPolicy policy(T, chosen.kept.points);
+  // The AAMAS variant learns from every point the teacher's handles sent (a neutral handle is a
+  // correction of zero), in joint space.
+  const NaoKinematics kinematics(load_model(args));
+  const SensorJointModel sensor_joint = fit_sensor_joint_model(
+      joint_demonstrations_from_feet(kinematics, cycle.cycle, demo.demonstrations));
+
+  nlohmann::ordered_json extra;
+  extra["cycle_dir"] = std::filesystem::absolute(cycle_dir).lexically_normal().string();
+  extra["demos"] = std::filesystem::absolute(demo_dir).lexically_normal().string();
+  extra["selection"] = select ? to_json(selection) : nlohmann::json("none (--keep-all)");
+  extra["selection_counts"] = chosen.report.to_json();
+  extra["sensor_joint"] = "sensor_joint.json";
+  save_policy_directory(out_dir, policy, extra,
+                        {{"sensor_joint.json", to_json(sensor_joint).dump(2) + "\n"}});
+
+  const auto& r = chosen.report;
+  std::cout << "selected " << r.kept << " of " << r.total << " demonstration points";
+  if (select) {
+    std::cout << " (dropped: " << r.zero_correction << " zero corrections, " << r.near_mean
+              << " near the stable walk, " << r.before_fall << " before a fall, " << r.unjudged
+              << " at a run's end, " << r.no_recovery << " without recovery)";
+  }
+  std::cout << "\nLWR policy over T = " << T << " cycle positions"
+            << (policy.regularised() ? ", covariance regularised" : "") << "; wrote "
+            << out_dir.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command train_command() {
+  Command c;
+  c.name = "train";
+  c.summary = "select good demonstrations and fit the LWR correction policy";
+  c.usage = "--demos DEMO_DIR --out POLICY_DIR";
+  c.description =
+      "Reads DEMO_DIR (demonstrations.csv and demo.json, which names the cycle directory whose\n"
+      "sensor model mu(t), sigma(t) the demonstrations were recorded against), keeps the points\n"
+      "whose correction was followed by the accelerometer coming back toward mu(t) without a\n"
+      "fall (docs in controller/demonstration.hpp), and fits locally weighted regression with a\n"
+      "Gaussian kernel over them. Writes POLICY_DIR/policy.json (covariance, counts, selection)\n"
+      "and POLICY_DIR/demonstrations.csv (the points kept), and the AAMAS paper's sensor-joint\n"
+      "model fitted on every point in joint space (POLICY_DIR/sensor_joint.json).";
+  c.flags = {
+      {"demos", "DEMO_DIR", "demonstration directory", ""},
+      {"out", "POLICY_DIR", "policy directory to write", ""},
+      {"horizon-cycles", "F", "look this fraction of a cycle ahead for the recovery", "0.25"},
+      {"min-recovery", "F", "the sensors' deviation must shrink by this fraction", "0.25"},
+      {"min-deviation", "SIGMAS", "keep only corrections given this far off the stable walk", "1"},
+      {"no-fall-seconds", "S", "drop corrections this close before a fall", "1"},
+      {"keep-all", "", "fit on every demonstration point, without selection", ""},
+  };
+  append(c.flags, model_flags());
+  c.run = run_train;
+  return c;
+}
+
+}  // namespace gaitcoach::cli

@@ -1,0 +1,129 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "controller/foot_correction.hpp"
+#include "controller/walk_cycle.hpp"
+
+namespace gaitcoach {
+
+// A run that did not end in a fall: its points are infinitely far from a fall.
+inline constexpr double kNoFall = std::numeric_limits<double>::infinity();
+
+// One point of phase 3's demonstration data, the RoboCup paper's tuple <t, S, C> (Section 2.5),
+// with what the selection of good examples needs to know about where it came from.
+struct Demonstration {
+  int t = 0;                        // position in the walk cycle when C was received
+  std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
+  FootCorrection correction;        // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}, mm
+  int session = 0;                  // demonstration session
+  int run = 0;                      // a fall ends a run; the session goes on with a new one
+  double time_s = 0.0;              // since the run began
+  double time_to_fall_s = kNoFall;  // from this point to the fall that ended its run
+};
+
+// The AAMAS paper's variant: the teacher's corrections as angle offsets on joints (hip roll and
+// hip pitch, the same offset on both legs), recorded with the smoothed accelerometer.
+struct JointDemonstration {
+  int t = 0;
+  double acc_x = 0.0;  // smoothed AccX, m/s^2
+  double acc_y = 0.0;  // smoothed AccY, m/s^2
+  double hip_roll_correction_rad = 0.0;
+  double hip_pitch_correction_rad = 0.0;
+};
+
+struct DemonstrationSet {
+  std::vector<Demonstration> points;  // in recording order
+  std::size_t size() const { return points.size(); }
+};
+
+// Fills time_to_fall_s of every point of (session, run) from the time the run fell.
+void mark_fall(DemonstrationSet& set, int session, int run, double fall_time_s);
+
+// demonstrations.csv: t, acc_x_mps2, acc_y_mps2, left_x_mm, left_y_mm, right_x_mm, right_y_mm,
+// session, run, time_s, time_to_fall_s ("inf" for a run that did not fall). Written atomically.
+void write_demonstrations_csv(const std::filesystem::path& path, const DemonstrationSet& set);
+// Throws InputError naming the file, line and column for a missing file or column, a cell that
+// is not a number, a non-finite value (but time_to_fall_s may be inf), a t, session or run that
+// is not a non-negative whole number, or a negative time. With T > 0, t must also be < T.
+DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int T = 0);
+
+// joint_demonstrations.csv: t, acc_x_mps2, acc_y_mps2, hip_roll_correction_rad,
+// hip_pitch_correction_rad; the same checks.
+void write_joint_demonstrations_csv(const std::filesystem::path& path,
+                                    const std::vector<JointDemonstration>& points);
+std::vector<JointDemonstration> read_joint_demonstrations_csv(const std::filesystem::path& path,
+                                                              int T = 0);
+
+// A DEMO_DIR, what `gaitcoach demonstrate` writes and `gaitcoach train` reads:
+//   demonstrations.csv  every recorded point, in recording order
+//   demo.json           {"cycle_dir": the cycle directory played (relative paths are taken
+//                        from DEMO_DIR), "points", "sessions", "runs", "falls", plus whatever
+//                        the recorder adds (teacher, seed, minutes, ...)}
+struct DemoDirectory {
+  DemonstrationSet demonstrations;
+  std::filesystem::path cycle_dir;  // as written in demo.json
+  nlohmann::json info = nlohmann::json::object();
+};
+
+// Writes into a temporary directory beside `dir` and renames it into place. The counts in
+// demo.json are computed from the points.
+void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& demo);
+// Throws InputError for a missing folder or file, demo.json without a string cycle_dir or
+// whose "points" disagrees with the CSV (a truncated file), and every error of the CSV reader.
+DemoDirectory load_demo_directory(const std::filesystem::path& dir);
+// cycle_dir resolved against the demo directory when relative.
+std::filesystem::path resolved_cycle_dir(const std::filesystem::path& demo_dir,
+                                         const DemoDirectory& demo);
+
+// The RoboCup paper kept 19 428 of 53 014 points, chosen by eye "based on the changes in the
+// sensory readings towards the recovery of the balance". The automatic criterion here: with the
+// deviation of a point D = |(S - mu(t)) / sigma(t)| (the Euclidean norm over AccX and AccY of
+// each reading's distance from the stable walk's mean in its own standard deviations, sigma
+// floored at sigma_floor), a point k of a run is kept when
+//   1. its correction is not zero (zero corrections teach nothing; keep_zero_corrections),
+//   2. D(k) >= min_deviation_sigma: the robot was off its stable walk when corrected,
+//   3. at the first point k' of the same run at least horizon_cycles of a cycle later,
+//      D(k') <= (1 - min_recovery) D(k): the readings came back toward mu(t),
+//   4. the run does not fall within no_fall_s of point k.
+// A point whose run ends (or whose session stops) before its horizon cannot be judged and is
+// dropped.
+struct SelectionOptions {
+  double horizon_cycles = 0.25;
+  double min_recovery = 0.25;
+  double min_deviation_sigma = 1.0;
+  double no_fall_s = 1.0;
+  double sigma_floor = 0.02;  // m/s^2, the simulated accelerometer's noise sigma
+  bool keep_zero_corrections = false;
+};
+
+struct SelectionReport {
+  std::size_t total = 0;
+  std::size_t kept = 0;
+  std::size_t zero_correction = 0;  // dropped by rule 1
+  std::size_t near_mean = 0;        // dropped by rule 2
+  std::size_t no_recovery = 0;      // dropped by rule 3
+  std::size_t before_fall = 0;      // dropped by rule 4
+  std::size_t unjudged = 0;         // the run ended before the horizon
+  nlohmann::json to_json() const;
+};
+
+struct Selection {
+  DemonstrationSet kept;  // in recording order
+  SelectionReport report;
+};
+
+// Works on a recorded sequence in recording order (points of one run in time order; runs may
+// follow one another). `timestep_s` is the walk cycle's, for the horizon in seconds. Throws
+// InputError when a point's t is outside the sensor model or the options are out of range.
+Selection select_good_examples(const DemonstrationSet& recorded, const SensorModel& model,
+                               double timestep_s, const SelectionOptions& options = {});
+
+nlohmann::json to_json(const SelectionOptions& options);
+
+}  // namespace gaitcoach

@@ -1,0 +1,81 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "controller/correction_function.hpp"
+#include "controller/demonstration.hpp"
+
+namespace gaitcoach {
+
+// Σ, the covariance of the demonstrations' sensor readings S = {AccX, AccY} over the whole set
+// (all cycle positions), with n - 1 in the denominator.
+Eigen::Matrix2d demonstration_covariance(const std::vector<Demonstration>& demonstrations);
+
+// The learned correction policy of the RoboCup paper (Section 2.5): locally weighted regression
+// with a Gaussian kernel over the demonstrations at the same cycle position t,
+//   d_i = exp(-sqrt((S - S_i(t))^T Σ^-1 (S - S_i(t)))),   C = Σ_i d_i C_i(t) / Σ_i d_i.
+//
+// Regularisation: Σ's eigenvalues are raised to at least max(kRelativeEigenFloor · largest,
+// kAbsoluteEigenFloor) before inverting, so that a set whose readings lie on a line (or a single
+// point, or none) still gives a finite metric; a well-spread set is left as it is.
+// Numerics: the weights are computed as exp(-(m_i - min_j m_j)), the common factor exp(min m)
+// cancelling in the ratio, so a query far from every demonstration still gets the nearest
+// ones' corrections instead of 0/0.
+// A position with no demonstrations gives zero correction.
+//
+// The demonstrations are indexed by t, their readings stored whitened (W S_i with Σ^-1 = WᵀW),
+// so a query costs one subtraction, norm and exp per demonstration at that t.
+class LwrPolicy : public CorrectionFunction {
+ public:
+  static constexpr double kRelativeEigenFloor = 1e-6;
+  static constexpr double kAbsoluteEigenFloor = 1e-6;  // (m/s^2)^2
+
+  // Throws InputError for T <= 0, a demonstration with t outside [0, T) or a non-finite value.
+  LwrPolicy(int T, std::vector<Demonstration> demonstrations);
+
+  FootCorrection correction(int t, const std::array<double, 2>& smoothed) const override;
+
+  int T() const { return T_; }
+  const std::vector<Demonstration>& demonstrations() const { return demonstrations_; }
+  std::size_t count_at(int t) const;
+  const Eigen::Matrix2d& covariance() const { return covariance_; }  // Σ as fitted
+  const Eigen::Matrix2d& metric() const { return metric_; }          // the Σ^-1 used (regularised)
+  bool regularised() const { return regularised_; }
+  nlohmann::json describe() const;
+
+ private:
+  struct Bucket {
+    std::vector<double> zx, zy;  // whitened readings
+    std::vector<std::array<double, 4>> c;
+  };
+  int T_;
+  std::vector<Demonstration> demonstrations_;
+  Eigen::Matrix2d covariance_;
+  Eigen::Matrix2d metric_;
+  Eigen::Matrix2d whiten_;
+  bool regularised_ = false;
+  std::vector<Bucket> buckets_;
+};
+
+// A POLICY_DIR:
+//   policy.json         {"policy": "lwr", "T", "points", "covariance", "metric", "regularised",
+//                        "points_per_t", plus `extra` (the selection report, the sources)}
+//   demonstrations.csv  the demonstrations the policy was fitted on
+//   any `extra_files` (name -> contents), e.g. the sensor-joint model beside it
+// Written into a temporary directory beside `dir` and renamed into place.
+void save_policy_directory(const std::filesystem::path& dir, const LwrPolicy& policy,
+                           const nlohmann::json& extra = nlohmann::json::object(),
+                           const std::map<std::string, std::string>& extra_files = {});
+// Throws InputError for a missing folder or file, a policy.json that is not an "lwr" policy with
+// an integer T, or whose "points" disagrees with the CSV, and every error of the CSV reader.
+LwrPolicy load_policy_directory(const std::filesystem::path& dir);
+// policy.json as written, for callers that want the extra fields.
+nlohmann::json load_policy_info(const std::filesystem::path& dir);
+
+}  // namespace gaitcoach

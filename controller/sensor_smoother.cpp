@@ -1,0 +1,29 @@
+#include "controller/sensor_smoother.hpp"
+
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+
+SensorSmoother::SensorSmoother(int window) : window_(window) {
+  if (window < 1) throw InputError("sensor smoothing window must be at least 1 control cycle");
+  history_.reserve(static_cast<std::size_t>(window));
+}
+
+const std::array<double, kSensorChannelCount>& SensorSmoother::add(
+    const std::array<double, kSensorChannelCount>& reading) {
+  if (history_.size() < static_cast<std::size_t>(window_)) {
+    history_.push_back(reading);
+  } else {
+    history_[next_] = reading;
+  }
+  next_ = (next_ + 1) % static_cast<std::size_t>(window_);
+  // Summed afresh each cycle (window x 16 additions): no drift from a running sum.
+  mean_.fill(0.0);
+  for (const auto& r : history_) {
+    for (std::size_t k = 0; k < mean_.size(); ++k) mean_[k] += r[k];
+  }
+  for (double& v : mean_) v /= static_cast<double>(history_.size());
+  return mean_;
+}
+
+}  // namespace gaitcoach

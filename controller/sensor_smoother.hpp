@@ -1,0 +1,33 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "controller/sensor_channels.hpp"
+
+namespace gaitcoach {
+
+// The papers' smooth(): a running mean of each sensor channel over the last `window` control
+// cycles (fewer while the first ones come in). The demonstrations record S smoothed this way,
+// and the policies smooth their input the same way, so that the two see the same signal.
+class SensorSmoother {
+ public:
+  static constexpr int kDefaultWindow = 5;
+  // Throws InputError unless window >= 1.
+  explicit SensorSmoother(int window = kDefaultWindow);
+
+  // Adds one reading and returns the mean of the last `window` ones.
+  const std::array<double, kSensorChannelCount>& add(
+      const std::array<double, kSensorChannelCount>& reading);
+  const std::array<double, kSensorChannelCount>& mean() const { return mean_; }
+  int window() const { return window_; }
+  int count() const { return static_cast<int>(history_.size()); }
+
+ private:
+  int window_;
+  std::vector<std::array<double, kSensorChannelCount>> history_;  // a ring of up to window_
+  std::size_t next_ = 0;
+  std::array<double, kSensorChannelCount> mean_{};
+};
+
+}  // namespace gaitcoach

@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "controller/demonstration.hpp"
+#include "controller/lwr_policy.hpp"
+#include "controller/sensor_joint_policy.hpp"
+#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gaitcoach {
+namespace {
+
+// A cycle directory and a demonstration directory beside it: one run that recovers from
+// 4 sigma under the teacher's corrections, one that gets worse and falls.
+std::filesystem::path make_demos(const std::filesystem::path& base) {
+  const int T = 10;
+  CycleDirectory cycle;
+  cycle.cycle = testing::synthetic_walk_cycle(T);
+  cycle.sensors.mean.assign(T, {});
+  cycle.sensors.sigma.assign(T, {});
+  for (auto& s : cycle.sensors.sigma) s.fill(1.0);
+  save_cycle_directory(base / "cycle", cycle);
+
+  DemoDirectory demo;
+  demo.cycle_dir = "../cycle";
+  for (int run = 0; run < 2; ++run) {
+    for (int k = 0; k < 40; ++k) {
+      Demonstration d;
+      d.t = k % T;
+      d.run = run;
+      d.time_s = 0.02 * k;
+      const double dev = run == 0 ? std::max(0.5, 4.0 - 0.25 * k) : 2.0 + 0.1 * k;
+      d.sensors = {0.6 * dev, 0.8 * dev};
+      d.correction = {1.0 + k, -2.0, 0.5, run == 0 ? 3.0 : -3.0};
+      demo.demonstrations.points.push_back(d);
+    }
+  }
+  mark_fall(demo.demonstrations, 0, 1, 0.8);
+  save_demo_directory(base / "demos", demo);
+  return base / "demos";
+}
+
+TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
+  const auto base = testing::temp_dir("cli-train");
+  const auto demos = make_demos(base);
+  const auto r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
+                                        (base / "policy").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The same selection, computed here from the library, is what was trained on.
+  const DemoDirectory demo = load_demo_directory(demos);
+  const CycleDirectory cycle = load_cycle_directory(base / "cycle");
+  const Selection s = select_good_examples(demo.demonstrations, cycle.sensors, 0.02);
+  ASSERT_GT(s.report.kept, 0u);
+  ASSERT_LT(s.report.kept, s.report.total);
+  EXPECT_NE(r.out.find("selected " + std::to_string(s.report.kept) + " of 80"), std::string::npos)
+      << r.out;
+  const LwrPolicy policy = load_policy_directory(base / "policy");
+  EXPECT_EQ(policy.T(), 10);
+  EXPECT_EQ(policy.demonstrations().size(), s.report.kept);
+  for (const auto& d : policy.demonstrations()) EXPECT_EQ(d.correction.right_y_mm, 3.0);
+  const nlohmann::json info = load_policy_info(base / "policy");
+  EXPECT_EQ(info["selection_counts"]["kept"], s.report.kept);
+  EXPECT_EQ(info["selection_counts"]["total"], 80);
+  // The sensor-joint model beside it learns from every point.
+  const SensorJointModel sj = load_sensor_joint_model(base / "policy" / "sensor_joint.json");
+  EXPECT_EQ(sj.points, 80u);
+}
+
+TEST(CliTrain, BadInputIsOneSentenceAndExitStatus2) {
+  const auto base = testing::temp_dir("cli-train-bad");
+  auto r = testing::run_gaitcoach("train --demos '" + (base / "none").string() + "' --out '" +
+                                  (base / "p").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("none"), std::string::npos) << r.err;
+  const auto demos = make_demos(base);
+  r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
+                             (base / "p").string() + "' --min-recovery 2");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--min-recovery"), std::string::npos) << r.err;
+  std::ofstream(demos / "demo.json") << R"({"points": 80})";
+  r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
+                             (base / "p").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cycle_dir"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "p"));
+}
+
+}  // namespace
+}  // namespace gaitcoach
