@@ -17,6 +17,8 @@ std::vector<Command> all_commands() {
       evaluate_command(),
       report_command(),
       pipeline_command(),
+      sim_robot_command(),
+      run_command(),
   };
 }
 

@@ -24,6 +24,8 @@ Command capture_command();
 Command evaluate_command();
 Command report_command();
 Command pipeline_command();
+Command sim_robot_command();
+Command run_command();
 
 // Every subcommand, in the order `gaitcoach --help` lists them.
 std::vector<Command> all_commands();
