@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "sim/uncertainty_config.hpp"
+
 namespace gaitcoach {
 
 // The floor is SPL field carpet. Bullet multiplies the two bodies' friction coefficients; the
@@ -32,7 +34,8 @@ struct ServoConfig {
   int latency_cycles = 1;  // a command takes effect one control cycle after it is written
 };
 
-// Sensor noise (white noise per sample, a bias drawn once per trial), seeded.
+// Sensor noise (white noise per sample, a bias drawn once per trial), seeded: source 2 of the
+// uncertainty model, switched and scaled by UncertaintyConfig::sensor_noise.
 struct SensorNoiseConfig {
   bool enabled = true;
   double accelerometer_sigma_mps2 = 0.0193;  // sqrt(3.74e-4), B-Human's simulator
@@ -40,6 +43,7 @@ struct SensorNoiseConfig {
   double gyroscope_sigma_radps = 0.00197;  // sqrt(3.87e-6)
   double gyroscope_bias_sigma_radps = 0.002;
   double angle_sigma_rad = 0.002;
+  double angle_bias_sigma_rad = 0.002;  // the inertial unit's filtered angle is off by a little
   double fsr_sigma_kg = 0.01;
   int encoder_bits = 12;
 };
@@ -51,6 +55,9 @@ struct SimConfig {
   FloorConfig floor;
   ServoConfig servo;
   SensorNoiseConfig noise;
+  // Off except the sensor noise unless chosen (the command line's --uncertainty defaults to
+  // UncertaintyConfig::defaults()).
+  UncertaintyConfig uncertainty = UncertaintyConfig::sensors_only();
   // Fall: torso tilt over this angle, or torso origin below this height.
   double fall_tilt_rad = 50.0 * 3.14159265358979323846 / 180.0;
   double fall_height_m = 0.18;

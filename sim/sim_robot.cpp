@@ -22,6 +22,12 @@
 
 #include "robot/error.hpp"
 #include "sim/articulation.hpp"
+#include "sim/floor.hpp"
+#include "sim/mass_error.hpp"
+#include "sim/push_schedule.hpp"
+#include "sim/random_streams.hpp"
+#include "sim/servo_error.hpp"
+#include "sim/uncertainty.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -63,6 +69,19 @@ class CoupledHipConstraint : public btMultiBodyGearConstraint {
   }
 };
 
+// Patch friction has to be set between Bullet's collision detection, which resets each
+// contact's friction, and its solver: a hook at the start of the solve, per world (Bullet's
+// contact-added callback is one global for every world in the process).
+class FloorFrictionWorld : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  const Floor* floor = nullptr;
+  void solveConstraints(btContactSolverInfo& info) override {
+    if (floor != nullptr) floor->apply_patch_friction(*getDispatcher());
+    btMultiBodyDynamicsWorld::solveConstraints(info);
+  }
+};
+
 struct ServoParams {
   double kp = 0.0;
   double kd = 0.0;
@@ -87,12 +106,17 @@ struct SimRobot::Impl {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<FloorFrictionWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
-  std::unique_ptr<btCollisionObject> floor;
+  std::unique_ptr<Floor> floor;
   std::unique_ptr<btMultiBody> body;
+
+  // This trial's draws of the uncertainty model.
+  ServoError servo_error;
+  std::unique_ptr<PushSchedule> pushes;
+  double noise_factor = 0.0;  // sensor noise sigmas x this (0: noise off)
 
   // Bullet link index per Nao joint (-1: not simulated), and servo parameters.
   JointArray<int> link_of_joint{};
@@ -102,9 +126,10 @@ struct SimRobot::Impl {
   JointCommand last_written{};
 
   // Sensors.
-  std::mt19937_64 rng;
+  std::mt19937_64 noise_rng;
   std::array<double, 3> accel_bias{};
   std::array<double, 3> gyro_bias{};
+  std::array<double, 2> angle_bias{};
   Eigen::Vector3d imu_in_torso{-0.008, 0.00606, 0.027};
   Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
   std::array<double, kFsrCount> fsr_accumulated_n{};
@@ -125,6 +150,9 @@ struct SimRobot::Impl {
   double total_mass = 0.0;
 
   Impl(const RobotModel& model, const SimConfig& cfg);
+  ~Impl();
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
   void build(const RobotModel& model);
   void apply_servo_torques();
   void accumulate_fsr();
@@ -133,12 +161,13 @@ struct SimRobot::Impl {
   Eigen::Isometry3d body_world(int b) const;  // body frame (not COM) in the world
   double joint_position(Joint j) const;
   double noise(double sigma) {
-    if (!config.noise.enabled || sigma <= 0) return 0.0;
-    return std::normal_distribution<double>(0.0, sigma)(rng);
+    if (noise_factor <= 0 || sigma <= 0) return 0.0;
+    return std::normal_distribution<double>(0.0, noise_factor * sigma)(noise_rng);
   }
 };
 
-SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg) : config(cfg), rng(cfg.seed) {
+SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg)
+    : config(cfg), noise_rng(source_stream(cfg.seed, "sensor_noise")) {
   if (!(config.physics_dt_s > 0) || !(config.control_dt_s >= config.physics_dt_s)) {
     throw InputError("simulation: need 0 < physics_dt_s <= control_dt_s");
   }
@@ -146,11 +175,33 @@ SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg) : config(cfg
   if (std::abs(ratio - std::round(ratio)) > 1e-9) {
     throw InputError("simulation: the control period must be a whole number of physics steps");
   }
+  validate_uncertainty(config.uncertainty, "simulation");
+  const UncertaintyConfig& u = config.uncertainty;
+  noise_factor = config.noise.enabled ? u.factor(u.sensor_noise) : 0.0;
+  auto servo_rng = source_stream(config.seed, "servo");
+  servo_error = draw_servo_error(u.servo, u.factor(u.servo), servo_rng);
   build(model);
-  for (int k = 0; k < 3; ++k) {
-    accel_bias[static_cast<std::size_t>(k)] = noise(config.noise.accelerometer_bias_sigma_mps2);
-    gyro_bias[static_cast<std::size_t>(k)] = noise(config.noise.gyroscope_bias_sigma_radps);
+  // The per-trial bias: drawn once, from its own stream, whether or not the noise is on.
+  auto bias_rng = source_stream(config.seed, "sensor_bias");
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (std::size_t k = 0; k < 3; ++k) {
+    accel_bias[k] = noise_factor * config.noise.accelerometer_bias_sigma_mps2 * gauss(bias_rng);
+    gyro_bias[k] = noise_factor * config.noise.gyroscope_bias_sigma_radps * gauss(bias_rng);
   }
+  for (double& b : angle_bias) b = noise_factor * config.noise.angle_bias_sigma_rad * gauss(bias_rng);
+  if (u.factor(u.pushes) > 0 && u.pushes.force_n > 0) {
+    pushes = std::make_unique<PushSchedule>(u.pushes, u.factor(u.pushes),
+                                            source_stream(config.seed, "pushes"));
+  }
+}
+
+// Bullet's worlds do not own what is added to them, and their destructor still touches it.
+SimRobot::Impl::~Impl() {
+  if (!world) return;
+  for (auto& c : constraints) world->removeMultiBodyConstraint(c.get());
+  if (body) world->removeMultiBody(body.get());
+  for (auto& c : colliders) world->removeCollisionObject(c.get());
+  if (floor) floor->remove_from(*world);
 }
 
 void SimRobot::Impl::build(const RobotModel& model) {
@@ -164,7 +215,12 @@ void SimRobot::Impl::build(const RobotModel& model) {
       armature[j] = sc.arm_armature_kgm2;
     }
   }
-  art = build_articulation(model, armature);
+  {
+    auto mass_rng = source_stream(config.seed, "mass");
+    const UncertaintyConfig& u = config.uncertainty;
+    art = u.factor(u.mass) > 0 ? build_articulation(perturb_masses(model, u.mass, u.factor(u.mass), mass_rng), armature)
+                               : build_articulation(model, armature);
+  }
   for (const auto& info : joint_table()) {
     if (info.joint == RHipYawPitch || info.joint == LHand || info.joint == RHand) continue;
     if (art.body_of_joint[info.joint] < 0) {
@@ -177,25 +233,16 @@ void SimRobot::Impl::build(const RobotModel& model) {
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btMultiBodyConstraintSolver>();
-  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                     solver.get(), collision_config.get());
+  world = std::make_unique<FloorFrictionWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                              collision_config.get());
   world->setGravity(btVector3(0, 0, -kGravity));
   world->getSolverInfo().m_numIterations = config.solver_iterations;
   world->getDispatchInfo().m_deterministicOverlappingPairs = true;
 
-  // Floor: an infinite carpet plane.
-  auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
-  floor = std::make_unique<btCollisionObject>();
-  floor->setCollisionShape(plane.get());
-  floor->setFriction(config.floor.friction);
-  floor->setRollingFriction(config.floor.rolling_friction);
-  floor->setSpinningFriction(config.floor.spinning_friction);
-  floor->setRestitution(0.0);
-  floor->setContactStiffnessAndDamping(config.floor.contact_stiffness_npm,
-                                       config.floor.contact_damping_nspm);
-  shapes.push_back(std::move(plane));
-  world->addCollisionObject(floor.get(), btBroadphaseProxy::StaticFilter,
-                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  // Floor: the carpet plane, or the uneven floor in its place.
+  floor = std::make_unique<Floor>(config.floor, config.uncertainty, config.seed);
+  floor->add_to(*world);
+  if (floor->has_patches()) world->floor = floor.get();
 
   const int num_links = static_cast<int>(art.bodies.size()) - 1;
   const SimBody& base = art.bodies[0];
@@ -304,6 +351,7 @@ void SimRobot::Impl::build(const RobotModel& model) {
       p.stall_torque_nm = info.urdf_effort_nm;
       p.no_load_speed_radps = info.urdf_velocity_radps;
     }
+    p.kp *= servo_error.kp_factor[j];
     p.kd = 2.0 * sc.damping_ratio * std::sqrt(p.kp * inertia);
     p.friction_nm_per_radps = 0.01;
   }
@@ -380,9 +428,13 @@ void SimRobot::Impl::apply_servo_torques() {
     const ServoParams& p = servo[j];
     double tau = -p.friction_nm_per_radps * qd;
     if (j != RHipYawPitch) {  // driven through the gear constraint by LHipYawPitch's motor
-      const double q = body->getJointPos(link);
+      // The servo closes its loop on its own encoder (offset by the calibration error), and
+      // its torque reaches the joint only once the gear play is taken up.
+      const double measured = body->getJointPos(link) + servo_error.encoder_offset_rad[j];
       const double stiffness = std::clamp(active.stiffness[j], 0.0, 1.0);
-      const double pd = p.kp * (active.position_rad[j] - q) - p.kd * qd;
+      const double error = ServoError::through_play(active.position_rad[j] - measured,
+                                                    servo_error.backlash_rad[j]);
+      const double pd = p.kp * error - p.kd * qd;
       // The motor's torque-speed line: less torque the faster it already turns that way.
       double cap = stiffness * p.stall_torque_nm;
       if (pd * qd > 0) cap *= std::max(0.0, 1.0 - std::abs(qd) / p.no_load_speed_radps);
@@ -399,7 +451,8 @@ void SimRobot::Impl::accumulate_fsr() {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
     const btCollisionObject* a = manifold->getBody0();
     const btCollisionObject* b = manifold->getBody1();
-    const btCollisionObject* other = a == floor.get() ? b : (b == floor.get() ? a : nullptr);
+    const bool a_floor = floor->is_floor(a);
+    const btCollisionObject* other = a_floor ? b : (floor->is_floor(b) ? a : nullptr);
     if (other == nullptr) continue;
     for (int f = 0; f < 2; ++f) {
       const int link = foot_body[f] - 1;
@@ -412,7 +465,7 @@ void SimRobot::Impl::accumulate_fsr() {
         const double force_n = pt.getAppliedImpulse() / config.physics_dt_s;
         if (force_n <= 0) continue;
         foot_contact[static_cast<std::size_t>(f)] = true;
-        const btVector3 on_foot = a == floor.get() ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA();
+        const btVector3 on_foot = a_floor ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA();
         const Eigen::Vector3d local = world_to_ankle * eig(on_foot);
         const double u = std::clamp((local.x() - rect[0]) / (rect[1] - rect[0]), 0.0, 1.0);
         const double v = std::clamp((local.y() - rect[2]) / (rect[3] - rect[2]), 0.0, 1.0);
@@ -438,6 +491,11 @@ void SimRobot::Impl::step_cycle() {
   fsr_samples = 0;
   for (int s = 0; s < substeps; ++s) {
     apply_servo_torques();
+    if (pushes) {
+      // Forces are cleared after every step: a push is applied again each step it lasts.
+      const Eigen::Vector3d force_n = pushes->force_at(time_s + s * config.physics_dt_s);
+      if (force_n.squaredNorm() > 0) body->addBaseForce(bt(force_n));
+    }
     world->stepSimulation(config.physics_dt_s, 0, config.physics_dt_s);
     accumulate_fsr();
     ++steps;
@@ -451,8 +509,8 @@ SensorFrame SimRobot::Impl::sense() {
   const unsigned bits = static_cast<unsigned>(std::clamp(config.noise.encoder_bits, 1, 30));
   const double quantum = 2.0 * M_PI / static_cast<double>(1u << bits);
   for (const auto& info : joint_table()) {
-    const double q = joint_position(info.joint);
-    f.joint_position_rad[info.joint] = config.noise.enabled ? std::round(q / quantum) * quantum : q;
+    const double q = joint_position(info.joint) + servo_error.encoder_offset_rad[info.joint];
+    f.joint_position_rad[info.joint] = noise_factor > 0 ? std::round(q / quantum) * quantum : q;
   }
   const Eigen::Isometry3d torso = body_world(torso_body) * torso_in_body;
   const Eigen::Matrix3d r = torso.linear();
@@ -471,13 +529,12 @@ SensorFrame SimRobot::Impl::sense() {
   const auto& n = config.noise;
   for (int k = 0; k < 3; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    f.accelerometer_mps2[kk] = acc[k] + (n.enabled ? accel_bias[kk] : 0.0) +
-                               noise(n.accelerometer_sigma_mps2);
-    f.gyroscope_radps[kk] = gyro[k] + (n.enabled ? gyro_bias[kk] : 0.0) +
-                            noise(n.gyroscope_sigma_radps);
+    f.accelerometer_mps2[kk] = acc[k] + accel_bias[kk] + noise(n.accelerometer_sigma_mps2);
+    f.gyroscope_radps[kk] = gyro[k] + gyro_bias[kk] + noise(n.gyroscope_sigma_radps);
   }
-  f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + noise(n.angle_sigma_rad);
-  f.torso_angle_rad[1] = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + noise(n.angle_sigma_rad);
+  f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + angle_bias[0] + noise(n.angle_sigma_rad);
+  f.torso_angle_rad[1] = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + angle_bias[1] +
+                         noise(n.angle_sigma_rad);
   for (std::size_t k = 0; k < kFsrCount; ++k) {
     const double mean_n = fsr_samples > 0 ? fsr_accumulated_n[k] / fsr_samples : 0.0;
     f.fsr_kg[k] = std::clamp(mean_n / kGravity + noise(n.fsr_sigma_kg), 0.0, kFsrSaturationKg);
@@ -524,21 +581,26 @@ void SimRobot::reset_posture(const JointArray<double>& posture_rad) {
   }
   s.last_written = s.active;
   s.pending.clear();
-  // Place the base so that the lower sole touches the floor, torso upright above the origin.
+  // Place the base so that the sole with the least room touches the floor (on an uneven
+  // floor: its highest point under that sole), torso upright above the origin.
   s.body->setBaseWorldTransform(bt(s.art.bodies[0].body_to_com));
   s.body->setBaseVel(btVector3(0, 0, 0));
   s.body->setBaseOmega(btVector3(0, 0, 0));
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
   s.body->forwardKinematics(scratch_q, scratch_m);
-  const Eigen::Isometry3d torso0 = s.body_world(s.torso_body) * s.torso_in_body;
-  double lowest = 0.0;
+  const Eigen::Vector3d torso0 = (s.body_world(s.torso_body) * s.torso_in_body).translation();
+  double lift_m = -1e9;
   for (int f = 0; f < 2; ++f) {
-    lowest = std::min(lowest, (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation().z());
+    const Eigen::Vector3d sole = (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation();
+    const double x = sole.x() - torso0.x();
+    const double y = sole.y() - torso0.y();
+    // The Nao's sole spans x −0.047..0.11 m and |y| < 0.05 m about the ankle: a margin around it.
+    const double floor_m = s.floor->highest_m(x - 0.06, x + 0.12, y - 0.06, y + 0.06);
+    lift_m = std::max(lift_m, floor_m - sole.z());
   }
   Eigen::Isometry3d base = s.art.bodies[0].body_to_com;
-  base.pretranslate(Eigen::Vector3d(-torso0.translation().x(), -torso0.translation().y(),
-                                    -lowest + 1e-4));
+  base.pretranslate(Eigen::Vector3d(-torso0.x(), -torso0.y(), lift_m + 1e-4));
   s.body->setBaseWorldTransform(bt(base));
   s.body->forwardKinematics(scratch_q, scratch_m);
   s.body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);

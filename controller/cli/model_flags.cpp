@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "robot/error.hpp"
+#include "sim/uncertainty.hpp"
 
 namespace gaitcoach::cli {
 
@@ -38,6 +39,10 @@ std::vector<FlagSpec> sim_flags() {
       {"control-dt", "S", "control cycle in seconds (0.02 ALMotion, 0.01 DCM, 0.012 LoLA)",
        "0.02"},
       {"no-noise", "", "switch sensor noise off", ""},
+      {"uncertainty", "SPEC",
+       "none (a perfect world), default, or a JSON file of uncertainty parameters "
+       "(docs/uncertainty.md)",
+       "default"},
   };
 }
 
@@ -51,6 +56,7 @@ SimConfig sim_config(const Args& args) {
   if (ratio < 1 || std::abs(ratio - std::round(ratio)) > 1e-6) {
     throw InputError("--control-dt must be a whole multiple of --physics-dt");
   }
+  c.uncertainty = load_uncertainty(args.str("uncertainty"));
   c.noise.enabled = !args.has("no-noise");
   return c;
 }

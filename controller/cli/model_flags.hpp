@@ -12,7 +12,7 @@ namespace gaitcoach::cli {
 std::vector<FlagSpec> model_flags();
 RobotModel load_model(const Args& args);
 
-// --seed, --physics-dt, --control-dt, --no-noise: the simulation's configuration.
+// --seed, --physics-dt, --control-dt, --no-noise, --uncertainty: the simulation's configuration.
 std::vector<FlagSpec> sim_flags();
 SimConfig sim_config(const Args& args);
 

@@ -46,7 +46,8 @@ void expect_one_line_error(const testing::RunResult& r, const std::vector<std::s
 }
 
 TEST(CliStand, JsonIsOneObjectWithTheDocumentedFields) {
-  const auto r = testing::run_gaitcoach("stand --seconds 1 --json");
+  // The model as written: no mass errors.
+  const auto r = testing::run_gaitcoach("stand --seconds 1 --json --uncertainty none");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   nlohmann::json j;

@@ -1,0 +1,29 @@
+#include "sim/random_streams.hpp"
+
+namespace gaitcoach {
+namespace {
+
+// SplitMix64's finaliser: nearby inputs (seeds 1, 2, 3 ...) give unrelated outputs.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t fnv1a(std::string_view text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+std::mt19937_64 source_stream(std::uint64_t seed, std::string_view source) {
+  return std::mt19937_64(mix(mix(seed) ^ fnv1a(source)));
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,29 @@
+#include "sim/servo_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gaitcoach {
+
+double ServoError::through_play(double error_rad, double backlash_rad) {
+  if (std::abs(error_rad) <= backlash_rad) return 0.0;
+  return error_rad > 0 ? error_rad - backlash_rad : error_rad + backlash_rad;
+}
+
+ServoError draw_servo_error(const ServoErrorConfig& config, double factor, std::mt19937_64& rng) {
+  ServoError e;
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const double z = std::clamp(gauss(rng), -3.0, 3.0);
+    const double play = 0.5 + 0.5 * unit(rng);
+    const double spread = 2.0 * unit(rng) - 1.0;
+    e.encoder_offset_rad[j] = factor * config.offset_sigma_rad * z;
+    e.backlash_rad[j] = factor * config.backlash_rad * play;
+    e.kp_factor[j] = 1.0 + factor * config.kp_scatter * spread;
+  }
+  return e;
+}
+
+}  // namespace gaitcoach
