@@ -37,7 +37,8 @@ FallDirection fall_direction(const Observation& o) {
 }
 
 EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& robot,
-                                    const EvaluationSpec& spec, std::uint64_t seed) {
+                                    const EvaluationSpec& spec, std::uint64_t seed,
+                                    const TrialWatch& watch) {
   if (spec.record != "none" && spec.record != "path" && spec.record != "full") {
     throw InputError("evaluation: record must be none, path or full");
   }
@@ -50,6 +51,7 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
   while (true) {
     const SensorFrame frame = robot.read();
     const Observation o = robot.observe();
+    if (watch) watch(o);
     const double distance_cm = 100.0 * (o.torso_position_m.x() - start.torso_position_m.x());
     out.result.distance_cm = std::min(distance_cm, course_cm);
     out.result.time_s = o.time_s;

@@ -40,9 +40,12 @@ EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
                        const EvaluationSpec& spec,
                        const std::function<void(std::size_t, std::size_t)>& progress = {});
 
-// One trial, for callers that want the controller and the robot in hand.
+// One trial, for callers that want the controller and the robot in hand. `watch`, when given,
+// sees the observation of every control cycle (the synthetic teacher's eyes).
+using TrialWatch = std::function<void(const Observation&)>;
 EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& robot,
-                                    const EvaluationSpec& spec, std::uint64_t seed);
+                                    const EvaluationSpec& spec, std::uint64_t seed,
+                                    const TrialWatch& watch = {});
 
 FallDirection fall_direction(const Observation& at_fall);
 

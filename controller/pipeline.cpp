@@ -3,11 +3,21 @@
 #include <cstdio>
 #include <sstream>
 
+#include "controller/advise.hpp"
 #include "controller/build_info.hpp"
 #include "controller/capture.hpp"
+#include "controller/closed_loop.hpp"
+#include "controller/correction_function.hpp"
+#include "controller/demonstrate.hpp"
 #include "controller/evaluation.hpp"
+#include "controller/lwr_policy.hpp"
 #include "controller/playback.hpp"
+#include "controller/sensor_joint_policy.hpp"
+#include "controller/train.hpp"
+#include "controller/walk/gait_common.hpp"
 #include "controller/walk_recording.hpp"
+#include "robot/kinematics.hpp"
+#include "teacher_bot/bot_teacher.hpp"
 #include "reports/atomic_write.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
@@ -133,10 +143,83 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   // Phase 1: both engines' walks, both cycles, open-loop playback.
   const CycleDirectory zmp = stage.record_and_capture("zmp");
   const CycleDirectory sine = stage.record_and_capture("sine");
-  stage.evaluate_policy(OpenLoopPolicy(zmp.cycle), "zmp-open-loop", "zmp",
-                        (options.out / "cycles/zmp").string(), "");
-  stage.evaluate_policy(OpenLoopPolicy(sine.cycle), "sine-open-loop", "sine",
-                        (options.out / "cycles/sine").string(), "");
+  const std::string zmp_dir = (options.out / "cycles/zmp").string();
+  const std::string sine_dir = (options.out / "cycles/sine").string();
+  stage.evaluate_policy(OpenLoopPolicy(zmp.cycle), "zmp-open-loop", "zmp", zmp_dir, "");
+  stage.evaluate_policy(OpenLoopPolicy(sine.cycle), "sine-open-loop", "sine", sine_dir, "");
+
+  // Phase 2: the synthetic teacher advises the ZMP cycle.
+  const NaoKinematics& kinematics = nao_kinematics();
+  AdviseSpec advise_spec;
+  advise_spec.trials = options.advice_trials;
+  advise_spec.seed = options.seed + 2000;  // not the evaluation's seeds: no teaching to the test
+  advise_spec.course_m = options.course_m;
+  advise_spec.threads = options.threads;
+  advise_spec.teacher.max_rounds = options.advice_rounds;
+  const AdviseResult advice = advise_cycle(zmp.cycle, kinematics, factory, advise_spec, log);
+  std::filesystem::create_directories(options.out / "advice");
+  write_file_atomic(options.out / "advice/advice.json",
+                    to_json(advice, advise_spec).dump(2) + "\n");
+  CycleDirectory advised;
+  advised.cycle = advice.cycle;
+  advised.info = zmp.info;
+  advised.info["advice"] = to_json(advice.kept);
+  advised.info["advised_from"] = "../zmp";
+  advised.sensors = zmp.sensors;
+  advised.info["sensor_model"] = "the source cycle's (no advice kept)";
+  if (!advice.kept.empty()) {
+    // The advised walk differs from the one the sensor model was fitted on: fit mu, sigma again
+    // on what the teacher saw of the advised cycle.
+    try {
+      advised.sensors = fit_sensor_model(advice.final.trials, advised.cycle.T());
+      advised.info["sensor_model"] = "fitted on the advised cycle's last watched execution";
+    } catch (const InputError& e) {
+      advised.info["sensor_model"] = std::string("the source cycle's: ") + e.what();
+      log(std::string("cycles/zmp-advised: kept the source sensor model: ") + e.what());
+    }
+  }
+  save_cycle_directory(options.out / "cycles/zmp-advised", advised);
+  const std::string advised_dir = (options.out / "cycles/zmp-advised").string();
+  stage.evaluate_policy(OpenLoopPolicy(advised.cycle, "advised"), "zmp-advised", "zmp",
+                        advised_dir, "");
+
+  // Phase 3: real-time corrections on the advised cycle, selection, the learned policies.
+  DemonstrateSpec demo_spec;
+  demo_spec.sessions = options.demonstration_sessions;
+  demo_spec.minutes = options.demonstration_minutes;
+  demo_spec.seed = options.seed + 3000;
+  demo_spec.course_m = options.course_m;
+  BotTeacher teacher({}, demo_spec.seed);
+  const DemonstrationRecording recording =
+      record_demonstrations(advised.cycle, factory, teacher, kinematics, demo_spec);
+  const auto demo_dir = options.out / "demos/zmp";
+  const DemoDirectory demo =
+      demo_directory(recording, teacher, demo_spec, advised.cycle.timestep_s, advised.cycle.T(),
+                     relative_cycle_dir(demo_dir, options.out / "cycles/zmp-advised"));
+  save_demo_directory(demo_dir, demo);
+  log("demos/zmp: " + std::to_string(recording.runs.size()) + " runs, " +
+      std::to_string(recording.falls()) + " falls, " +
+      std::to_string(recording.demonstrations.size()) + " points");
+  const auto policy_dir = options.out / "policies/zmp";
+  const TrainOutcome trained = train_policy(demo, demo_dir, advised, options.out / "cycles/zmp-advised",
+                                            kinematics, TrainSpec{}, policy_dir);
+  log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
+      std::to_string(trained.selection.total) + " demonstration points");
+  auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(policy_dir));
+  stage.evaluate_policy(ClosedLoopPolicy(advised.cycle, advised.sensors, lwr), "zmp-closed-loop",
+                        "zmp", advised_dir, "zmp");
+  stage.evaluate_policy(
+      SensorJointPolicy(advised.cycle, load_sensor_joint_model(policy_dir / "sensor_joint.json")),
+      "zmp-sensor-joint", "zmp", advised_dir, "zmp");
+  stage.evaluate_policy(HandTunedPolicy(advised.cycle, centred_on(HandTunedGains{}, advised.sensors)),
+                        "zmp-hand-tuned", "zmp", advised_dir, "");
+
+  // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle, at
+  // the same fraction of the period, gated on the sine cycle's own sensor model.
+  auto transferred =
+      std::make_shared<const RescaledCorrection>(lwr, lwr->T(), sine.cycle.T());
+  stage.evaluate_policy(ClosedLoopPolicy(sine.cycle, sine.sensors, transferred),
+                        "sine-closed-loop", "sine", sine_dir, "zmp");
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

@@ -1,21 +1,47 @@
 #include "controller/policy_factory.hpp"
 
+#include "controller/closed_loop.hpp"
+#include "controller/lwr_policy.hpp"
 #include "controller/playback.hpp"
+#include "controller/sensor_joint_policy.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
 
 const std::vector<std::string>& policy_names() {
-  static const std::vector<std::string> names{"open-loop", "advised"};
+  static const std::vector<std::string> names{"open-loop", "advised", "closed-loop",
+                                              "sensor-joint", "hand-tuned"};
   return names;
 }
 
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
                                         const std::optional<std::filesystem::path>& policy_dir) {
+  const bool learned = name == "closed-loop" || name == "sensor-joint";
+  if (learned && !policy_dir) {
+    throw InputError("--policy " + name + " needs --policy-dir POLICY_DIR (from gaitcoach train)");
+  }
+  if (!learned && policy_dir) throw InputError("--policy " + name + " takes no policy directory");
   if (name == "open-loop" || name == "advised") {
     // The advised walk is open-loop playback of a cycle the advice operators have changed.
-    if (policy_dir) throw InputError("--policy " + name + " takes no policy directory");
     return std::make_unique<OpenLoopPolicy>(cycle.cycle, name);
+  }
+  if (name == "closed-loop") {
+    // Algorithm 1: the LWR correction policy, gated on the cycle's own sensor model.
+    auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
+    if (lwr->T() != cycle.cycle.T()) {
+      throw InputError("--policy-dir " + policy_dir->string() + " was trained on a cycle of T = " +
+                       std::to_string(lwr->T()) + ", the cycle has T = " +
+                       std::to_string(cycle.cycle.T()));
+    }
+    return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, lwr);
+  }
+  if (name == "sensor-joint") {
+    return std::make_unique<SensorJointPolicy>(
+        cycle.cycle, load_sensor_joint_model(*policy_dir / "sensor_joint.json"));
+  }
+  if (name == "hand-tuned") {
+    return std::make_unique<HandTunedPolicy>(cycle.cycle,
+                                             centred_on(HandTunedGains{}, cycle.sensors));
   }
   std::string list;
   for (const auto& n : policy_names()) list += (list.empty() ? "" : ", ") + n;

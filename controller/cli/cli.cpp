@@ -14,6 +14,7 @@ std::vector<Command> all_commands() {
       stand_command(),
       walk_command(),
       capture_command(),
+      demonstrate_command(),
       train_command(),
       evaluate_command(),
       report_command(),

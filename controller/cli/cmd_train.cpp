@@ -4,8 +4,8 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/demonstration.hpp"
-#include "controller/lwr_policy.hpp"
-#include "controller/sensor_joint_policy.hpp"
+#include "controller/train.hpp"
+#include "robot/kinematics.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::cli {
@@ -43,49 +43,22 @@ int run_train(const Args& args) {
   const DemoDirectory demo = load_demo_directory(demo_dir);
   const std::filesystem::path cycle_dir = resolved_cycle_dir(demo_dir, demo);
   const CycleDirectory cycle = load_cycle_directory(cycle_dir);
-  const int T = cycle.cycle.T();
-  for (std::size_t i = 0; i < demo.demonstrations.size(); ++i) {
-    if (demo.demonstrations.points[i].t >= T) {
-      throw InputError((demo_dir / "demonstrations.csv").string() + ":" + std::to_string(i + 2) +
-                       ": column 't': " + std::to_string(demo.demonstrations.points[i].t) +
-                       " is outside the walk cycle of " + cycle_dir.string() +
-                       " (T = " + std::to_string(T) + ")");
-    }
-  }
-
-  Selection chosen;
-  if (select) {
-    chosen =
-        select_good_examples(demo.demonstrations, cycle.sensors, cycle.cycle.timestep_s, selection);
-  } else {
-    chosen.kept = demo.demonstrations;
-    chosen.report.total = chosen.report.kept = demo.demonstrations.size();
-  }
-  const LwrPolicy policy(T, chosen.kept.points);
-  // The AAMAS variant learns from every point the teacher's handles sent (a neutral handle is a
-  // correction of zero), in joint space.
   const NaoKinematics kinematics(load_model(args));
-  const SensorJointModel sensor_joint = fit_sensor_joint_model(
-      joint_demonstrations_from_feet(kinematics, cycle.cycle, demo.demonstrations));
+  TrainSpec spec;
+  spec.selection = selection;
+  spec.select = select;
+  const TrainOutcome trained =
+      train_policy(demo, demo_dir, cycle, cycle_dir, kinematics, spec, out_dir);
 
-  nlohmann::ordered_json extra;
-  extra["cycle_dir"] = std::filesystem::absolute(cycle_dir).lexically_normal().string();
-  extra["demos"] = std::filesystem::absolute(demo_dir).lexically_normal().string();
-  extra["selection"] = select ? to_json(selection) : nlohmann::json("none (--keep-all)");
-  extra["selection_counts"] = chosen.report.to_json();
-  extra["sensor_joint"] = "sensor_joint.json";
-  save_policy_directory(out_dir, policy, extra,
-                        {{"sensor_joint.json", to_json(sensor_joint).dump(2) + "\n"}});
-
-  const auto& r = chosen.report;
+  const auto& r = trained.selection;
   std::cout << "selected " << r.kept << " of " << r.total << " demonstration points";
   if (select) {
     std::cout << " (dropped: " << r.zero_correction << " zero corrections, " << r.near_mean
               << " near the stable walk, " << r.before_fall << " before a fall, " << r.unjudged
               << " at a run's end, " << r.no_recovery << " without recovery)";
   }
-  std::cout << "\nLWR policy over T = " << T << " cycle positions"
-            << (policy.regularised() ? ", covariance regularised" : "") << "; wrote "
+  std::cout << "\nLWR policy over T = " << trained.T << " cycle positions"
+            << (trained.regularised ? ", covariance regularised" : "") << "; wrote "
             << out_dir.string() << "\n";
   return 0;
 }

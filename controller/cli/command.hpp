@@ -21,6 +21,7 @@ struct Command {
 Command stand_command();
 Command walk_command();
 Command capture_command();
+Command demonstrate_command();
 Command train_command();
 Command evaluate_command();
 Command report_command();

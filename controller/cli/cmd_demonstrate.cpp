@@ -1,0 +1,107 @@
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/demonstrate.hpp"
+#include "controller/demonstration.hpp"
+#include "robot/error.hpp"
+#include "robot/kinematics.hpp"
+#include "sim/sim_robot.hpp"
+#include "teacher_bot/bot_teacher.hpp"
+
+namespace gaitcoach::cli {
+namespace {
+
+int run_demonstrate(const Args& args) {
+  const std::filesystem::path cycle_path = args.str("cycle");
+  if (cycle_path.empty()) throw InputError("--cycle is required: a cycle directory from capture");
+  const std::filesystem::path out_dir = args.str("out");
+  if (out_dir.empty()) throw InputError("--out is required: the demonstration directory to write");
+  args.choice("teacher", {"bot"});
+
+  DemonstrateSpec spec;
+  spec.sessions = static_cast<int>(args.integer("sessions", 1, 1000));
+  spec.minutes = args.positive("minutes");
+  spec.course_m = args.positive("course");
+  spec.smoothing_window = static_cast<int>(args.integer("smoothing", 1, 1000));
+  BotTeacherOptions teacher_options;
+  teacher_options.gamma_mm_per_rad = args.positive("gamma");
+  teacher_options.hands.reaction_delay_s = args.number("reaction-delay");
+  teacher_options.hands.noise_rad = args.number("hand-noise");
+  if (teacher_options.hands.reaction_delay_s < 0) {
+    throw InputError("--reaction-delay must be a non-negative number of seconds");
+  }
+  if (teacher_options.hands.noise_rad < 0) {
+    throw InputError("--hand-noise must be a non-negative number of radians");
+  }
+
+  const CycleDirectory cycle = load_cycle_directory(cycle_path);
+  const RobotModel model = load_model(args);
+  const SimConfig config = sim_config(args);
+  spec.seed = config.seed;
+  const NaoKinematics kinematics(model);
+  BotTeacher teacher(teacher_options, spec.seed);
+  const RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
+    SimConfig c = config;
+    c.seed = seed;
+    return std::make_unique<SimRobot>(model, c);
+  };
+
+  const bool tty = isatty(STDERR_FILENO);
+  const DemonstrationRecording recording = record_demonstrations(
+      cycle.cycle, factory, teacher, kinematics, spec,
+      [&](int session, double used_s, double budget_s, std::size_t points) {
+        if (!tty) return;
+        std::cerr << "\rdemonstrate: session " << session + 1 << "/" << spec.sessions << ", "
+                  << static_cast<int>(used_s) << "/" << static_cast<int>(budget_s) << " s, "
+                  << points << " points" << std::flush;
+      });
+  if (tty) std::cerr << "\n";
+
+  const DemoDirectory demo = demo_directory(recording, teacher, spec, config.control_dt_s,
+                                            cycle.cycle.T(), relative_cycle_dir(out_dir, cycle_path));
+  save_demo_directory(out_dir, demo);
+
+  std::cout << spec.sessions << " session(s) of " << spec.minutes << " min: "
+            << recording.runs.size() << " runs, " << recording.falls() << " falls, "
+            << recording.demonstrations.size() << " points; wrote "
+            << (out_dir / "demonstrations.csv").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Command demonstrate_command() {
+  Command c;
+  c.name = "demonstrate";
+  c.summary = "record the teacher's real-time corrections on a walk cycle (phase 3)";
+  c.usage = "--cycle DIR --teacher bot --minutes M --seed S --out DEMO_DIR [--sessions N]";
+  c.description =
+      "Plays the cycle on the simulated Nao while the synthetic teacher watches it and tilts a\n"
+      "simulated Wiimote and Nunchuk (gamma mm of foot displacement per radian; a reaction\n"
+      "delay, imprecise hands, limited range and rate). Every control cycle the correction is\n"
+      "applied to the feet through FK/IK and recorded with the smoothed accelerometer as\n"
+      "<t, S, C>. A fall, or the end of the field, ends a run; the session goes on with a fresh\n"
+      "robot on the next seed until its simulated minutes are used. Writes\n"
+      "DEMO_DIR/demonstrations.csv and DEMO_DIR/demo.json.";
+  c.flags = {{"cycle", "DIR", "cycle directory to play (from capture, or advised)", ""},
+             {"teacher", "NAME", "who corrects: bot (the synthetic teacher)", "bot"},
+             {"sessions", "N", "demonstration sessions", "2"},
+             {"minutes", "M", "simulated minutes of each session", "18"},
+             {"course", "M", "metres of field: a run that gets there ends", "11.3"},
+             {"smoothing", "N", "control cycles of the accelerometer's running mean", "5"},
+             {"gamma", "MM", "mm of foot displacement per radian of handle rotation", "50"},
+             {"reaction-delay", "S", "the teacher's reaction delay in seconds", "0.25"},
+             {"hand-noise", "RAD", "standard deviation of the teacher's hand imprecision", "0.02"},
+             {"out", "DIR", "demonstration directory to write", ""}};
+  append(c.flags, model_flags());
+  append(c.flags, sim_flags());
+  c.run = run_demonstrate;
+  return c;
+}
+
+}  // namespace gaitcoach::cli

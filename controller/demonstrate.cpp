@@ -1,0 +1,193 @@
+#include "controller/demonstrate.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "controller/foot_correction.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+
+AccelerometerSmoother::AccelerometerSmoother(int window) : window_(window) {
+  if (window < 1) {
+    throw InputError("smoothing window must be at least one control cycle, got " +
+                     std::to_string(window));
+  }
+}
+
+std::array<double, 2> AccelerometerSmoother::add(const std::array<double, 2>& acc_mps2) {
+  recent_.push_back(acc_mps2);
+  if (static_cast<int>(recent_.size()) > window_) recent_.pop_front();
+  // Summed afresh each cycle (the window is short), so that no rounding piles up in a session.
+  std::array<double, 2> sum{};
+  for (const auto& a : recent_) {
+    sum[0] += a[0];
+    sum[1] += a[1];
+  }
+  const double n = static_cast<double>(recent_.size());
+  return {sum[0] / n, sum[1] / n};
+}
+
+void AccelerometerSmoother::reset() { recent_.clear(); }
+
+int DemonstrationRecording::falls() const {
+  int n = 0;
+  for (const auto& r : runs) n += r.fell ? 1 : 0;
+  return n;
+}
+
+namespace {
+
+void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
+  if (cycle.T() == 0) throw InputError("demonstrate: the walk cycle is empty");
+  if (spec.sessions < 1) throw InputError("demonstrate: need at least one session");
+  if (!(std::isfinite(spec.minutes) && spec.minutes > 0)) {
+    throw InputError("demonstrate: a session must last a positive number of minutes");
+  }
+  if (!(spec.course_m > 0)) throw InputError("demonstrate: the field must be longer than 0 m");
+  if (spec.smoothing_window < 1) {
+    throw InputError("demonstrate: the smoothing window must be at least one control cycle");
+  }
+}
+
+// One run: until the robot falls, reaches the end of the field or the session runs out.
+// Sets session_over when the run ended because the session's time ran out.
+DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, Teacher& teacher,
+                          const NaoKinematics& kinematics, const DemonstrateSpec& spec,
+                          double remaining_s, DemonstrationRun run, DemonstrationSet& out,
+                          bool& session_over) {
+  CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
+  AccelerometerSmoother smoother(spec.smoothing_window);
+  teacher.reset(run.seed);
+  const std::size_t first_point = out.points.size();
+  const Observation start = robot.observe();
+  bool started = false;
+  double start_time_s = 0.0;
+  while (true) {
+    const SensorFrame frame = robot.read();
+    const Observation seen = robot.observe();
+    if (!started) start_time_s = frame.time_s;
+    started = true;
+    const double time_s = frame.time_s - start_time_s;
+    run.duration_s = time_s;
+    run.distance_m = seen.torso_position_m.x() - start.torso_position_m.x();
+    if (seen.fallen) {
+      run.fell = true;
+      run.fall_time_s = time_s;
+      break;
+    }
+    if (run.distance_m >= spec.course_m) {
+      run.reached_course_end = true;
+      break;
+    }
+    if (time_s >= remaining_s) {
+      session_over = true;
+      break;
+    }
+    if (frame.status != FrameStatus::kOk) break;
+
+    const std::array<double, 2> smoothed =
+        smoother.add({frame.accelerometer_mps2[0], frame.accelerometer_mps2[1]});
+    JointArray<double> q = player.next(frame);
+    const FootCorrection correction = teacher.correct(seen, time_s);
+    if (player.position() >= 0) {
+      q = apply_foot_correction(kinematics, q, correction);
+      Demonstration d;
+      d.t = player.position();
+      d.sensors = smoothed;
+      d.correction = correction;
+      d.session = run.session;
+      d.run = run.run;
+      d.time_s = time_s;
+      out.points.push_back(d);
+    }
+    robot.write(full_stiffness(q));
+  }
+  run.points = static_cast<long>(out.points.size() - first_point);
+  if (run.fell) {
+    for (std::size_t i = first_point; i < out.points.size(); ++i) {
+      auto& d = out.points[i];
+      d.time_to_fall_s = std::max(0.0, run.fall_time_s - d.time_s);
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
+DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
+                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             const DemonstrateSpec& spec,
+                                             const DemonstrateProgress& progress) {
+  check_spec(cycle, spec);
+  DemonstrationRecording recording;
+  const double budget_s = 60.0 * spec.minutes;
+  std::uint64_t next_seed = spec.seed;
+  for (int session = 0; session < spec.sessions; ++session) {
+    double used_s = 0.0;
+    bool session_over = false;
+    for (int run = 0; !session_over && used_s < budget_s; ++run) {
+      DemonstrationRun r;
+      r.session = session;
+      r.run = run;
+      r.seed = next_seed++;
+      auto robot = factory(r.seed);
+      r = run_once(cycle, *robot, teacher, kinematics, spec, budget_s - used_s, r,
+                   recording.demonstrations, session_over);
+      // A robot that cannot take a single cycle would loop forever; count at least one.
+      used_s += std::max(r.duration_s, robot->cycle_s());
+      recording.runs.push_back(r);
+      if (progress) progress(session, std::min(used_s, budget_s), budget_s, recording.demonstrations.size());
+    }
+  }
+  return recording;
+}
+
+DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
+                             const DemonstrateSpec& spec, double control_dt_s, int T,
+                             const std::filesystem::path& cycle_dir) {
+  DemoDirectory demo;
+  demo.demonstrations = recording.demonstrations;
+  demo.cycle_dir = cycle_dir;
+  nlohmann::ordered_json info;
+  info["teacher"] = teacher.name();
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : teacher.parameters()) parameters[name] = value;
+  info["teacher_parameters"] = parameters;
+  info["minutes"] = spec.minutes;
+  info["seed"] = spec.seed;
+  info["course_m"] = spec.course_m;
+  info["smoothing_window"] = spec.smoothing_window;
+  info["control_dt_s"] = control_dt_s;
+  info["cycle_T"] = T;
+  double simulated_s = 0.0;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const auto& r : recording.runs) {
+    simulated_s += r.duration_s;
+    nlohmann::ordered_json j;
+    j["session"] = r.session;
+    j["run"] = r.run;
+    j["seed"] = r.seed;
+    j["duration_s"] = r.duration_s;
+    j["distance_m"] = r.distance_m;
+    j["fell"] = r.fell;
+    j["reached_course_end"] = r.reached_course_end;
+    j["points"] = r.points;
+    runs.push_back(j);
+  }
+  info["simulated_s"] = simulated_s;
+  info["run_log"] = runs;
+  demo.info = info;
+  return demo;
+}
+
+std::filesystem::path relative_cycle_dir(const std::filesystem::path& demo_dir,
+                                         const std::filesystem::path& cycle_dir) {
+  const auto cycle = std::filesystem::absolute(cycle_dir).lexically_normal();
+  const auto demo = std::filesystem::absolute(demo_dir).lexically_normal();
+  const auto relative = cycle.lexically_relative(demo);
+  return relative.empty() ? cycle : relative;
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,97 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "controller/demonstration.hpp"
+#include "controller/playback.hpp"
+#include "robot/kinematics.hpp"
+#include "robot/observation.hpp"
+#include "teacher_bot/teacher.hpp"
+
+namespace gaitcoach {
+
+// A running mean of {AccX, AccY} over the last `window` control cycles: the papers' smoother
+// of the sensor readings (fewer readings while the window fills).
+class AccelerometerSmoother {
+ public:
+  // Throws InputError for a window below 1.
+  explicit AccelerometerSmoother(int window);
+  std::array<double, 2> add(const std::array<double, 2>& acc_mps2);
+  void reset();
+  int window() const { return window_; }
+
+ private:
+  int window_;
+  std::deque<std::array<double, 2>> recent_;
+};
+
+// Phase 3's demonstration sessions (RoboCup paper, section 2.5; two sessions of about 18
+// minutes there).
+struct DemonstrateSpec {
+  int sessions = 1;
+  double minutes = 18.0;    // simulated minutes of each session
+  std::uint64_t seed = 1;   // the k-th run of the whole recording runs on seed + k
+  // A run that reaches the end of the field ends there: the teacher picks the robot up and
+  // starts again, as on the paper's 11.3 m field.
+  double course_m = 11.3;
+  int smoothing_window = 5;  // control cycles of the running mean
+  CyclePlayer::Options playback;
+};
+
+// How one run of a session went.
+struct DemonstrationRun {
+  int session = 0;
+  int run = 0;  // within its session
+  std::uint64_t seed = 0;
+  double duration_s = 0.0;
+  double distance_m = 0.0;  // along the field (world X)
+  bool fell = false;
+  double fall_time_s = kNoFall;  // since the run began
+  bool reached_course_end = false;
+  long points = 0;
+};
+
+struct DemonstrationRecording {
+  DemonstrationSet demonstrations;  // in recording order
+  std::vector<DemonstrationRun> runs;
+  int falls() const;
+};
+
+// Called after every run: the session, the simulated seconds of it used so far, its budget,
+// and the points recorded so far.
+using DemonstrateProgress =
+    std::function<void(int session, double used_s, double budget_s, std::size_t points)>;
+
+// The recording loop. Each session plays `cycle` with a CyclePlayer on robots from `factory`;
+// every control cycle it reads the sensors, smooths AccX/AccY, asks the teacher for a correction
+// given robot.observe(), applies it to the cycle's command through apply_foot_correction and
+// writes it, and records <t, S, C> with the session, run and time. While the player is still
+// coming from standing (no cycle position yet) the teacher watches but nothing is applied or
+// recorded. A fall (or the end of the field) ends a run; the session goes on with a fresh robot
+// and a reset teacher on the next seed until its simulated minutes are used up. Points of a run
+// that fell carry their time to the fall. The teacher is reached only through Teacher.
+// Deterministic: same cycle, factory, teacher, spec give the same recording.
+// Throws InputError for an empty cycle or a spec out of range.
+DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
+                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             const DemonstrateSpec& spec,
+                                             const DemonstrateProgress& progress = {});
+
+// The DEMO_DIR of a recording: its points, `cycle_dir` as demo.json is to hold it, and demo.json's
+// description (the teacher and its parameters, the spec, the control period, T, the simulated
+// seconds, and every run's log).
+DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
+                             const DemonstrateSpec& spec, double control_dt_s, int T,
+                             const std::filesystem::path& cycle_dir);
+
+// `cycle_dir` as seen from `demo_dir` (demo.json's cycle_dir is read relative to the
+// demonstration directory), or absolute when there is no relative path.
+std::filesystem::path relative_cycle_dir(const std::filesystem::path& demo_dir,
+                                         const std::filesystem::path& cycle_dir);
+
+}  // namespace gaitcoach

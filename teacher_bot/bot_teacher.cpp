@@ -1,0 +1,120 @@
+#include "teacher_bot/bot_teacher.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+namespace {
+
+void require_non_negative(double v, const char* name) {
+  if (!(std::isfinite(v) && v >= 0)) {
+    throw InputError(std::string("bot teacher: ") + name + " must be a non-negative number, got " +
+                     std::to_string(v));
+  }
+}
+
+double beyond_deadband(double v, double deadband) {
+  if (v > deadband) return v - deadband;
+  if (v < -deadband) return v + deadband;
+  return 0.0;
+}
+
+// Mixes the run's seed so that the hands' noise is not the robot's noise stream.
+std::uint64_t hand_seed(std::uint64_t seed) { return seed * 0x9E3779B97F4A7C15ULL + 0x7EAC4E7ULL; }
+
+}  // namespace
+
+BotTeacher::BotTeacher(BotTeacherOptions options, std::uint64_t seed)
+    : options_(options),
+      mapping_(options.gamma_mm_per_rad),
+      hands_(options.hands, HandleAngles{}, hand_seed(seed)) {
+  require_non_negative(options.roll_gain_mm_per_rad, "roll_gain_mm_per_rad");
+  require_non_negative(options.pitch_gain_mm_per_rad, "pitch_gain_mm_per_rad");
+  require_non_negative(options.lookahead_s, "lookahead_s");
+  require_non_negative(options.roll_deadband_rad, "roll_deadband_rad");
+  require_non_negative(options.pitch_deadband_rad, "pitch_deadband_rad");
+  require_non_negative(options.perception_s, "perception_s");
+  require_non_negative(options.stance_roll_share, "stance_roll_share");
+  if (!(std::isfinite(options.usual_tilt_s) && options.usual_tilt_s > 0)) {
+    throw InputError("bot teacher: usual_tilt_s must be a positive number of seconds");
+  }
+}
+
+void BotTeacher::reset(std::uint64_t seed) {
+  hands_.reset(hand_seed(seed));
+  usual_roll_rad_.reset();
+  usual_pitch_rad_.reset();
+  perceived_.fill(0.0);
+  last_time_s_ = 0.0;
+  wanted_ = {};
+}
+
+FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
+  const bool first = !usual_roll_rad_;
+  const double dt_s = first ? 0.0 : std::max(0.0, time_s - last_time_s_);
+  last_time_s_ = time_s;
+  // The teacher judges tilt against how the robot usually looks while walking.
+  if (first) {
+    usual_roll_rad_ = seen.torso_roll_rad;
+    usual_pitch_rad_ = seen.torso_pitch_rad;
+  } else {
+    const double w = 1.0 - std::exp(-dt_s / options_.usual_tilt_s);
+    *usual_roll_rad_ += w * (seen.torso_roll_rad - *usual_roll_rad_);
+    *usual_pitch_rad_ += w * (seen.torso_pitch_rad - *usual_pitch_rad_);
+  }
+
+  // Tilt rates as seen from behind the robot: the angular velocity in its heading frame.
+  const double c = std::cos(seen.torso_yaw_rad), s = std::sin(seen.torso_yaw_rad);
+  const Eigen::Vector3d& w = seen.torso_angular_velocity_radps;
+  const std::array<double, 4> now{seen.torso_roll_rad - *usual_roll_rad_,
+                                  seen.torso_pitch_rad - *usual_pitch_rad_,
+                                  c * w.x() + s * w.y(), -s * w.x() + c * w.y()};
+  const double keep =
+      first ? 0.0 : (options_.perception_s > 0 ? std::exp(-dt_s / options_.perception_s) : 0.0);
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    perceived_[i] = keep * perceived_[i] + (1.0 - keep) * now[i];
+  }
+
+  const double roll_ahead_rad = perceived_[0] + options_.lookahead_s * perceived_[2];
+  const double pitch_ahead_rad = perceived_[1] + options_.lookahead_s * perceived_[3];
+  const double y_mm = -options_.roll_gain_mm_per_rad *
+                      beyond_deadband(roll_ahead_rad, options_.roll_deadband_rad);
+  const double x_mm = options_.pitch_gain_mm_per_rad *
+                      beyond_deadband(pitch_ahead_rad, options_.pitch_deadband_rad);
+  if (seen.fallen) {
+    wanted_ = {};
+  } else {
+    // Sideways, a foot on the floor can only tilt the torso; the free foot can step under it.
+    const double left_share =
+        seen.left_contact && !seen.right_contact ? options_.stance_roll_share : 1.0;
+    const double right_share =
+        seen.right_contact && !seen.left_contact ? options_.stance_roll_share : 1.0;
+    wanted_ = {x_mm, left_share * y_mm, x_mm, right_share * y_mm};
+  }
+
+  const HandleAngles held = hands_.move(mapping_.angles_for(wanted_), time_s);
+  return mapping_.correction(held);
+}
+
+std::vector<std::pair<std::string, double>> BotTeacher::parameters() const {
+  const HandOptions& h = options_.hands;
+  return {{"roll_gain_mm_per_rad", options_.roll_gain_mm_per_rad},
+          {"pitch_gain_mm_per_rad", options_.pitch_gain_mm_per_rad},
+          {"lookahead_s", options_.lookahead_s},
+          {"roll_deadband_rad", options_.roll_deadband_rad},
+          {"pitch_deadband_rad", options_.pitch_deadband_rad},
+          {"usual_tilt_s", options_.usual_tilt_s},
+          {"perception_s", options_.perception_s},
+          {"stance_roll_share", options_.stance_roll_share},
+          {"gamma_mm_per_rad", options_.gamma_mm_per_rad},
+          {"reaction_delay_s", h.reaction_delay_s},
+          {"hand_noise_rad", h.noise_rad},
+          {"hand_noise_correlation_s", h.noise_correlation_s},
+          {"hand_range_rad", h.range_rad},
+          {"hand_max_rate_radps", h.max_rate_radps}};
+}
+
+}  // namespace gaitcoach

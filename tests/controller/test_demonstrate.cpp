@@ -1,0 +1,297 @@
+#include "controller/demonstrate.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "controller/foot_correction.hpp"
+#include "robot/error.hpp"
+#include "robot/model.hpp"
+#include "teacher_bot/bot_teacher.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gaitcoach {
+namespace {
+
+constexpr double kCycle_s = 0.02;
+
+JointArray<double> bent_legs(double knee_rad) {
+  JointArray<double> q{};
+  q[LHipPitch] = q[RHipPitch] = -knee_rad / 2;
+  q[LKneePitch] = q[RKneePitch] = knee_rad;
+  q[LAnklePitch] = q[RAnklePitch] = -knee_rad / 2;
+  q[LShoulderPitch] = q[RShoulderPitch] = 1.4;
+  return q;
+}
+
+// Four timesteps at the robot's own period, so that playback gives wc(t) itself.
+WalkCycle tiny_cycle() {
+  WalkCycle c;
+  c.timestep_s = kCycle_s;
+  for (double knee : {0.6, 0.7, 0.8, 0.7}) c.commands.push_back(bent_legs(knee));
+  return c;
+}
+
+DemonstrateSpec spec_for(double minutes) {
+  DemonstrateSpec s;
+  s.minutes = minutes;
+  s.seed = 40;
+  s.playback.blend_s = 0.0;  // straight into the cycle: every cycle is recorded
+  s.playback.ramp_cycles = 0.0;
+  return s;
+}
+
+// What the fake robots of one recording saw and were told.
+struct FakeLog {
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::vector<JointArray<double>>> written;  // per robot
+  std::vector<std::vector<std::array<double, 2>>> acc;   // per robot, per read
+};
+
+// A robot that walks forward at 0.1 m/s, reads a seeded wavy accelerometer and falls over at
+// its `fall_read`-th read (never when 0). Rolls a little, seeded, for the bot teacher to see.
+class FakeRobot : public ObservedRobot {
+ public:
+  FakeRobot(std::uint64_t seed, int fall_read, FakeLog& log)
+      : rng_(seed), fall_read_(fall_read), log_(log), index_(log.written.size()) {
+    log.seeds.push_back(seed);
+    log.written.emplace_back();
+    log.acc.emplace_back();
+  }
+  SensorFrame read() override {
+    SensorFrame f;
+    f.time_s = 10.0 + reads_ * kCycle_s;  // a clock that does not start at zero
+    std::normal_distribution<double> noise(0.0, 0.3);
+    f.accelerometer_mps2 = {std::sin(reads_ * 0.3) + noise(rng_), noise(rng_), 9.81};
+    roll_rad_ = 0.5 * roll_rad_ + std::normal_distribution<double>(0.0, 0.1)(rng_);
+    log_.acc[index_].push_back({f.accelerometer_mps2[0], f.accelerometer_mps2[1]});
+    time_s_ = f.time_s;
+    ++reads_;
+    return f;
+  }
+  void write(const JointCommand& c) override { log_.written[index_].push_back(c.position_rad); }
+  double cycle_s() const override { return kCycle_s; }
+  Observation observe() const override {
+    Observation o;
+    o.time_s = time_s_;
+    o.torso_position_m = {0.1 * (time_s_ - 10.0), 0.0, 0.3};
+    o.torso_roll_rad = roll_rad_;
+    o.fallen = fall_read_ > 0 && reads_ >= fall_read_;
+    return o;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  int fall_read_;
+  FakeLog& log_;
+  std::size_t index_;
+  int reads_ = 0;
+  double time_s_ = 10.0;
+  double roll_rad_ = 0.0;
+};
+
+RobotFactory fake_factory(FakeLog& log, int fall_read) {
+  return [&log, fall_read](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
+    return std::make_unique<FakeRobot>(seed, fall_read, log);
+  };
+}
+
+// Gives a correction that depends on what it saw and when, and remembers its calls.
+class ScriptedTeacher : public Teacher {
+ public:
+  void reset(std::uint64_t seed) override { resets.push_back(seed); }
+  FootCorrection correct(const Observation& seen, double time_s) override {
+    seen_x_m.push_back(seen.torso_position_m.x());
+    return {10.0 * time_s, -5.0, 100.0 * seen.torso_position_m.x(), 2.0};
+  }
+  std::string name() const override { return "scripted"; }
+  std::vector<std::uint64_t> resets;
+  std::vector<double> seen_x_m;
+};
+
+const NaoKinematics& kinematics() {
+  static const NaoKinematics k(builtin_nao_model());
+  return k;
+}
+
+TEST(Demonstrate, RecordsOnePointPerCycleWithTheTeachersCorrection) {
+  FakeLog log;
+  ScriptedTeacher teacher;
+  const WalkCycle cycle = tiny_cycle();
+  // Falls at the 26th read (0.5 s into a run): two runs fill 0.99 simulated seconds, the
+  // second falling before the session ends.
+  const auto rec = record_demonstrations(cycle, fake_factory(log, 26), teacher, kinematics(),
+                                         spec_for(0.99 / 60.0));
+  ASSERT_EQ(rec.runs.size(), 2u);
+  ASSERT_EQ(rec.demonstrations.size(), 50u);
+  EXPECT_EQ(rec.falls(), 2);
+  EXPECT_EQ(log.seeds, (std::vector<std::uint64_t>{40, 41}));
+  EXPECT_EQ(teacher.resets, log.seeds);
+
+  for (std::size_t i = 0; i < rec.demonstrations.size(); ++i) {
+    const Demonstration& d = rec.demonstrations.points[i];
+    const int run = static_cast<int>(i / 25), k = static_cast<int>(i % 25);
+    EXPECT_EQ(d.session, 0);
+    EXPECT_EQ(d.run, run);
+    EXPECT_EQ(d.t, k % cycle.T());
+    EXPECT_NEAR(d.time_s, k * kCycle_s, 1e-9);
+    EXPECT_NEAR(d.time_to_fall_s, 0.5 - k * kCycle_s, 1e-9);
+    // C is what the teacher said, given what it saw.
+    EXPECT_NEAR(d.correction.left_x_mm, 10.0 * d.time_s, 1e-9);
+    EXPECT_EQ(d.correction.left_y_mm, -5.0);
+    EXPECT_NEAR(d.correction.right_x_mm, 100.0 * 0.1 * d.time_s, 1e-9);
+    // S is the running mean of the last five readings.
+    std::array<double, 2> mean{};
+    const int from = std::max(0, k - 4);
+    for (int j = from; j <= k; ++j) {
+      mean[0] += log.acc[run][j][0] / (k - from + 1);
+      mean[1] += log.acc[run][j][1] / (k - from + 1);
+    }
+    EXPECT_NEAR(d.sensors[0], mean[0], 1e-12);
+    EXPECT_NEAR(d.sensors[1], mean[1], 1e-12);
+    // The robot was told wc(t) with the feet moved by C.
+    const auto expected = apply_foot_correction(kinematics(), cycle.at(d.t), d.correction);
+    ASSERT_EQ(log.written[run].size(), 25u);
+    for (Joint j : {LHipRoll, LHipPitch, LKneePitch, RAnklePitch, RAnkleRoll}) {
+      EXPECT_NEAR(log.written[run][k][j], expected[j], 1e-9) << joint_name(j);
+    }
+  }
+  EXPECT_EQ(rec.runs[0].points, 25);
+  EXPECT_TRUE(rec.runs[1].fell);
+  EXPECT_NEAR(rec.runs[1].fall_time_s, 0.5, 1e-9);
+  EXPECT_NEAR(rec.runs[0].distance_m, 0.05, 1e-9);
+}
+
+TEST(Demonstrate, AFallStartsAFreshRunUntilTheSessionIsUsedUp) {
+  FakeLog log;
+  ScriptedTeacher teacher;
+  DemonstrateSpec spec = spec_for(0.095);  // 5.7 simulated seconds each
+  spec.sessions = 2;
+  const auto rec =
+      record_demonstrations(tiny_cycle(), fake_factory(log, 51), teacher, kinematics(), spec);
+  // Each run falls after one second: five falls and the start of a sixth run per session, on
+  // consecutive seeds.
+  ASSERT_EQ(rec.runs.size(), 12u);
+  for (std::size_t i = 0; i < rec.runs.size(); ++i) {
+    EXPECT_EQ(rec.runs[i].session, static_cast<int>(i / 6));
+    EXPECT_EQ(rec.runs[i].run, static_cast<int>(i % 6));
+    EXPECT_EQ(rec.runs[i].seed, 40 + i);
+    EXPECT_EQ(rec.runs[i].fell, i % 6 != 5);
+  }
+  EXPECT_EQ(rec.falls(), 10);
+  double used_s = 0;
+  for (const auto& r : rec.runs) used_s += r.session == 0 ? r.duration_s : 0.0;
+  EXPECT_NEAR(used_s, 5.7, kCycle_s + 1e-9);
+  // Points of the run cut short by the session's end never fell.
+  EXPECT_EQ(rec.demonstrations.points.back().time_to_fall_s, kNoFall);
+  EXPECT_LT(rec.demonstrations.points.front().time_to_fall_s, 1.0 + 1e-9);
+}
+
+TEST(Demonstrate, ARunThatDoesNotFallEndsWithTheSessionOrTheField) {
+  FakeLog log;
+  ScriptedTeacher teacher;
+  const auto timed = record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher,
+                                           kinematics(), spec_for(1.21 / 60));
+  ASSERT_EQ(timed.runs.size(), 1u);
+  EXPECT_FALSE(timed.runs[0].fell);
+  EXPECT_EQ(timed.demonstrations.size(), 61u);  // 0 s to 1.2 s
+  for (const auto& d : timed.demonstrations.points) EXPECT_EQ(d.time_to_fall_s, kNoFall);
+
+  DemonstrateSpec field = spec_for(0.05);  // 3 s, but the field ends after 1 s at 0.1 m/s
+  field.course_m = 0.1;
+  const auto short_field =
+      record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), field);
+  ASSERT_EQ(short_field.runs.size(), 3u);
+  EXPECT_TRUE(short_field.runs[0].reached_course_end);
+  EXPECT_EQ(short_field.falls(), 0);
+}
+
+TEST(Demonstrate, IsDeterministicForASeed) {
+  auto record = [](std::uint64_t seed) {
+    FakeLog log;
+    BotTeacher teacher;
+    DemonstrateSpec spec = spec_for(0.05);
+    spec.seed = seed;
+    return record_demonstrations(tiny_cycle(), fake_factory(log, 40), teacher, kinematics(), spec);
+  };
+  auto flat = [](const DemonstrationRecording& r) {
+    std::vector<double> v;
+    for (const auto& d : r.demonstrations.points) {
+      v.insert(v.end(), {static_cast<double>(d.t), d.sensors[0], d.sensors[1], d.time_s,
+                         static_cast<double>(d.run)});
+      for (double c : d.correction.as_array()) v.push_back(c);
+    }
+    return v;
+  };
+  const auto a = flat(record(3));
+  EXPECT_EQ(a, flat(record(3)));
+  EXPECT_NE(a, flat(record(4)));
+  bool corrected = false;
+  for (double x : a) corrected = corrected || x != 0;
+  EXPECT_TRUE(corrected);
+}
+
+TEST(Demonstrate, RefusesAnEmptyCycleOrABadSpec) {
+  FakeLog log;
+  ScriptedTeacher teacher;
+  EXPECT_THROW(
+      record_demonstrations(WalkCycle{}, fake_factory(log, 0), teacher, kinematics(), spec_for(1)),
+      InputError);
+  DemonstrateSpec bad = spec_for(0);
+  EXPECT_THROW(
+      record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), bad),
+      InputError);
+  bad = spec_for(1);
+  bad.smoothing_window = 0;
+  EXPECT_THROW(
+      record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), bad),
+      InputError);
+  EXPECT_THROW(AccelerometerSmoother(0), InputError);
+}
+
+// `gaitcoach demonstrate` as a user runs it, on the simulated Nao, for a few seconds.
+TEST(CliDemonstrate, WritesADemonstrationDirectory) {
+  namespace fs = std::filesystem;
+  const fs::path dir = testing::temp_dir("cli_demonstrate");
+  CycleDirectory cycle;
+  cycle.cycle.timestep_s = kCycle_s;
+  for (int t = 0; t < 50; ++t)
+    cycle.cycle.commands.push_back(bent_legs(0.7 + 0.1 * std::sin(t * 0.126)));
+  cycle.sensors.mean.assign(50, {});
+  cycle.sensors.sigma.assign(50, {});
+  save_cycle_directory(dir / "cycle", cycle);
+
+  const auto r = testing::run_gaitcoach("demonstrate --cycle " + (dir / "cycle").string() +
+                                        " --minutes 0.05 --sessions 1 --seed 3 --out " +
+                                        (dir / "demo").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("points"));
+  const DemoDirectory demo = load_demo_directory(dir / "demo");
+  EXPECT_EQ(resolved_cycle_dir(dir / "demo", demo).lexically_normal(),
+            (dir / "cycle").lexically_normal());
+  EXPECT_GT(demo.demonstrations.size(), 50u);
+  for (const auto& d : demo.demonstrations.points) EXPECT_LT(d.t, 50);
+  EXPECT_EQ(demo.info["teacher"], "bot");
+  EXPECT_EQ(demo.info["teacher_parameters"]["gamma_mm_per_rad"], 50.0);
+  EXPECT_EQ(demo.info["points"], demo.demonstrations.size());
+  EXPECT_TRUE(demo.info.contains("run_log"));
+
+  const auto missing =
+      testing::run_gaitcoach("demonstrate --minutes 1 --out " + (dir / "nothing").string());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.err, ::testing::StartsWith("error:"));
+  EXPECT_THAT(missing.err, ::testing::HasSubstr("--cycle"));
+  const auto absent = testing::run_gaitcoach("demonstrate --cycle " + (dir / "absent").string() +
+                                             " --out " + (dir / "nothing").string());
+  EXPECT_EQ(absent.status, 2);
+  EXPECT_FALSE(fs::exists(dir / "nothing"));
+}
+
+}  // namespace
+}  // namespace gaitcoach

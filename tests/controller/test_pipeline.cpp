@@ -1,0 +1,84 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "controller/advice.hpp"
+#include "controller/walk_cycle.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gaitcoach {
+namespace {
+
+using testing::run_gaitcoach;
+using testing::temp_dir;
+
+// The papers' whole study, unattended, in its smoke size: every phase runs and leaves its
+// artefacts, and every policy of the study is evaluated on the same seeds.
+TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
+  const auto dir = temp_dir("pipeline_quick");
+  const auto r = run_gaitcoach("pipeline --quick --threads 2 --out " + (dir / "run").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  std::ifstream in(dir / "run/summary.json");
+  ASSERT_TRUE(in) << "no summary.json";
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["course_cm"].get<double>(), 200.0);
+  std::set<std::string> labels;
+  for (const auto& p : summary["policies"]) {
+    labels.insert(p["label"].get<std::string>());
+    EXPECT_EQ(p["trials"].get<int>(), 3) << p["label"];
+    ASSERT_EQ(p["distances_cm"].size(), 3u) << p["label"];
+    for (const auto& d : p["distances_cm"]) {
+      EXPECT_GE(d.get<double>(), -50.0) << p["label"];
+      EXPECT_LE(d.get<double>(), 200.0) << p["label"];
+    }
+    EXPECT_LE(p["min_cm"].get<double>(), p["median_cm"].get<double>());
+    EXPECT_LE(p["median_cm"].get<double>(), p["max_cm"].get<double>());
+    EXPECT_TRUE(std::filesystem::exists(dir / "run" / p["evaluation"].get<std::string>() /
+                                        "evaluation.json"))
+        << p["label"];
+  }
+  const std::set<std::string> expected{"zmp-open-loop",   "sine-open-loop",   "zmp-advised",
+                                       "zmp-closed-loop", "zmp-sensor-joint", "zmp-hand-tuned",
+                                       "sine-closed-loop"};
+  EXPECT_EQ(labels, expected);
+  for (const auto& p : summary["policies"]) {
+    if (p["label"] == "sine-closed-loop") {
+      EXPECT_EQ(p["trained_on"], "zmp");
+    }
+    if (p["label"] == "zmp-open-loop") {
+      EXPECT_TRUE(p["trained_on"].is_null());
+    }
+  }
+
+  // Phase 2: the advice log replays onto the ZMP cycle to give the advised cycle.
+  std::ifstream advice_in(dir / "run/advice/advice.json");
+  ASSERT_TRUE(advice_in);
+  const auto advice = nlohmann::json::parse(advice_in);
+  ASSERT_TRUE(advice["rounds"].is_array());
+  EXPECT_LE(advice["rounds"].size(), 2u);  // --quick allows two rounds
+  const CycleDirectory zmp = load_cycle_directory(dir / "run/cycles/zmp");
+  const CycleDirectory advised = load_cycle_directory(dir / "run/cycles/zmp-advised");
+  const WalkCycle replayed =
+      apply_all(zmp.cycle, advice_list_from_json(advice["advice"], "advice.json"));
+  ASSERT_EQ(replayed.T(), advised.cycle.T());
+  for (int t = 0; t < replayed.T(); ++t) {
+    for (const auto& info : joint_table()) {
+      EXPECT_NEAR(replayed.at(t)[info.joint], advised.cycle.at(t)[info.joint], 1e-9);
+    }
+  }
+
+  // Phase 3: demonstrations recorded and a policy trained on them.
+  EXPECT_TRUE(std::filesystem::exists(dir / "run/demos/zmp/demonstrations.csv"));
+  std::ifstream policy_in(dir / "run/policies/zmp/policy.json");
+  ASSERT_TRUE(policy_in);
+  const auto policy = nlohmann::json::parse(policy_in);
+  EXPECT_EQ(policy["policy"], "lwr");
+  EXPECT_GT(policy["selection_counts"]["total"].get<int>(), 1000);  // a minute at 50 Hz
+  EXPECT_TRUE(std::filesystem::exists(dir / "run/policies/zmp/sensor_joint.json"));
+}
+
+}  // namespace
+}  // namespace gaitcoach

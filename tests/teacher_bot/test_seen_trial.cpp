@@ -1,0 +1,97 @@
+#include "teacher_bot/seen_trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+namespace {
+
+constexpr double kDt_s = 0.02;
+constexpr double kPi = 3.14159265358979323846;
+
+// A robot walking forward at 0.1 m/s, swaying sideways with `sway_m` at 1 Hz and stepping
+// every half second: each foot is off the floor for 0.2 s of every second.
+Observation walking(double t, double sway_m) {
+  Observation o;
+  o.time_s = t;
+  o.torso_position_m = {0.1 * t, sway_m * std::sin(2 * kPi * t), 0.3};
+  const double phase = std::fmod(t, 1.0);
+  o.left_contact = !(phase >= 0.1 && phase < 0.3);
+  o.right_contact = !(phase >= 0.6 && phase < 0.8);
+  // Each foot moves on in the middle of its swing.
+  o.left_sole_m = {0.1 * std::floor(t + 0.8), 0.05, 0};
+  o.right_sole_m = {0.1 * std::floor(t + 0.3), -0.05, 0};
+  return o;
+}
+
+TEST(TrialWatcher, SeesDistanceAndSwayOfAnOrdinaryWalk) {
+  TrialWatcher watcher;
+  for (int k = 0; k <= 500; ++k) watcher.see(walking(k * kDt_s, 0.03));
+  const SeenTrial t = watcher.summary();
+  EXPECT_NEAR(t.distance_m, 1.0, 1e-9);
+  EXPECT_FALSE(t.fell);
+  EXPECT_EQ(t.fall, SeenFall::kNone);
+  EXPECT_NEAR(t.lateral_sway_m, 0.03, 0.003);
+  EXPECT_NEAR(t.pitch_sway_rad, 0.0, 1e-12);
+  EXPECT_EQ(t.stumbles, 0);
+}
+
+TEST(TrialWatcher, ASwingFootThatTouchesForAnInstantIsAStumble) {
+  TrialWatcher watcher;
+  for (int k = 0; k <= 250; ++k) {
+    Observation o = walking(k * kDt_s, 0.01);
+    if (k == 110) o.left_contact = true;  // t = 2.2 s, mid-swing of the left foot
+    watcher.see(o);
+  }
+  EXPECT_EQ(watcher.summary().stumbles, 1);
+}
+
+TEST(TrialWatcher, AFootDraggingOnTheFloorIsAStumble) {
+  TrialWatcher watcher;
+  for (int k = 0; k <= 250; ++k) {
+    Observation o = walking(k * kDt_s, 0.01);
+    if (k >= 150 && k < 160) o.right_sole_m.x() += 0.5 * (k - 150) * kDt_s;  // 0.5 m/s
+    watcher.see(o);
+  }
+  EXPECT_EQ(watcher.summary().stumbles, 1);
+}
+
+TEST(TrialWatcher, SeesWhichWayTheRobotWentDown) {
+  struct Case {
+    Eigen::Vector3d axis;
+    double angle_rad;
+    SeenFall expected;
+  };
+  const Case cases[] = {{Eigen::Vector3d::UnitX(), 1.2, SeenFall::kRight},
+                        {Eigen::Vector3d::UnitX(), -1.2, SeenFall::kLeft},
+                        {Eigen::Vector3d::UnitY(), 1.2, SeenFall::kForward},
+                        {Eigen::Vector3d::UnitY(), -1.2, SeenFall::kBackward}};
+  for (const Case& c : cases) {
+    TrialWatcher watcher;
+    for (int k = 0; k < 100; ++k) watcher.see(walking(k * kDt_s, 0.01));
+    Observation down = walking(100 * kDt_s, 0.01);
+    down.torso_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(c.angle_rad, c.axis));
+    down.fallen = true;
+    watcher.see(down);
+    watcher.see(walking(101 * kDt_s, 0.01));  // after the fall nothing counts
+    const SeenTrial t = watcher.summary();
+    EXPECT_TRUE(t.fell);
+    EXPECT_EQ(t.fall, c.expected) << to_string(c.expected);
+    EXPECT_NEAR(t.distance_m, 0.2, 1e-9);
+  }
+}
+
+TEST(SeenExecution, MedianDistance) {
+  SeenExecution e;
+  EXPECT_THROW(e.median_distance_m(), InputError);
+  for (double d : {3.0, 1.0, 2.0}) e.trials.push_back(SeenTrial{d});
+  EXPECT_DOUBLE_EQ(e.median_distance_m(), 2.0);
+  e.trials.push_back(SeenTrial{10.0});
+  EXPECT_DOUBLE_EQ(e.median_distance_m(), 2.5);
+}
+
+}  // namespace
+}  // namespace gaitcoach
