@@ -279,6 +279,15 @@ FigureData time_series_figure(const std::vector<TimeSeriesPanel>& panels,
   std::size_t next_color = 0;
   for (const auto& p : panels) {
     for (const auto& s : p.series) {
+      const auto fixed_color = options.colors.find(s.name);
+      if (fixed_color != options.colors.end() && !colors.count(s.name)) {
+        colors[s.name] = fixed_color->second;
+        markers[s.name] = kMarkers[markers.size() % kMarkers.size()];
+      }
+    }
+  }
+  for (const auto& p : panels) {
+    for (const auto& s : p.series) {
       if (colors.count(s.name)) continue;
       colors[s.name] = plot::has_policy_color(s.name) ? plot::policy_color(s.name)
                                                       : plot::palette_color(next_color++);
@@ -311,7 +320,10 @@ FigureData time_series_figure(const std::vector<TimeSeriesPanel>& panels,
     for (const auto& s : p.series) {
       plot::LineStyle style;
       style.color = colors[s.name];
-      if (options.markers) style.marker = markers[s.name];
+      if (options.markers) {
+        style.marker = markers[s.name];
+        style.marker_size_px = options.marker_size_px;
+      }
       ax.line(s.name, p.time_s, s.values, style);
       for (std::size_t t = 0; t < p.time_s.size(); ++t) {
         csv += csv_field(p.title) + "," + csv_field(s.name) + "," + csv_number(p.time_s[t]) + "," +

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -92,6 +93,8 @@ struct TimeSeriesFigureOptions {
   std::string x_label = "time (s)";
   bool share_y = true;   // one y range for all panels, so they compare at a glance
   bool markers = false;  // distinct markers per series as well as colours
+  int marker_size_px = 5;
+  std::map<std::string, plot::Color> colors;  // fixed colours by series name, in every panel
   int width_px = 1000;
   int height_px = 0;  // 0: 600 px for one panel, 330 px per panel for more
 };

@@ -579,8 +579,17 @@ void Axes::vline(double x, std::string label, RuleStyle style) {
   rules_.push_back({false, x, std::move(label), style});
 }
 
+void Axes::annotate(double x, double y, std::string text, std::optional<Color> color,
+                    bool below) {
+  if (!std::isfinite(x) || !std::isfinite(y)) {
+    throw InputError(where(text) + ": the note's point is not finite");
+  }
+  if (text.empty()) throw InputError(where("") + ": a note without text");
+  notes_.push_back({x, y, std::move(text), color, below});
+}
+
 bool Axes::empty() const {
-  return series_.empty() && rules_.empty() && box_groups_.empty();
+  return series_.empty() && rules_.empty() && box_groups_.empty() && notes_.empty();
 }
 
 Color Axes::color_of(const std::string& series_name) const {
@@ -632,6 +641,10 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
     values.add(g.stats.outliers);
   }
   for (const auto& r : rules_) (r.horizontal ? ey : ex).add(r.value);
+  for (const auto& n : notes_) {
+    ex.add(n.x);
+    ey.add(n.y);
+  }
 
   const Text tick_m = measure("0123456789.-", th.font, th.tick_scale, th.tick_thickness);
   const int tick_h = tick_m.height();
@@ -950,6 +963,21 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
       org.y = area.y + th.gap_px + t.ascent;
     }
     put_text(canvas, texts_, label, org, th.font, scale, th.tick_thickness, r.style.color);
+  }
+
+  // Notes: above and right of their point, kept inside the plot area.
+  for (const auto& n : notes_) {
+    double scale = th.tick_scale;
+    const std::string s = fit(n.text, th.font, scale, th.tick_thickness, plot_w - 4);
+    const Text t = measure(s, th.font, scale, th.tick_thickness);
+    const cv::Point p = m.pixel(n.x, n.y);
+    cv::Point org(p.x + th.gap_px,
+                  n.below ? p.y + th.gap_px + t.ascent : p.y - th.gap_px - t.descent);
+    if (org.x + t.width > area.x + plot_w - 2) org.x = p.x - th.gap_px - t.width;
+    org.x = std::clamp(org.x, area.x + 2, std::max(area.x + 2, area.x + plot_w - 2 - t.width));
+    org.y = std::clamp(org.y, area.y + 2 + t.ascent, area.y + plot_h - 2 - t.descent);
+    put_text(canvas, texts_, s, org, th.font, scale, th.tick_thickness,
+             n.color ? *n.color : th.text);
   }
 
   // Ticks and their labels.

@@ -208,6 +208,11 @@ class Axes {
   void boxes(std::vector<BoxGroup> groups, BoxStyle style = {});
   void hline(double y, std::string label, RuleStyle style = {});
   void vline(double x, std::string label, RuleStyle style = {});
+  // A short note beside the data point (x, y), e.g. the advice given in a round: above (or
+  // below) and to the right of the point, moved to stay inside the plot area. The point counts
+  // toward the axis limits. Throws InputError for a non-finite point or an empty text.
+  void annotate(double x, double y, std::string text, std::optional<Color> color = {},
+                bool below = false);
 
   bool empty() const;
   const std::string& title() const { return title_; }
@@ -244,6 +249,12 @@ class Axes {
     std::string label;
     RuleStyle style;
   };
+  struct Note {
+    double x = 0.0, y = 0.0;
+    std::string text;
+    std::optional<Color> color;
+    bool below = false;
+  };
   Axes(const std::string* figure_title, const Theme* theme)
       : figure_title_(figure_title), theme_(theme) {}
   std::string where(const std::string& series) const;
@@ -260,6 +271,7 @@ class Axes {
   bool legend_ = true;
   std::vector<Series> series_;
   std::vector<Rule> rules_;
+  std::vector<Note> notes_;
   std::vector<BoxGroup> box_groups_;
   std::vector<Color> box_colors_;
   BoxStyle box_style_;

@@ -18,6 +18,7 @@ std::vector<Command> all_commands() {
       train_command(),
       evaluate_command(),
       report_command(),
+      film_command(),
       pipeline_command(),
       sim_robot_command(),
       run_command(),

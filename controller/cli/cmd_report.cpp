@@ -2,6 +2,9 @@
 #include <sstream>
 
 #include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/cli/trial_film.hpp"
+#include "controller/run_report.hpp"
 #include "reports/atomic_write.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/figures.hpp"
@@ -26,11 +29,27 @@ std::string summary_markdown(const std::vector<Evaluation>& evaluations) {
   return md.str();
 }
 
+int run_run_report(const Args& args, const std::filesystem::path& out) {
+  if (!args.all("evaluations").empty() || !args.positional().empty()) {
+    throw InputError("gaitcoach report: give either --run DIR or --evaluations DIR..., not both");
+  }
+  const RobotModel model = load_model(args);
+  const SimConfig config = sim_config(args);
+  RunReportOptions options;
+  if (!args.has("no-films")) options.filmer = sim_trial_filmer(model, config);
+  const RunReport report = write_run_report(args.str("run"), out, options);
+  for (const auto& n : report.notes) std::cerr << "report: " << n << "\n";
+  std::cout << report.index_html.string() << "\n";
+  return 0;
+}
+
 int run_report(const Args& args) {
   const std::filesystem::path out = args.str("out");
+  if (out.empty()) throw InputError("gaitcoach report: give --out REPORT_DIR");
+  if (args.has("run")) return run_run_report(args, out);
   std::vector<std::string> dirs = args.all("evaluations");
   for (const auto& p : args.positional()) dirs.push_back(p);
-  if (dirs.empty()) throw InputError("gaitcoach report: give --evaluations DIR...");
+  if (dirs.empty()) throw InputError("gaitcoach report: give --run DIR or --evaluations DIR...");
   std::vector<Evaluation> evaluations;
   for (const auto& d : dirs) evaluations.push_back(read_evaluation(d));
   std::filesystem::create_directories(out);
@@ -45,11 +64,21 @@ int run_report(const Args& args) {
 Command report_command() {
   Command c;
   c.name = "report";
-  c.summary = "draw the box plot of distance before falling per policy, and a summary table";
-  c.usage = "--evaluations DIR... --out REPORT_DIR";
-  c.description = "Reads evaluation directories written by `gaitcoach evaluate`.";
-  c.flags = {{"evaluations", "DIR", "an evaluation directory", "", true},
-             {"out", "REPORT_DIR", "where the report goes", ""}};
+  c.summary = "write the report of a pipeline run (index.html, figures, summary.md)";
+  c.usage = "--run DIR --out REPORT_DIR  |  --evaluations DIR... --out REPORT_DIR";
+  c.description =
+      "With --run: reads a `gaitcoach pipeline` run folder and writes REPORT_DIR/index.html (a\n"
+      "page that opens from disk, no scripts), summary.md and every figure as PNG with the CSV\n"
+      "of what it plots; the filmstrips of each policy's worst and best trial are re-simulated\n"
+      "(use the simulation flags the run was made with). A figure whose data the run lacks is\n"
+      "left out and named. With --evaluations: the box plot of distance before falling and a\n"
+      "summary table of evaluation directories written by `gaitcoach evaluate`.";
+  c.flags = {{"run", "DIR", "a pipeline run folder (summary.json)", ""},
+             {"evaluations", "DIR", "an evaluation directory", "", true},
+             {"out", "REPORT_DIR", "where the report goes", ""},
+             {"no-films", "", "with --run: no filmstrips (no re-simulation)", ""}};
+  append(c.flags, model_flags());
+  append(c.flags, sim_flags());
   c.run = run_report;
   return c;
 }

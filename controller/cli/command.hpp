@@ -25,6 +25,7 @@ Command demonstrate_command();
 Command train_command();
 Command evaluate_command();
 Command report_command();
+Command film_command();
 Command pipeline_command();
 Command sim_robot_command();
 Command run_command();
