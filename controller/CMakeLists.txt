@@ -4,6 +4,7 @@ add_library(gaitcoach_controller STATIC ${_sources})
 target_link_libraries(gaitcoach_controller
   PUBLIC gaitcoach_robot gaitcoach_teacher_bot gaitcoach_reports nlohmann_json::nlohmann_json
          Threads::Threads
+  PRIVATE yaml-cpp
   PRIVATE gaitcoach_warnings)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp PROPERTIES
   COMPILE_DEFINITIONS "GAITCOACH_VERSION=\"${PROJECT_VERSION}\";GAITCOACH_GIT_COMMIT=\"${GAITCOACH_GIT_COMMIT}\"")

@@ -20,6 +20,7 @@ std::vector<Command> all_commands() {
       report_command(),
       film_command(),
       pipeline_command(),
+      regress_command(),
       sim_robot_command(),
       run_command(),
   };

@@ -27,6 +27,7 @@ Command evaluate_command();
 Command report_command();
 Command film_command();
 Command pipeline_command();
+Command regress_command();
 Command sim_robot_command();
 Command run_command();
 

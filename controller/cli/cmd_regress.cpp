@@ -1,0 +1,182 @@
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "controller/build_info.hpp"
+#include "controller/cli/command.hpp"
+#include "controller/cli/model_flags.hpp"
+#include "controller/cli/sim_factory.hpp"
+#include "controller/parallel.hpp"
+#include "controller/regress.hpp"
+#include "controller/regress_output.hpp"
+#include "reports/detection_power.hpp"
+#include "reports/junit_xml.hpp"
+#include "robot/error.hpp"
+#include "sim/uncertainty.hpp"
+
+namespace gaitcoach::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string format(const char* pattern, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, pattern, value);
+  return buffer;
+}
+
+// A bad output path fails before the cells run, not after hours of simulation.
+void check_writable_parent(const fs::path& file, const char* flag) {
+  const fs::path parent = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  if (!fs::is_directory(parent)) {
+    throw InputError(std::string("--") + flag + " " + file.string() + ": the directory '" +
+                     parent.string() + "' does not exist");
+  }
+  if (access(parent.c_str(), W_OK) != 0) {
+    throw InputError(std::string("--") + flag + " " + file.string() + ": the directory '" +
+                     parent.string() + "' is not writable");
+  }
+}
+
+// --power: for each cell, how large a drop the comparison flags 9 times in 10 at the cell's
+// number of trials, resampling the cell's baseline.
+int run_power(const Scenario& scenario, const History& history, const BaselineSpec& spec,
+              double alpha, int repetitions) {
+  const Baselines baselines = resolve_baselines(spec, scenario, history);
+  std::cout << "cell  reference  trials  median (cm)  false alarms  drop flagged 9 in 10\n";
+  for (const auto& cell : scenario.cells) {
+    const auto b = baselines.cells.find(cell.name);
+    if (b == baselines.cells.end() || b->second.evaluation.trials.empty()) {
+      std::cout << cell.name << "  no reference: "
+                << (b == baselines.cells.end() ? baselines.missing.at(cell.name)
+                                               : "the baseline has no trials")
+                << "\n";
+      continue;
+    }
+    PowerOptions options;
+    options.trials = cell.trials;
+    options.alpha = alpha;
+    options.repetitions = repetitions;
+    options.step_cm = std::max(1.0, cell.course_m * 100.0 / 200.0);
+    const PowerCurve curve = detection_power(stability_sample(b->second.evaluation), options);
+    std::string at = "none (even falling at the start is not flagged that often)";
+    if (curve.at_target) {
+      at = "every fall " + format("%.0f", curve.at_target->drop_cm) + " cm earlier: median -" +
+           format("%.0f", curve.at_target->median_drop_cm) + " cm";
+      if (curve.at_target->median_drop_percent) {
+        at += " (-" + format("%.1f", *curve.at_target->median_drop_percent) + "%)";
+      }
+      at += ", flagged " + format("%.3f", curve.at_target->detection_rate);
+    }
+    std::cout << cell.name << "  " << b->second.source << "  " << b->second.evaluation.trials.size()
+              << " -> " << cell.trials << "  " << format("%.1f", curve.reference_median_cm) << "  "
+              << format("%.4f", curve.false_alarm_rate) << "  " << at << "\n";
+    for (const auto& p : curve.points) {
+      std::cout << "    drop " << format("%6.0f", p.drop_cm) << " cm  median -"
+                << format("%6.1f", p.median_drop_cm) << " cm  flagged "
+                << format("%.3f", p.detection_rate) << "\n";
+    }
+  }
+  return 0;
+}
+
+int run_regress_command(const Args& args) {
+  const Scenario scenario = load_scenario(args.str("scenarios"));
+  const double alpha = args.number("alpha");
+  if (!(alpha > 0.0 && alpha < 1.0)) {
+    throw InputError("--alpha must lie strictly between 0 and 1 (got " + args.str("alpha") + ")");
+  }
+  RegressOptions options;
+  options.baseline = parse_baseline_spec(args.str("baseline"));
+  options.alpha = alpha;
+  options.threads = static_cast<int>(args.integer("threads", 1, 256));
+  options.update_baseline = args.has("update-baseline");
+  const fs::path db = args.str("db");
+  History history = History::open(db);
+
+  if (args.has("power")) {
+    return run_power(scenario, history, options.baseline, alpha,
+                     static_cast<int>(args.integer("power-repetitions", 1, 1000000)));
+  }
+
+  const std::optional<std::string> out = args.maybe("out");
+  const std::optional<std::string> junit = args.maybe("junit");
+  if (out) fs::create_directories(*out);
+  if (out) check_writable_parent(fs::path(*out) / "regress.json", "out");
+  if (junit) check_writable_parent(*junit, "junit");
+
+  const RobotModel model = load_model(args);
+  const std::string model_key =
+      args.maybe("urdf").value_or("builtin") + "/" + args.str("collision");
+  const CellSetupFunction setup = [&](const ScenarioCell& cell) {
+    SimConfig config;
+    config.uncertainty = load_uncertainty(cell.uncertainty);
+    const nlohmann::ordered_json canonical = {
+        {"cycle", cell.cycle.string()},
+        {"policy", cell.policy},
+        {"policy_dir", cell.policy_dir ? cell.policy_dir->string() : ""},
+        {"uncertainty", uncertainty_json(config.uncertainty)},
+        {"trials", cell.trials},
+        {"course_m", cell.course_m},
+        {"seed", cell.seed},
+        {"model", model_key},
+        {"physics_dt_s", config.physics_dt_s},
+        {"control_dt_s", config.control_dt_s}};
+    return CellSetup{sim_factory(model, config), config_hash(canonical.dump())};
+  };
+
+  options.run_time = iso_now();
+  options.git_commit = git_commit();
+  options.label = options.run_time + "/" + std::to_string(getpid());
+  const RegressReport report =
+      run_regress(scenario, history, options, setup,
+                  [](const std::string& line) { std::cerr << "regress " << line << "\n"; });
+
+  if (out) write_regress_outputs(*out, report, history);
+  if (junit) write_junit(*junit, regress_junit(report));
+  std::cout << regress_table(report);
+  return exit_status(report);
+}
+
+}  // namespace
+
+Command regress_command() {
+  Command c;
+  c.name = "regress";
+  c.summary = "nightly stability regression over a scenario matrix, with JUnit XML";
+  c.usage =
+      "--scenarios FILE [--db PATH] [--baseline latest|marked|RUN_ID|FILE] [--out DIR] "
+      "[--junit FILE] [--alpha 0.01] [--update-baseline] [--threads N]";
+  c.description =
+      "Runs every cell of the scenario file (YAML or JSON, docs/nightly.md) one after the other,\n"
+      "each cell's trials in parallel, records each in the results history, and compares it with\n"
+      "the baseline's same cell: distance before falling by Mann-Whitney U, finishing the course\n"
+      "by Fisher's exact test. A cell regresses when either test is significant at alpha in the\n"
+      "worse direction; a change within noise is shown as \"~\". Prints the table; with --out\n"
+      "writes DIR/regress.md, DIR/regress.json (usable as --baseline FILE) and a trend figure\n"
+      "per cell, with --junit a JUnit XML report. Exit status: 0 no cell regressed, 3 a cell\n"
+      "regressed, 1 a cell failed to run, 2 bad input. --power runs nothing: it estimates, from\n"
+      "each cell's baseline, how large a drop in distance the comparison flags 9 times in 10.";
+  c.flags = {
+      {"scenarios", "FILE", "the scenario matrix (YAML or JSON)", ""},
+      {"db", "PATH", "the results history", "gaitcoach.db"},
+      {"baseline", "SPEC",
+       "latest (each cell's previous run), marked (each cell's marked baseline), a regress "
+       "run id, or a regress.json",
+       "latest"},
+      {"out", "DIR", "where regress.md, regress.json and the trend figures go", ""},
+      {"junit", "FILE", "JUnit XML report", ""},
+      {"alpha", "P", "significance level of both tests", "0.01"},
+      {"update-baseline", "", "mark this run's cells as their cells' baselines", ""},
+      {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
+      {"power", "", "estimate the detection power from the baselines instead of running", ""},
+      {"power-repetitions", "N", "resampled comparisons per drop for --power", "2000"}};
+  append(c.flags, model_flags());
+  c.run = run_regress_command;
+  return c;
+}
+
+}  // namespace gaitcoach::cli

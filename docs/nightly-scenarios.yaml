@@ -1,0 +1,41 @@
+# The default nightly stability matrix (docs/nightly.md). Paths are relative to this file: the
+# cycles are the ones `make pipeline` writes under runs/pipeline/ at the repository's root.
+#
+#   ./build/gaitcoach regress --scenarios docs/nightly-scenarios.yaml --db runs/nightly.db \
+#       --out runs/nightly/latest --junit runs/nightly/junit.xml
+#
+# Every cell: 30 seeded trials on the papers' 11.3 m course, the documented uncertainty model.
+# The seeds stay the same from night to night, so an unchanged build reproduces its results
+# exactly and any difference comes from the code or the cycles.
+description: gaitcoach nightly stability regression, both engines' cycles played open-loop
+cells:
+  - name: zmp-open-loop
+    cycle: ../runs/pipeline/cycles/zmp
+    policy: open-loop
+    policy_dir: null
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001
+  - name: sine-open-loop
+    cycle: ../runs/pipeline/cycles/sine
+    policy: open-loop
+    policy_dir: null
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001
+  # When the pipeline writes the advised cycle and the learned policies, add their cells, e.g.
+  #  - name: zmp-advised
+  #    cycle: ../runs/pipeline/cycles/zmp-advised
+  #    policy: advised
+  #    trials: 30
+  #    course_m: 11.3
+  #    seed: 1001
+  #  - name: zmp-closed-loop
+  #    cycle: ../runs/pipeline/cycles/zmp-advised
+  #    policy: closed-loop
+  #    policy_dir: ../runs/pipeline/policies/closed-loop
+  #    trials: 30
+  #    course_m: 11.3
+  #    seed: 1001

@@ -1,0 +1,248 @@
+// `gaitcoach regress` as a nightly job runs it: the same build twice is "~", a damaged cycle is
+// a regression with a failing exit status and a JUnit failure, a better cycle an improvement,
+// and a broken scenario, baseline or history a one-line error before any simulation.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "controller/regress.hpp"
+#include "controller/walk_cycle.hpp"
+#include "reports/csv.hpp"
+#include "robot/joints.hpp"
+#include "tests/support/test_support.hpp"
+#include "tests/support/xml_parse.hpp"
+
+namespace gaitcoach {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// 6 seeded trials on a 1 m course: a few seconds of simulation per run on two threads. With 6
+// trials per side the smallest two-sided p either test can reach is 2/924 = 0.0022, so a
+// verdict at alpha = 0.01 needs the two samples to separate completely (all damaged distances
+// below all good ones, or every good trial finishing and every damaged one falling).
+constexpr const char* kCell = "zmp";
+
+// The issue's example damage, hip roll swing x 1.5, does not make this captured cycle worse: on
+// 6 trials it finished 2 of 6 one-metre courses where the undamaged cycle finished none (the
+// open-loop playback seems to under-deliver the lateral swing). Three times the swing tips the
+// robot over within the first steps: a damage whose effect the test can be sure of.
+constexpr double kDamage = 3.0;
+
+class Regress : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(testing::temp_dir("regress"));
+    const fs::path& r = *root_;
+    // A real ZMP walk, captured: the cycle a nightly run plays.
+    const auto walk =
+        testing::run_gaitcoach("walk --engine zmp --trials 2 --distance 1 --threads 2 --out '" +
+                               (r / "walk").string() + "'");
+    ASSERT_EQ(walk.status, 0) << walk.err;
+    const auto capture = testing::run_gaitcoach("capture --trials '" + (r / "walk").string() +
+                                                "' --out '" + (r / "cycle").string() + "'");
+    ASSERT_EQ(capture.status, 0) << capture.err;
+    damage(r / "cycle", r / "damaged", kDamage);
+    for (const char* side : {"good", "damaged"}) {
+      fs::create_directories(r / side);
+      const std::string cycle = std::string(side) == "good" ? "../cycle" : "../damaged";
+      // The same file name: both are the same scenario and cell in the history.
+      std::ofstream(r / side / "nightly.yaml")
+          << "cells:\n  - name: " << kCell << "\n    cycle: " << cycle
+          << "\n    policy: open-loop\n    uncertainty: default\n    trials: 6\n"
+             "    course_m: 1.0\n    seed: 1\n";
+    }
+  }
+  static void TearDownTestSuite() {
+    delete root_;
+    root_ = nullptr;
+  }
+
+  // The hip roll swing scaled about its mean: the lateral sway grows by `factor`.
+  static void damage(const fs::path& from, const fs::path& to, double factor) {
+    fs::remove_all(to);
+    fs::copy(from, to, fs::copy_options::recursive);
+    CsvTable table = read_csv(to / "walk_cycle.csv");
+    for (Joint j : {LHipRoll, RHipRoll}) {
+      const std::size_t c = table.column(cycle_joint_column(j));
+      double mean = 0.0;
+      for (const auto& row : table.rows) mean += row[c];
+      mean /= static_cast<double>(table.rows.size());
+      for (auto& row : table.rows) row[c] = mean + factor * (row[c] - mean);
+    }
+    write_csv(to / "walk_cycle.csv", table);
+  }
+
+  static fs::path root() { return *root_; }
+  static std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+  static testing::RunResult regress(const std::string& side, const std::string& args) {
+    return testing::run_gaitcoach("regress --threads 2 --scenarios " +
+                                  q(root() / side / "nightly.yaml") + " " + args);
+  }
+  static nlohmann::json json_of(const fs::path& p) {
+    return nlohmann::json::parse(testing::read_file(p));
+  }
+
+  static fs::path* root_;
+};
+
+fs::path* Regress::root_ = nullptr;
+
+void expect_one_line_error(const testing::RunResult& r, const std::vector<std::string>& words) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THAT(r.err, ::testing::StartsWith("error:"));
+  for (const auto& w : words) EXPECT_THAT(r.err, HasSubstr(w));
+}
+
+testing::XmlElement junit(const fs::path& file) {
+  return testing::parse_xml(testing::read_file(file));
+}
+
+TEST_F(Regress, SameBuildTwiceIsNoChangeAndDamageIsARegressionAndRepairAnImprovement) {
+  const fs::path db = root() / "history.db";
+  fs::remove(db);
+  const std::string dbf = "--db " + q(db);
+
+  // Night 1: nothing to compare with, reported as such, not a failure.
+  const auto first = regress("good", dbf + " --junit " + q(root() / "junit1.xml"));
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_THAT(first.out, HasSubstr("no baseline"));
+  EXPECT_THAT(first.out, HasSubstr("no earlier run of this cell"));
+  {
+    const auto x = junit(root() / "junit1.xml");
+    EXPECT_EQ(x.attributes.at("skipped"), "1");
+    EXPECT_EQ(x.attributes.at("failures"), "0");
+  }
+
+  // Night 2, same build and seeds: bit-identical trials, every cell "~", exit 0.
+  const auto second = regress("good", dbf + " --update-baseline --out " + q(root() / "out2") +
+                                          " --junit " + q(root() / "junit2.xml"));
+  ASSERT_EQ(second.status, 0) << second.err << second.out;
+  const auto j2 = json_of(root() / "out2/regress.json");
+  ASSERT_EQ(j2["cells"].size(), 1u);
+  const auto& c2 = j2["cells"][0];
+  EXPECT_EQ(c2["verdict"], "~");
+  EXPECT_EQ(c2["distance"]["p_two_sided"], 1.0);
+  EXPECT_EQ(c2["distance"]["median_change_cm"], 0.0);
+  EXPECT_EQ(c2["finishes"]["p_two_sided"], 1.0);
+  EXPECT_EQ(c2["evaluation"]["trials"].size(), 6u);
+  EXPECT_EQ(j2["baseline_updated"], true);
+  // "~", never a percentage, for a change within noise.
+  EXPECT_THAT(second.out, HasSubstr(" ~ "));
+  EXPECT_THAT(second.out, Not(HasSubstr("%")));
+  EXPECT_TRUE(fs::exists(root() / "out2/regress.md"));
+  EXPECT_TRUE(fs::exists(root() / "out2/trend_zmp.png"));
+  EXPECT_TRUE(fs::exists(root() / "out2/trend_zmp.csv"));
+  EXPECT_THAT(testing::read_file(root() / "out2/regress.md"), HasSubstr("(trend_zmp.png)"));
+  {
+    const auto x = junit(root() / "junit2.xml");
+    EXPECT_EQ(x.attributes.at("tests"), "1");
+    EXPECT_EQ(x.attributes.at("failures"), "0");
+    EXPECT_EQ(x.attributes.at("errors"), "0");
+    EXPECT_EQ(x.attributes.at("skipped"), "0");
+    const auto* tc = x.child("testcase");
+    ASSERT_NE(tc, nullptr);
+    EXPECT_EQ(tc->attributes.at("classname"), "nightly.yaml");
+    EXPECT_EQ(tc->attributes.at("name"), kCell);
+    EXPECT_GT(std::stod(tc->attributes.at("time")), 0.0);
+    EXPECT_EQ(tc->child("failure"), nullptr);
+  }
+
+  // Night 3: the hip roll swing 1.5 times larger. Worse, significantly: exit 3, a failure.
+  const auto third = regress(
+      "damaged", dbf + " --out " + q(root() / "out3") + " --junit " + q(root() / "junit3.xml"));
+  EXPECT_EQ(third.status, kExitRegressed) << third.err << third.out;
+  const auto j3 = json_of(root() / "out3/regress.json");
+  const auto& c3 = j3["cells"][0];
+  EXPECT_EQ(c3["verdict"], "regressed") << c3.dump(2);
+  EXPECT_LT(c3["current"]["median_cm"].get<double>(), c3["baseline"]["median_cm"].get<double>());
+  EXPECT_EQ(j3["exit_status"], kExitRegressed);
+  {
+    const auto x = junit(root() / "junit3.xml");
+    EXPECT_EQ(x.attributes.at("failures"), "1");
+    const auto* failure = x.child("testcase")->child("failure");
+    ASSERT_NE(failure, nullptr);
+    EXPECT_EQ(failure->attributes.at("type"), "regression");
+    const std::string message = failure->attributes.at("message");
+    EXPECT_THAT(message, HasSubstr("zmp regressed"));
+    EXPECT_THAT(message, HasSubstr("Mann-Whitney U p = "));
+    EXPECT_THAT(message, HasSubstr("Fisher p = "));
+  }
+  EXPECT_THAT(third.out, HasSubstr("regressed"));
+
+  // The trend now has three runs, the marked baseline (night 2) among them.
+  const std::string trend_text = testing::read_file(root() / "out3/trend_zmp.csv");
+  EXPECT_EQ(std::count(trend_text.begin(), trend_text.end(), '\n'), 4) << trend_text;
+  EXPECT_THAT(trend_text, HasSubstr("marked baseline; compared with"));
+
+  // Night 4: the good cycle against night 3's file: an improvement, exit 0.
+  const auto fourth = regress("good", dbf + " --baseline " + q(root() / "out3/regress.json") +
+                                          " --out " + q(root() / "out4"));
+  EXPECT_EQ(fourth.status, 0) << fourth.err << fourth.out;
+  EXPECT_EQ(json_of(root() / "out4/regress.json")["cells"][0]["verdict"], "improved");
+  EXPECT_THAT(fourth.out, HasSubstr("improved"));
+
+  // The marked baseline and a regress run id resolve without running anything (--power).
+  const auto marked = regress("good", dbf + " --baseline marked --power --power-repetitions 50");
+  EXPECT_EQ(marked.status, 0) << marked.err;
+  EXPECT_THAT(marked.out, HasSubstr("history run " + std::to_string(c2["run_id"].get<int>())));
+  const auto by_id = regress("good", dbf + " --power --power-repetitions 50 --baseline " +
+                                         std::to_string(j3["regress_run"].get<int>()));
+  EXPECT_EQ(by_id.status, 0) << by_id.err;
+  EXPECT_THAT(by_id.out, HasSubstr("history run " + std::to_string(c3["run_id"].get<int>())));
+}
+
+TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
+  const fs::path dir = root() / "broken";
+  fs::create_directories(dir);
+  const std::string db = "--db " + q(dir / "history.db");
+
+  std::ofstream(dir / "garbage.json") << "{ this is not json";
+  expect_one_line_error(regress("good", db + " --baseline " + q(dir / "garbage.json")),
+                        {"garbage.json", "is not valid JSON"});
+  std::ofstream(dir / "other.json") << R"({"policy": "open-loop"})";
+  expect_one_line_error(regress("good", db + " --baseline " + q(dir / "other.json")),
+                        {"other.json", "is not a regress.json"});
+  std::ofstream(dir / "truncated.json")
+      << R"({"format": "gaitcoach-regress", "version": 1, "cells": [{"name": "zmp",
+             "evaluation": {"policy": "open-loop", "course_cm": 100, "trials": [
+               {"seed": 1, "fell": true, "time_s": 3, "fall_direction": "left"}]}}]})";
+  expect_one_line_error(regress("good", db + " --baseline " + q(dir / "truncated.json")),
+                        {"truncated.json", "cell 1 ('zmp')", "distance_cm"});
+  expect_one_line_error(regress("good", db + " --baseline 424242"),
+                        {"--baseline 424242", "has no run with that id"});
+  expect_one_line_error(regress("good", db + " --baseline no-such-file.json"),
+                        {"no-such-file.json", "neither latest, marked"});
+
+  std::ofstream(dir / "not-a-db.db") << "just text, long enough to be read as a header ......";
+  expect_one_line_error(regress("good", "--db " + q(dir / "not-a-db.db")),
+                        {"not-a-db.db", "is not a SQLite database"});
+
+  std::ofstream(dir / "broken.yaml")
+      << "cells:\n  - name: zmp\n    cycle: ../cycle\n    trials: [\n";
+  const auto r = testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "broken.yaml"));
+  expect_one_line_error(r, {"broken.yaml", "not valid YAML or JSON", "line "});
+  std::ofstream(dir / "typo.yaml") << "cells:\n  - name: zmp\n    cycle: ../cycle\n    seeds: 3\n";
+  expect_one_line_error(
+      testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "typo.yaml")),
+      {"typo.yaml", "line 4", "cell 'zmp'", "unknown field 'seeds'"});
+}
+
+TEST(RegressLabel, GroupsARegressRunsCellsInTheConfigHash) {
+  const std::string stored = regress_config_hash("0123456789abcdef", "2024-05-01T02:00:00Z/42");
+  EXPECT_EQ(regress_label(stored), "2024-05-01T02:00:00Z/42");
+  EXPECT_EQ(cell_config_hash(stored), "0123456789abcdef");
+  EXPECT_FALSE(regress_label("0123456789abcdef").has_value());
+  EXPECT_EQ(cell_config_hash("pipeline"), "pipeline");
+}
+
+}  // namespace
+}  // namespace gaitcoach
