@@ -18,6 +18,7 @@ build: configure
 
 pipeline: build
 	./$(BUILD_DIR)/gaitcoach pipeline --out $(RUN_DIR)
+	./$(BUILD_DIR)/gaitcoach report --run $(RUN_DIR) --out $(RUN_DIR)/report
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

@@ -29,7 +29,9 @@ std::array<double, 2> AccelerometerSmoother::add(const std::array<double, 2>& ac
   return {sum[0] / n, sum[1] / n};
 }
 
-void AccelerometerSmoother::reset() { recent_.clear(); }
+void AccelerometerSmoother::reset() {
+  recent_.clear();
+}
 
 int DemonstrationRecording::falls() const {
   int n = 0;
@@ -138,7 +140,8 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
       // A robot that cannot take a single cycle would loop forever; count at least one.
       used_s += std::max(r.duration_s, robot->cycle_s());
       recording.runs.push_back(r);
-      if (progress) progress(session, std::min(used_s, budget_s), budget_s, recording.demonstrations.size());
+      if (progress)
+        progress(session, std::min(used_s, budget_s), budget_s, recording.demonstrations.size());
     }
   }
   return recording;

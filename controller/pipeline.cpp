@@ -16,12 +16,12 @@
 #include "controller/train.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "controller/walk_recording.hpp"
-#include "robot/kinematics.hpp"
-#include "teacher_bot/bot_teacher.hpp"
 #include "reports/atomic_write.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"
+#include "robot/kinematics.hpp"
+#include "teacher_bot/bot_teacher.hpp"
 
 namespace gaitcoach {
 
@@ -56,12 +56,14 @@ struct Stage {
     spec.engine.cycle_s = factory(options.seed)->cycle_s();
     spec.distance_m = options.walk_distance_m;
     std::vector<std::uint64_t> seeds;
-    for (int i = 0; i < options.walk_trials; ++i) seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
+    for (int i = 0; i < options.walk_trials; ++i)
+      seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
     const auto outcomes = run_walk_trials(factory, spec, seeds, options.threads);
     const auto walk_dir = path("walks/" + engine);
     const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes);
     log("walks/" + engine + ": " + std::to_string(summary["completed"].get<int>()) + "/" +
-        std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) + " m");
+        std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) +
+        " m");
 
     nlohmann::json loaded_summary;
     std::vector<std::string> skipped;
@@ -79,7 +81,7 @@ struct Stage {
 
   Evaluation evaluate_policy(const WalkPolicy& policy, const std::string& label,
                              const std::string& engine, const std::string& cycle_dir,
-                             const std::string& trained_on) {
+                             const std::string& trained_on, const std::string& policy_dir = "") {
     EvaluationSpec spec;
     spec.course_m = options.course_m;
     spec.trials = options.evaluation_trials;
@@ -96,7 +98,9 @@ struct Stage {
       std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
       write_csv(dir / "trials" / name, run.trials[i].record);
     }
-    write_evaluation(dir, run.evaluation, {{"label", label}, {"commit", git_commit()}});
+    nlohmann::json extra{{"label", label}, {"commit", git_commit()}};
+    if (!policy_dir.empty()) extra["policy_dir"] = policy_dir;
+    write_evaluation(dir, run.evaluation, extra);
     RunInfo info;
     info.run_time = options.run_time;
     info.git_commit = git_commit();
@@ -110,7 +114,8 @@ struct Stage {
     p["name"] = policy.name();
     p["label"] = label;
     p["engine"] = engine;
-    p["trained_on"] = trained_on.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(trained_on);
+    p["trained_on"] =
+        trained_on.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(trained_on);
     p["trials"] = s.trials;
     p["distances_cm"] = nlohmann::ordered_json::array();
     for (const auto& t : run.evaluation.trials) p["distances_cm"].push_back(t.distance_cm);
@@ -128,7 +133,6 @@ struct Stage {
     log(line.str());
     return run.evaluation;
   }
-
 };
 
 }  // namespace
@@ -137,7 +141,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
                                     const std::function<void(const std::string&)>& log) {
   if (options.out.empty()) throw InputError("pipeline: --out is required");
   std::filesystem::create_directories(options.out);
-  History history = History::open(options.db.empty() ? options.out / "gaitcoach.db" : std::filesystem::path(options.db));
+  History history = History::open(options.db.empty() ? options.out / "gaitcoach.db"
+                                                     : std::filesystem::path(options.db));
   Stage stage{options, factory, log, history};
 
   // Phase 1: both engines' walks, both cycles, open-loop playback.
@@ -180,8 +185,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   }
   save_cycle_directory(options.out / "cycles/zmp-advised", advised);
   const std::string advised_dir = (options.out / "cycles/zmp-advised").string();
-  stage.evaluate_policy(OpenLoopPolicy(advised.cycle, "advised"), "zmp-advised", "zmp",
-                        advised_dir, "");
+  stage.evaluate_policy(OpenLoopPolicy(advised.cycle, "advised"), "zmp-advised", "zmp", advised_dir,
+                        "");
 
   // Phase 3: real-time corrections on the advised cycle, selection, the learned policies.
   DemonstrateSpec demo_spec;
@@ -201,25 +206,26 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
       std::to_string(recording.falls()) + " falls, " +
       std::to_string(recording.demonstrations.size()) + " points");
   const auto policy_dir = options.out / "policies/zmp";
-  const TrainOutcome trained = train_policy(demo, demo_dir, advised, options.out / "cycles/zmp-advised",
-                                            kinematics, TrainSpec{}, policy_dir);
+  const TrainOutcome trained =
+      train_policy(demo, demo_dir, advised, options.out / "cycles/zmp-advised", kinematics,
+                   TrainSpec{}, policy_dir);
   log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
       std::to_string(trained.selection.total) + " demonstration points");
   auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(policy_dir));
   stage.evaluate_policy(ClosedLoopPolicy(advised.cycle, advised.sensors, lwr), "zmp-closed-loop",
-                        "zmp", advised_dir, "zmp");
+                        "zmp", advised_dir, "zmp", policy_dir.string());
   stage.evaluate_policy(
       SensorJointPolicy(advised.cycle, load_sensor_joint_model(policy_dir / "sensor_joint.json")),
-      "zmp-sensor-joint", "zmp", advised_dir, "zmp");
-  stage.evaluate_policy(HandTunedPolicy(advised.cycle, centred_on(HandTunedGains{}, advised.sensors)),
-                        "zmp-hand-tuned", "zmp", advised_dir, "");
+      "zmp-sensor-joint", "zmp", advised_dir, "zmp", policy_dir.string());
+  stage.evaluate_policy(
+      HandTunedPolicy(advised.cycle, centred_on(HandTunedGains{}, advised.sensors)),
+      "zmp-hand-tuned", "zmp", advised_dir, "");
 
   // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle, at
   // the same fraction of the period, gated on the sine cycle's own sensor model.
-  auto transferred =
-      std::make_shared<const RescaledCorrection>(lwr, lwr->T(), sine.cycle.T());
-  stage.evaluate_policy(ClosedLoopPolicy(sine.cycle, sine.sensors, transferred),
-                        "sine-closed-loop", "sine", sine_dir, "zmp");
+  auto transferred = std::make_shared<const RescaledCorrection>(lwr, lwr->T(), sine.cycle.T());
+  stage.evaluate_policy(ClosedLoopPolicy(sine.cycle, sine.sensors, transferred), "sine-closed-loop",
+                        "sine", sine_dir, "zmp", policy_dir.string());
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

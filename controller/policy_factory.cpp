@@ -1,6 +1,7 @@
 #include "controller/policy_factory.hpp"
 
 #include "controller/closed_loop.hpp"
+#include "controller/correction_function.hpp"
 #include "controller/lwr_policy.hpp"
 #include "controller/playback.hpp"
 #include "controller/sensor_joint_policy.hpp"
@@ -9,8 +10,8 @@
 namespace gaitcoach {
 
 const std::vector<std::string>& policy_names() {
-  static const std::vector<std::string> names{"open-loop", "advised", "closed-loop",
-                                              "sensor-joint", "hand-tuned"};
+  static const std::vector<std::string> names{"open-loop", "advised", "closed-loop", "sensor-joint",
+                                              "hand-tuned"};
   return names;
 }
 
@@ -27,11 +28,13 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
   }
   if (name == "closed-loop") {
     // Algorithm 1: the LWR correction policy, gated on the cycle's own sensor model.
-    auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
-    if (lwr->T() != cycle.cycle.T()) {
-      throw InputError("--policy-dir " + policy_dir->string() + " was trained on a cycle of T = " +
-                       std::to_string(lwr->T()) + ", the cycle has T = " +
-                       std::to_string(cycle.cycle.T()));
+    std::shared_ptr<const CorrectionFunction> lwr =
+        std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
+    const int trained_T = static_cast<const LwrPolicy&>(*lwr).T();
+    if (trained_T != cycle.cycle.T()) {
+      // Trained on another cycle (the transfer experiment): asked at the same fraction of the
+      // period.
+      lwr = std::make_shared<const RescaledCorrection>(lwr, trained_T, cycle.cycle.T());
     }
     return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, lwr);
   }

@@ -15,7 +15,9 @@ namespace gaitcoach {
 const std::vector<std::string>& policy_names();
 
 // Builds a policy by name over a cycle directory. Policies that were learned (closed-loop,
-// sensor-joint) load POLICY_DIR; the others refuse one. Throws InputError for an unknown name,
+// sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a cycle
+// of another length (another engine's) is asked at the same fraction of the period
+// (RescaledCorrection), gated on this cycle's sensor model. Throws InputError for an unknown name,
 // a missing or unexpected policy directory.
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
                                         const std::optional<std::filesystem::path>& policy_dir);

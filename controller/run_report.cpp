@@ -435,13 +435,13 @@ void hip_roll(ReportBuilder& b) {
 }
 
 int cycle_length_for_demos(const fs::path& run_dir, const CsvTable& demos) {
-  const fs::path demo_json = run_dir / "demos" / "demo.json";
+  const fs::path demo_json = run_dir / "demos" / "zmp" / "demo.json";
   std::vector<fs::path> candidates;
   if (fs::is_regular_file(demo_json)) {
     const nlohmann::json j = read_json(demo_json);
     const std::string c = text_of(j, "cycle_dir");
     if (!c.empty()) {
-      candidates.push_back(fs::path(c).is_absolute() ? fs::path(c) : run_dir / "demos" / c);
+      candidates.push_back(fs::path(c).is_absolute() ? fs::path(c) : run_dir / "demos" / "zmp" / c);
       candidates.push_back(c);
     }
   }
@@ -459,9 +459,9 @@ int cycle_length_for_demos(const fs::path& run_dir, const CsvTable& demos) {
 }
 
 void demonstrations(ReportBuilder& b) {
-  const fs::path file = b.run() / "demos" / "demonstrations.csv";
+  const fs::path file = b.run() / "demos" / "zmp" / "demonstrations.csv";
   if (!fs::is_regular_file(file)) {
-    b.note("Demonstration set: the run has no demos/demonstrations.csv yet.");
+    b.note("Demonstration set: the run has no demos/zmp/demonstrations.csv yet.");
     return;
   }
   // time_to_fall_s is "inf" for runs that did not fall; every column drawn is checked below.
@@ -476,7 +476,7 @@ void demonstrations(ReportBuilder& b) {
   p.right_x_mm = t.column_values("right_x_mm");
   p.right_y_mm = t.column_values("right_y_mm");
   if (p.t.empty()) {
-    b.note("Demonstration set: demos/demonstrations.csv holds no points.");
+    b.note("Demonstration set: demos/zmp/demonstrations.csv holds no points.");
     return;
   }
   constexpr std::size_t kMax = 20000;
@@ -485,7 +485,7 @@ void demonstrations(ReportBuilder& b) {
         "Each of the teacher's foot corrections (mm) against the smoothed accelerometer reading "
         "on its axis when it was given, coloured by the quarter of the walk cycle (T = " +
             std::to_string(p.T) + ") it fell in: " + std::to_string(p.t.size()) +
-            " points from demos/demonstrations.csv" +
+            " points from demos/zmp/demonstrations.csv" +
             (p.t.size() > kMax ? ", thinned to every " +
                                      std::to_string((p.t.size() + kMax - 1) / kMax) + "th" :
                                  "") +

@@ -120,4 +120,14 @@ CsvTable read_csv(const std::filesystem::path& path, bool allow_non_finite) {
   return table;
 }
 
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string quoted = "\"";
+  for (char c : s) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
 }  // namespace gaitcoach

@@ -31,5 +31,8 @@ void write_csv(const std::filesystem::path& path, const CsvTable& table);
 CsvTable read_csv(const std::filesystem::path& path, bool allow_non_finite = false);
 
 std::string format_number(double value);
+// A text field of a CSV line: as it is, or quoted (inner quotes doubled) when it holds a comma,
+// a quote or a line break.
+std::string csv_text(const std::string& s);
 
 }  // namespace gaitcoach

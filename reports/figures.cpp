@@ -10,20 +10,11 @@
 #include <set>
 
 #include "reports/atomic_write.hpp"
+#include "reports/csv.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
 namespace {
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string quoted = "\"";
-  for (char c : s) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
 
 std::string figure_where(const std::string& title) {
   return title.empty() ? "figure" : "figure '" + title + "'";
@@ -127,8 +118,8 @@ FigureData distance_figure(const std::vector<Evaluation>& evaluations,
 
     std::string outliers;
     for (double o : g.stats.outliers) outliers += (outliers.empty() ? "" : ";") + csv_number(o);
-    csv += csv_field(g.label) + "," + csv_field(e.policy) + "," + csv_field(e.engine) + "," +
-           csv_field(e.trained_on) + "," + csv_number(e.course_cm) + "," +
+    csv += csv_text(g.label) + "," + csv_text(e.policy) + "," + csv_text(e.engine) + "," +
+           csv_text(e.trained_on) + "," + csv_number(e.course_cm) + "," +
            std::to_string(summary.trials) + "," + std::to_string(summary.finished) + "," +
            csv_number(g.stats.whisker_low) + "," + csv_number(g.stats.q1) + "," +
            csv_number(g.stats.median) + "," + csv_number(g.stats.q3) + "," +
@@ -217,7 +208,7 @@ FigureData sensor_model_figure(const std::vector<double>& timestep,
     for (std::size_t t = 0; t < s.mean.size(); ++t) {
       lower[t] = s.mean[t] - options.k_sigma * s.sigma[t];
       upper[t] = s.mean[t] + options.k_sigma * s.sigma[t];
-      csv += csv_field(s.name) + "," + csv_field(s.unit) + "," + csv_number(timestep[t]) + "," +
+      csv += csv_text(s.name) + "," + csv_text(s.unit) + "," + csv_number(timestep[t]) + "," +
              csv_number(s.mean[t]) + "," + csv_number(s.sigma[t]) + "," + csv_number(lower[t]) +
              "," + csv_number(upper[t]) + "\n";
     }
@@ -326,7 +317,7 @@ FigureData time_series_figure(const std::vector<TimeSeriesPanel>& panels,
       }
       ax.line(s.name, p.time_s, s.values, style);
       for (std::size_t t = 0; t < p.time_s.size(); ++t) {
-        csv += csv_field(p.title) + "," + csv_field(s.name) + "," + csv_number(p.time_s[t]) + "," +
+        csv += csv_text(p.title) + "," + csv_text(s.name) + "," + csv_number(p.time_s[t]) + "," +
                csv_number(s.values[t]) + "\n";
       }
     }

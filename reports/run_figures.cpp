@@ -5,20 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "reports/csv.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
 namespace {
-
-std::string field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string quoted = "\"";
-  for (char c : s) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
 
 std::string where_of(const std::string& title) {
   return title.empty() ? "figure" : "figure '" + title + "'";
@@ -206,7 +197,7 @@ FigureData demonstration_figure(const DemonstrationPoints& p, const std::string&
       const int q = std::clamp(static_cast<int>(4.0 * p.t[i] / p.T), 0, 3);
       xs[static_cast<std::size_t>(q)].push_back((*panel.x)[i]);
       ys[static_cast<std::size_t>(q)].push_back((*panel.y)[i]);
-      csv += field(panel.name) + "," + csv_number((*panel.x)[i]) + "," +
+      csv += csv_text(panel.name) + "," + csv_number((*panel.x)[i]) + "," +
              csv_number((*panel.y)[i]) + "," + csv_number(p.t[i]) + "," + std::to_string(q + 1) +
              "\n";
     }
@@ -239,8 +230,8 @@ FigureData advice_rounds_figure(const std::vector<AdviceRound>& rounds, const st
     if (!std::isfinite(r.value)) throw InputError(w + ": the advice value is not finite");
     (r.kept ? kept_x : rejected_x).push_back(r.round);
     (r.kept ? kept_y : rejected_y).push_back(r.median_cm);
-    csv += std::to_string(r.round) + "," + field(r.op) + "," + csv_number(r.value) + "," +
-           field(r.unit) + "," + csv_number(r.median_cm) + "," + (r.kept ? "1" : "0") + "\n";
+    csv += std::to_string(r.round) + "," + csv_text(r.op) + "," + csv_number(r.value) + "," +
+           csv_text(r.unit) + "," + csv_number(r.median_cm) + "," + (r.kept ? "1" : "0") + "\n";
   }
   FigureData data{std::make_unique<plot::Figure>(title, 1000, 560), std::move(csv)};
   plot::Axes& ax = data.figure->axes();

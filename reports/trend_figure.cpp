@@ -4,20 +4,11 @@
 #include <cmath>
 #include <map>
 
+#include "reports/csv.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
 namespace {
-
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string quoted = "\"";
-  for (char c : s) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
 
 }  // namespace
 

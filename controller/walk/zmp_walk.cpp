@@ -31,12 +31,16 @@ ZmpWalkParams ZmpWalk::params_from(const nlohmann::json& o, double speed_mps) {
   p.ankle_roll_angle_gain = param(o, "ankle_roll_angle_gain", p.ankle_roll_angle_gain, known);
   p.arm_swing_gain = param(o, "arm_swing_gain", p.arm_swing_gain, known);
   p.start_s = param(o, "start_s", p.start_s, known);
+  p.stride_compensation_m = param(o, "stride_compensation_m", p.stride_compensation_m, known);
   refuse_unknown(o, known, "zmp");
-  p.step_length_m = speed_mps * p.step_duration_s;
+  if (!(p.stride_compensation_m >= 0 && p.stride_compensation_m <= 0.05)) {
+    throw InputError("zmp walk: stride_compensation_m must lie in [0, 0.05] m");
+  }
+  p.step_length_m = speed_mps * p.step_duration_s + p.stride_compensation_m;
   if (!(speed_mps > 0) || p.step_length_m > 0.09) {
     throw InputError("zmp walk: speed " + std::to_string(speed_mps) + " m/s needs steps of " +
                      std::to_string(p.step_length_m) +
-                     " m; the engine takes steps of at most 0.09 m");
+                     " m (with the stride compensation); the engine takes steps of at most 0.09 m");
   }
   return p;
 }
@@ -73,6 +77,7 @@ nlohmann::json ZmpWalk::parameters() const {
           {"cycle_s", cycle_s_},
           {"step_duration_s", p_.step_duration_s},
           {"step_length_m", p_.step_length_m},
+          {"stride_compensation_m", p_.stride_compensation_m},
           {"double_support_ratio", p_.double_support_ratio},
           {"foot_separation_m", p_.foot_separation_m},
           {"com_height_m", p_.com_height_m},

@@ -16,7 +16,13 @@ namespace gaitcoach {
 // keeps the torso from rocking, which an open-loop replay of its commands cannot do.
 struct ZmpWalkParams {
   double step_duration_s = 0.5;
-  double step_length_m = 0.0;  // from the speed: speed x step duration
+  double step_length_m = 0.0;  // from the speed: speed x step duration + stride compensation
+  // The simulated Nao covers about 3.5 cm less than each planned step (the swing foot lands
+  // short behind its servos' lag, the feet slip a little in double support): 0.035 lengthens
+  // every step so that the walk makes the requested speed. Off by default, because the open-loop
+  // replay of the cycle captured from that faster walk falls within half a metre even in a
+  // perfect world (docs/walk-engines.md), and phase 1 needs a cycle that walks open loop.
+  double stride_compensation_m = 0.0;
   double double_support_ratio = 0.2;
   double foot_separation_m = 0.10;
   double com_height_m = 0.26;     // the cart-table model's height

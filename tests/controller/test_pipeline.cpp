@@ -58,7 +58,10 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
   ASSERT_TRUE(advice_in);
   const auto advice = nlohmann::json::parse(advice_in);
   ASSERT_TRUE(advice["rounds"].is_array());
-  EXPECT_LE(advice["rounds"].size(), 2u);  // --quick allows two rounds
+  // Round 0 is the captured cycle; --quick allows two rounds of advice after it.
+  ASSERT_GE(advice["rounds"].size(), 1u);
+  EXPECT_LE(advice["rounds"].size(), 3u);
+  EXPECT_TRUE(advice["rounds"][0]["operator"].is_null());
   const CycleDirectory zmp = load_cycle_directory(dir / "run/cycles/zmp");
   const CycleDirectory advised = load_cycle_directory(dir / "run/cycles/zmp-advised");
   const WalkCycle replayed =

@@ -172,7 +172,7 @@ TEST(RunReport, ThePageShowsEveryFigureTheFolderHoldsAndNoOther) {
   }
   // What the run lacks is named, not linked.
   EXPECT_THAT(html, HasSubstr("no advice/advice.json"));
-  EXPECT_THAT(html, HasSubstr("no demos/demonstrations.csv"));
+  EXPECT_THAT(html, HasSubstr("no demos/zmp/demonstrations.csv"));
   EXPECT_THAT(html, HasSubstr("Filmstrips: this report was drawn without the simulation"));
   EXPECT_TRUE(fs::is_regular_file(out / "summary.md"));
 }
@@ -215,8 +215,8 @@ TEST(RunReport, AdviceRoundsAndDemonstrationsAreDrawnWhenTheRunHasThem) {
                  {"value", 0.8},
                  {"median_cm", 120.0},
                  {"kept", true}}}}});
-  fs::create_directories(run / "demos");
-  std::ofstream(run / "demos" / "demonstrations.csv")
+  fs::create_directories(run / "demos" / "zmp");
+  std::ofstream(run / "demos" / "zmp" / "demonstrations.csv")
       << "t,acc_x_mps2,acc_y_mps2,left_x_mm,left_y_mm,right_x_mm,right_y_mm,session,run,time_s,"
          "time_to_fall_s\n"
       << "0,0.1,0.2,1,2,3,4,0,0,0.02,inf\n"
