@@ -11,9 +11,10 @@ namespace gaitcoach {
 // "scaled") are multiplied by its own scale and by UncertaintyConfig::scale. Rates, durations,
 // lengths and areas are not scaled.
 
-// 1. Servo tracking error and gear backlash, per joint.
+// 1. Servo tracking error and gear backlash, per joint. Off in the calibrated defaults: even a
+// tenth of these magnitudes halves the open-loop replay's distance (docs/uncertainty.md).
 struct ServoErrorConfig {
-  bool enabled = true;
+  bool enabled = false;
   double scale = 1.0;
   // Calibration: the encoder's zero is off by N(0, σ) (clipped at 3σ): the servo holds the
   // joint there while reporting the command. Scaled.
@@ -51,8 +52,9 @@ struct PatchFrictionConfig {
 // 4. Millimetre-scale unevenness: a smooth random height field over the area (a Bullet
 // heightfield in place of the plane), Gaussian-correlated, normalised so that its largest
 // |height| is the amplitude. Outside the area a flat floor 1 cm below the field's lowest point.
+// Off in the calibrated defaults, for the same reason as the servo error.
 struct UnevenFloorConfig {
-  bool enabled = true;
+  bool enabled = false;
   double scale = 1.0;
   double amplitude_m = 0.0025;       // scaled
   double correlation_length_m = 0.2;  // distance at which the correlation falls to 1/e
@@ -87,7 +89,8 @@ struct UncertaintyConfig {
   MassErrorConfig mass;
   PushConfig pushes;
 
-  // The documented defaults, every source on: `--uncertainty default`.
+  // The calibrated defaults, `--uncertainty default`: sensor noise and bias, patch friction, mass
+  // errors and pushes on; servo error and the uneven floor off (docs/uncertainty.md).
   static UncertaintyConfig defaults() { return {}; }
   // A perfect world: every source off, the sensor noise too: `--uncertainty none`.
   static UncertaintyConfig none() {

@@ -135,18 +135,22 @@ TEST(UncertaintyFile, PresetsAndSubsets) {
   EXPECT_FALSE(none.servo.enabled || none.sensor_noise.enabled || none.friction_patches.enabled ||
                none.floor.enabled || none.mass.enabled || none.pushes.enabled);
   const UncertaintyConfig d = load_uncertainty("default");
-  EXPECT_TRUE(d.servo.enabled && d.sensor_noise.enabled && d.friction_patches.enabled &&
-              d.floor.enabled && d.mass.enabled && d.pushes.enabled);
+  // The calibrated defaults (docs/uncertainty.md).
+  EXPECT_TRUE(d.sensor_noise.enabled && d.friction_patches.enabled && d.mass.enabled &&
+              d.pushes.enabled);
+  EXPECT_FALSE(d.servo.enabled || d.floor.enabled);
 
   const auto path = write_json("subset.json",
                                R"({"scale": 0.5, "pushes": {"enabled": false},
-                                   "servo": {"backlash_rad": 0.004}})");
+                                   "servo": {"enabled": true, "backlash_rad": 0.004}})");
   const UncertaintyConfig u = load_uncertainty(path);
   EXPECT_EQ(u.scale, 0.5);
   EXPECT_FALSE(u.pushes.enabled);
   EXPECT_EQ(u.servo.backlash_rad, 0.004);
   EXPECT_EQ(u.servo.kp_scatter, d.servo.kp_scatter);  // what the file leaves out is the default
-  EXPECT_TRUE(u.floor.enabled);
+  EXPECT_TRUE(u.servo.enabled);
+  EXPECT_FALSE(u.floor.enabled);
+  EXPECT_TRUE(u.mass.enabled);
 
   const UncertaintyConfig b =
       load_uncertainty(write_json("base.json", R"({"base": "none", "floor": {"enabled": true}})"));
