@@ -108,7 +108,11 @@ std::vector<AdviceChoice> AdviceTeacher::candidates(const SeenExecution& seen) c
     why = std::to_string(backward) + " of " + n + " trials pitched backward: arms";
     out = {lower, raise, wider};
   }
-  for (auto& c : out) c.reason = why;
+  // The first candidate is what the observation calls for; the others are tried once it did not
+  // help, and say so.
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].reason = i == 0 ? why : why + "; that did not help, so " + out[i].op + " next";
+  }
   return out;
 }
 
