@@ -7,7 +7,7 @@
 # Every cell: 30 seeded trials on the papers' 11.3 m course, the documented uncertainty model.
 # The seeds stay the same from night to night, so an unchanged build reproduces its results
 # exactly and any difference comes from the code or the cycles.
-description: gaitcoach nightly stability regression, both engines' cycles played open-loop
+description: gaitcoach nightly stability regression, both engines' cycles open-loop, the advised cycle and the learned policies
 cells:
   - name: zmp-open-loop
     cycle: ../runs/pipeline/cycles/zmp
@@ -25,17 +25,27 @@ cells:
     trials: 30
     course_m: 11.3
     seed: 1001
-  # When the pipeline writes the advised cycle and the learned policies, add their cells, e.g.
-  #  - name: zmp-advised
-  #    cycle: ../runs/pipeline/cycles/zmp-advised
-  #    policy: advised
-  #    trials: 30
-  #    course_m: 11.3
-  #    seed: 1001
-  #  - name: zmp-closed-loop
-  #    cycle: ../runs/pipeline/cycles/zmp-advised
-  #    policy: closed-loop
-  #    policy_dir: ../runs/pipeline/policies/closed-loop
-  #    trials: 30
-  #    course_m: 11.3
-  #    seed: 1001
+  - name: zmp-advised
+    cycle: ../runs/pipeline/cycles/zmp-advised
+    policy: advised
+    policy_dir: null
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001
+  - name: zmp-closed-loop
+    cycle: ../runs/pipeline/cycles/zmp-advised
+    policy: closed-loop
+    policy_dir: ../runs/pipeline/policies/zmp
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001
+  - name: zmp-sensor-joint
+    cycle: ../runs/pipeline/cycles/zmp-advised
+    policy: sensor-joint
+    policy_dir: ../runs/pipeline/policies/zmp
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001
