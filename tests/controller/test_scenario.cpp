@@ -188,11 +188,12 @@ TEST(Scenario, TheDefaultNightlyMatrixLoadsBesideThePipelinesOutputs) {
   fs::create_directories(root / "docs");
   const fs::path file = root / "docs/nightly-scenarios.yaml";
   fs::copy_file(testing::source_dir() / "docs/nightly-scenarios.yaml", file);
-  for (const char* d : {"runs/pipeline/cycles/zmp", "runs/pipeline/cycles/sine"}) {
+  for (const char* d : {"runs/pipeline/cycles/zmp", "runs/pipeline/cycles/sine",
+                        "runs/pipeline/cycles/zmp-advised", "runs/pipeline/policies/zmp"}) {
     fs::create_directories(root / d);
   }
   const Scenario s = load_scenario(file);
-  ASSERT_GE(s.cells.size(), 2u);
+  ASSERT_EQ(s.cells.size(), 5u);  // both engines open loop, advised, closed-loop, sensor-joint
   for (const auto& c : s.cells) {
     EXPECT_EQ(c.trials, 30) << c.name;
     EXPECT_DOUBLE_EQ(c.course_m, 11.3) << c.name;
