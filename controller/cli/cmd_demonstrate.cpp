@@ -38,6 +38,12 @@ int run_demonstrate(const Args& args) {
   if (teacher_options.hands.noise_rad < 0) {
     throw InputError("--hand-noise must be a non-negative number of radians");
   }
+  // The decision rule (teacher_bot/bot_teacher.hpp); BotTeacher refuses values out of range.
+  teacher_options.roll_gain_mm_per_rad = teacher_options.pitch_gain_mm_per_rad =
+      args.number("teacher-gain");
+  teacher_options.roll_deadband_rad = teacher_options.pitch_deadband_rad =
+      args.number("teacher-deadband");
+  teacher_options.lookahead_s = args.number("teacher-lookahead");
 
   const CycleDirectory cycle = load_cycle_directory(cycle_path);
   const RobotModel model = load_model(args);
@@ -97,6 +103,9 @@ Command demonstrate_command() {
              {"gamma", "MM", "mm of foot displacement per radian of handle rotation", "50"},
              {"reaction-delay", "S", "the teacher's reaction delay in seconds", "0.25"},
              {"hand-noise", "RAD", "standard deviation of the teacher's hand imprecision", "0.02"},
+             {"teacher-gain", "MM_PER_RAD", "feet moved per radian of predicted tilt", "260"},
+             {"teacher-deadband", "RAD", "predicted tilt the teacher lets pass", "0.04"},
+             {"teacher-lookahead", "S", "how far ahead the teacher predicts the tilt", "0.05"},
              {"out", "DIR", "demonstration directory to write", ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
