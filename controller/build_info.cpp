@@ -2,7 +2,11 @@
 
 namespace gaitcoach {
 
-std::string version() { return GAITCOACH_VERSION; }
-std::string git_commit() { return GAITCOACH_GIT_COMMIT; }
+std::string version() {
+  return GAITCOACH_VERSION;
+}
+std::string git_commit() {
+  return GAITCOACH_GIT_COMMIT;
+}
 
 }  // namespace gaitcoach

@@ -149,14 +149,16 @@ std::vector<double> periodicity_boundaries(const CsvTable& t, double& period_row
 
 }  // namespace
 
-CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials, const CaptureOptions& options) {
+CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
+                            const CaptureOptions& options) {
   if (trials.empty()) throw InputError("capture: no completed trials to capture a cycle from");
   CaptureResult result;
   std::vector<Segment> segments;
   std::vector<double> lengths;
   bool all_phase = options.use_phase;
   for (const auto& trial : trials) {
-    if (!trial.table.find_column("phase")) all_phase = false;
+    if (!trial.table.find_column("phase"))
+      all_phase = false;
     else {
       const std::size_t c = trial.table.column("phase");
       bool any = false;
@@ -169,11 +171,13 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials, const Capt
     const CsvTable& t = trials[i].table;
     if (t.rows.size() < 8) throw InputError("capture: " + trials[i].name + " has too few rows");
     double period_rows = 0.0;
-    const std::vector<double> bounds = all_phase ? phase_boundaries(t) : periodicity_boundaries(t, period_rows);
+    const std::vector<double> bounds =
+        all_phase ? phase_boundaries(t) : periodicity_boundaries(t, period_rows);
     // Phase boundaries begin with the first wrap, which ends the first cycle from standing;
     // the periodicity method already starts one period in.
-    const std::size_t skip = all_phase ? static_cast<std::size_t>(std::max(0, options.skip_cycles - 1))
-                                       : static_cast<std::size_t>(std::max(0, options.skip_cycles - 1));
+    const std::size_t skip = all_phase
+                                 ? static_cast<std::size_t>(std::max(0, options.skip_cycles - 1))
+                                 : static_cast<std::size_t>(std::max(0, options.skip_cycles - 1));
     for (std::size_t b = skip; b + 1 < bounds.size(); ++b) {
       segments.push_back({i, bounds[b], bounds[b + 1]});
       lengths.push_back(bounds[b + 1] - bounds[b]);
@@ -195,7 +199,8 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials, const Capt
 
   const CsvTable& first = trials.front().table;
   const std::size_t time_col = first.column("time_s");
-  const double dt = first.rows.size() > 1 ? first.rows[1][time_col] - first.rows[0][time_col] : 0.02;
+  const double dt =
+      first.rows.size() > 1 ? first.rows[1][time_col] - first.rows[0][time_col] : 0.02;
   result.period_s = median_len * dt;
 
   // Columns by trial (every recording has the same header, but do not assume its order).
@@ -232,14 +237,16 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials, const Capt
   const auto& paper = paper_joints();
   for (auto& q : cycle.commands) {
     for (const auto& info : joint_table()) {
-      if (std::find(paper.begin(), paper.end(), info.joint) == paper.end()) q[info.joint] = overall[info.joint];
+      if (std::find(paper.begin(), paper.end(), info.joint) == paper.end())
+        q[info.joint] = overall[info.joint];
     }
     q[RHipYawPitch] = q[LHipYawPitch];
   }
   for (int k = 0; k < T; ++k) {
     for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
       const double m = model.mean[static_cast<std::size_t>(k)][c];
-      const double var = n > 1 ? (sum_sq[static_cast<std::size_t>(k)][c] - n * m * m) / (n - 1) : 0.0;
+      const double var =
+          n > 1 ? (sum_sq[static_cast<std::size_t>(k)][c] - n * m * m) / (n - 1) : 0.0;
       model.sigma[static_cast<std::size_t>(k)][c] = std::sqrt(std::max(0.0, var));
     }
   }
@@ -260,7 +267,8 @@ std::vector<RecordedTrial> load_completed_trials(const std::filesystem::path& di
                                                  std::vector<std::string>& skipped) {
   const auto path = dir / "summary.json";
   std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": missing (is " + dir.string() + " a walk recording?)");
+  if (!in)
+    throw InputError(path.string() + ": missing (is " + dir.string() + " a walk recording?)");
   try {
     summary = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {

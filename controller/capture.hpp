@@ -39,7 +39,8 @@ struct CaptureResult {
   double period_s = 0.0;  // median cycle duration
 };
 
-CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials, const CaptureOptions& options);
+CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
+                            const CaptureOptions& options);
 
 // Reads DIR/summary.json and the trials it lists; keeps those that completed their distance.
 // `skipped` receives the names of the ones left out and why.

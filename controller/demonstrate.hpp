@@ -34,8 +34,8 @@ class AccelerometerSmoother {
 // minutes there).
 struct DemonstrateSpec {
   int sessions = 1;
-  double minutes = 18.0;    // simulated minutes of each session
-  std::uint64_t seed = 1;   // the k-th run of the whole recording runs on seed + k
+  double minutes = 18.0;   // simulated minutes of each session
+  std::uint64_t seed = 1;  // the k-th run of the whole recording runs on seed + k
   // A run that reaches the end of the field ends there: the teacher picks the robot up and
   // starts again, as on the paper's 11.3 m field.
   double course_m = 11.3;

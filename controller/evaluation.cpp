@@ -12,8 +12,10 @@ namespace gaitcoach {
 namespace {
 
 std::vector<std::string> record_columns(const std::string& mode) {
-  std::vector<std::string> c{"time_s", "t", "torso_x_m", "torso_y_m", "torso_z_m",
-                             "torso_roll_rad", "torso_pitch_rad", "torso_yaw_rad"};
+  std::vector<std::string> c{"time_s",          "t",
+                             "torso_x_m",       "torso_y_m",
+                             "torso_z_m",       "torso_roll_rad",
+                             "torso_pitch_rad", "torso_yaw_rad"};
   if (mode == "full") {
     for (Joint j : paper_joints()) c.push_back(command_column(j));
     for (Joint j : paper_joints()) c.push_back(position_column(j));
@@ -65,9 +67,14 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
     const JointCommand command = done ? JointCommand{} : controller.step(frame);
     if (!done) robot.write(command);
     if (spec.record == "full" || (spec.record == "path" && (cycle % 5 == 0 || done))) {
-      std::vector<double> row{o.time_s, static_cast<double>(controller.cycle_position()),
-                              o.torso_position_m.x(), o.torso_position_m.y(), o.torso_position_m.z(),
-                              o.torso_roll_rad, o.torso_pitch_rad, o.torso_yaw_rad};
+      std::vector<double> row{o.time_s,
+                              static_cast<double>(controller.cycle_position()),
+                              o.torso_position_m.x(),
+                              o.torso_position_m.y(),
+                              o.torso_position_m.z(),
+                              o.torso_roll_rad,
+                              o.torso_pitch_rad,
+                              o.torso_yaw_rad};
       if (spec.record == "full") {
         for (Joint j : paper_joints()) row.push_back(done ? NAN : command.position_rad[j]);
         for (Joint j : paper_joints()) row.push_back(frame.joint_position_rad[j]);

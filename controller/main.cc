@@ -1,3 +1,5 @@
 #include "controller/cli/cli.hpp"
 
-int main(int argc, char** argv) { return gaitcoach::cli::run(argc, argv); }
+int main(int argc, char** argv) {
+  return gaitcoach::cli::run(argc, argv);
+}

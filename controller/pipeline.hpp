@@ -30,8 +30,8 @@ struct PipelineOptions {
   int demonstration_sessions = 2;
   int advice_rounds = 6;
   int advice_trials = 5;
-  std::string uncertainty = "default";  // recorded with the results
-  std::string db;  // results history; empty: OUT/gaitcoach.db
+  std::string uncertainty = "default";            // recorded with the results
+  std::string db;                                 // results history; empty: OUT/gaitcoach.db
   std::string run_time = "1970-01-01T00:00:00Z";  // ISO-8601, for the results history only
   void apply_quick();
 };

@@ -29,7 +29,8 @@ JointArray<double> CyclePlayer::next(const SensorFrame& frame) {
   const double frac = std::max(0.0, tau - whole);
   const int t = static_cast<int>(whole);
   position_ = ((frac < 0.5 ? t : t + 1) % cycle_.T());
-  amplitude_ = options_.ramp_cycles > 0 ? std::min(1.0, tau / (options_.ramp_cycles * cycle_.T())) : 1.0;
+  amplitude_ =
+      options_.ramp_cycles > 0 ? std::min(1.0, tau / (options_.ramp_cycles * cycle_.T())) : 1.0;
   const auto& a = cycle_.at(t);
   const auto& b = cycle_.at(t + 1);
   for (std::size_t j = 0; j < q.size(); ++j) {
@@ -51,7 +52,9 @@ namespace {
 class OpenLoopController : public CycleController {
  public:
   OpenLoopController(const WalkCycle& cycle, double cycle_s) : player_(cycle, cycle_s) {}
-  JointCommand step(const SensorFrame& frame) override { return full_stiffness(player_.next(frame)); }
+  JointCommand step(const SensorFrame& frame) override {
+    return full_stiffness(player_.next(frame));
+  }
   int cycle_position() const override { return player_.position(); }
 
  private:

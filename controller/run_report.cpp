@@ -254,7 +254,8 @@ void sensor_model(ReportBuilder& b) {
         "Sensor model over the walk cycle (the RoboCup paper's Fig. 2)",
         "Mean (line) and mean -/+ 3 sigma (band) of six sensors at each of the T = " +
             std::to_string(cycle.sensors.T()) + " timesteps of the captured walk cycle " +
-            shown_path(dir, b.run()) + ", fitted on stable walking. The anomaly gate applies a "
+            shown_path(dir, b.run()) +
+            ", fitted on stable walking. The anomaly gate applies a "
             "correction only when a reading leaves this band.");
 }
 
@@ -293,11 +294,12 @@ void joint_tracking(ReportBuilder& b, const std::optional<WalkSample>& walk) {
     return;
   }
   JointTrace trace{joint, slice(time, w), slice(cmd, w), slice(pos, w)};
-  b.add(joint_tracking_figure(trace, joint + ": command vs actual, " +
-                                         shown_path(walk->trial.file, b.run())),
+  b.add(joint_tracking_figure(
+            trace, joint + ": command vs actual, " + shown_path(walk->trial.file, b.run())),
         "joint_tracking.png", kPaperFigures,
         "Joint command vs actual trajectory (the RoboCup paper's Fig. 3)",
-        "The " + joint + " command written each control cycle (circles) and the position its "
+        "The " + joint +
+            " command written each control cycle (circles) and the position its "
             "encoder measured (triangles), and below their difference, over " +
             fixed(trace.time_s.back() - trace.time_s.front(), 1) + " s of the walk recording " +
             shown_path(walk->trial.file, b.run()) + " (seed " + std::to_string(walk->trial.seed) +
@@ -340,8 +342,9 @@ void accelerometer(ReportBuilder& b, const std::optional<WalkSample>& walk,
                    const std::optional<FallRecord>& fall) {
   const double window = b.options().window_s;
   std::vector<AccelerometerTrace> traces;
-  std::string caption = "Raw accelerometer readings AccX (forward) and AccY (left), the sensors the papers' "
-            "correction policy reads. ";
+  std::string caption =
+      "Raw accelerometer readings AccX (forward) and AccY (left), the sensors the papers' "
+      "correction policy reads. ";
   if (walk && has_accelerometer(walk->table)) {
     const auto time = walk->table.column_values("time_s");
     const double mid = time.empty() ? 0.0 : time.back() / 2.0;
@@ -363,15 +366,14 @@ void accelerometer(ReportBuilder& b, const std::optional<WalkSample>& walk,
   }
   if (traces.size() < 2) {
     b.note(std::string("Accelerometer traces: ") +
-           (traces.empty() ? "no recording with accelerometer columns" :
-                             "no recording of a fall with accelerometer columns (the film of a "
+           (traces.empty() ? "no recording with accelerometer columns"
+                           : "no recording of a fall with accelerometer columns (the film of a "
                              "fallen trial provides one when the report can re-simulate)") +
            "; the figure needs a stable walk and a fall.");
     return;
   }
-  b.add(accelerometer_figure(traces, "Accelerometer readings"), "accelerometer.png",
-        kPaperFigures, "Accelerometer: a stable walk and one losing its balance (Fig. 4)",
-        caption);
+  b.add(accelerometer_figure(traces, "Accelerometer readings"), "accelerometer.png", kPaperFigures,
+        "Accelerometer: a stable walk and one losing its balance (Fig. 4)", caption);
 }
 
 void distance(ReportBuilder& b, const std::vector<RunPolicy>& policies) {
@@ -426,8 +428,9 @@ void hip_roll(ReportBuilder& b) {
             "hip_roll_" + file_safe(name) + ".png", kPaperFigures,
             "Initial vs advised hip roll commands (Fig. 6)",
             "The LHipRoll and RHipRoll commands over one walk cycle, which make the lateral "
-            "swing: the captured cycle " + shown_path(initial, b.run()) + " (initial) and " +
-                shown_path(a, b.run()) + " after the teacher's kept advice.");
+            "swing: the captured cycle " +
+                shown_path(initial, b.run()) + " (initial) and " + shown_path(a, b.run()) +
+                " after the teacher's kept advice.");
       any = true;
     }
   }
@@ -486,9 +489,9 @@ void demonstrations(ReportBuilder& b) {
         "on its axis when it was given, coloured by the quarter of the walk cycle (T = " +
             std::to_string(p.T) + ") it fell in: " + std::to_string(p.t.size()) +
             " points from demos/zmp/demonstrations.csv" +
-            (p.t.size() > kMax ? ", thinned to every " +
-                                     std::to_string((p.t.size() + kMax - 1) / kMax) + "th" :
-                                 "") +
+            (p.t.size() > kMax
+                 ? ", thinned to every " + std::to_string((p.t.size() + kMax - 1) / kMax) + "th"
+                 : "") +
             ".");
 }
 
@@ -507,9 +510,10 @@ void advice_rounds(ReportBuilder& b, double course_cm) {
     const std::string where = file.string() + ": round " + std::to_string(i);
     if (!r.is_object()) throw InputError(where + " is not an object");
     AdviceRound a;
-    a.round = r.contains("round") && r["round"].is_number() ? r["round"].get<int>()
-                                                            : static_cast<int>(i);
-    const nlohmann::json& advice = r.contains("advice") && r["advice"].is_object() ? r["advice"] : r;
+    a.round =
+        r.contains("round") && r["round"].is_number() ? r["round"].get<int>() : static_cast<int>(i);
+    const nlohmann::json& advice =
+        r.contains("advice") && r["advice"].is_object() ? r["advice"] : r;
     a.op = text_of(advice, "operator");
     a.unit = text_of(advice, "unit");
     if (advice.contains("value") && advice["value"].is_number()) a.value = advice["value"];
@@ -581,8 +585,7 @@ void torso_paths(ReportBuilder& b, const std::vector<RunPolicy>& policies) {
               "the start, sampled every 5 control cycles. " +
               (fell == 0 ? std::string("None fell; circles mark where each trial ended.")
                          : "Crosses mark where a trial fell (" + std::to_string(fell) + " of " +
-                               std::to_string(paths.size()) +
-                               "), labelled with the trial's index" +
+                               std::to_string(paths.size()) + "), labelled with the trial's index" +
                                (fell < static_cast<int>(paths.size())
                                     ? "; circles the end of a trial that did not."
                                     : ".")));
@@ -598,8 +601,9 @@ struct Film {
 std::optional<FallRecord> films(ReportBuilder& b, const std::vector<RunPolicy>& policies) {
   std::optional<FallRecord> fall;
   if (!b.options().filmer) {
-    b.note("Filmstrips: this report was drawn without the simulation to re-run trials "
-           "(`gaitcoach report --run` draws them; `gaitcoach film` films any trial).");
+    b.note(
+        "Filmstrips: this report was drawn without the simulation to re-run trials "
+        "(`gaitcoach report --run` draws them; `gaitcoach film` films any trial).");
     return fall;
   }
   double worst_fall_cm = 1e300;
@@ -620,19 +624,18 @@ std::optional<FallRecord> films(ReportBuilder& b, const std::vector<RunPolicy>& 
     for (const auto& f : wanted) {
       const TrialResult& r = trials[static_cast<std::size_t>(f.index)];
       const long cycles = static_cast<long>(std::ceil(r.time_s / (dt > 0 ? dt : 0.02)));
-      const int every = std::max<int>(
-          b.options().film_every_cycles,
-          static_cast<int>((cycles + b.options().max_film_frames - 1) /
-                           std::max(1, b.options().max_film_frames)));
+      const int every = std::max<int>(b.options().film_every_cycles,
+                                      static_cast<int>((cycles + b.options().max_film_frames - 1) /
+                                                       std::max(1, b.options().max_film_frames)));
       FilmRequest req;
       req.evaluation_dir = p.evaluation_dir;
       req.trial_index = f.index;
       req.every_cycles = every;
-      const std::string file =
-          "film_" + file_safe(p.label) + "_" + f.which + "_trial_" + std::to_string(f.index) + ".png";
+      const std::string file = "film_" + file_safe(p.label) + "_" + f.which + "_trial_" +
+                               std::to_string(f.index) + ".png";
       req.png = b.dir() / file;
-      const std::string role = f.which == "only" ? "all trials walked the same distance"
-                                                 : "its " + f.which + " trial";
+      const std::string role =
+          f.which == "only" ? "all trials walked the same distance" : "its " + f.which + " trial";
       req.title = p.label + ", trial " + std::to_string(f.index) + ": " + role;
       FilmOutcome out;
       try {
@@ -645,11 +648,11 @@ std::optional<FallRecord> films(ReportBuilder& b, const std::vector<RunPolicy>& 
       }
       std::string caption =
           "Trial " + std::to_string(f.index) + " (seed " + std::to_string(r.seed) + ") of " +
-          p.label + " (" + role + "): " + fixed(r.distance_cm, 1) + " cm in " +
-          fixed(r.time_s, 1) + " s, " +
-          (r.fell ? "fell " + to_string(r.fall_direction) : std::string("did not fall")) +
+          p.label + " (" + role + "): " + fixed(r.distance_cm, 1) + " cm in " + fixed(r.time_s, 1) +
+          " s, " + (r.fell ? "fell " + to_string(r.fall_direction) : std::string("did not fall")) +
           ". Re-simulated from its seed and drawn every " + std::to_string(every) +
-          " control cycles (" + fixed(every * dt, 2) + " s) up to its end: the robot's "
+          " control cycles (" + fixed(every * dt, 2) +
+          " s) up to its end: the robot's "
           "collision shapes from the side (left of each pair) and from the front (right), the "
           "floor grid every 10 cm.";
       if (std::abs(out.distance_cm - r.distance_cm) > 0.05) {
@@ -659,8 +662,8 @@ std::optional<FallRecord> films(ReportBuilder& b, const std::vector<RunPolicy>& 
       }
       ReportFigure fig;
       fig.section = kFilms;
-      fig.title = p.label + ": " + (f.which == "only" ? "trial " + std::to_string(f.index)
-                                                      : f.which + " trial");
+      fig.title = p.label + ": " +
+                  (f.which == "only" ? "trial " + std::to_string(f.index) : f.which + " trial");
       fig.png = file;
       fig.caption = caption;
       b.page.figures.push_back(std::move(fig));
@@ -728,8 +731,8 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   page.commit = git_commit();
   page.course_cm = course_cm;
   for (const auto& p : policies) {
-    page.policies.push_back({p.label, p.name, p.engine, p.trained_on, summarize(p.evaluation),
-                             paper_result(p.name)});
+    page.policies.push_back(
+        {p.label, p.name, p.engine, p.trained_on, summarize(p.evaluation), paper_result(p.name)});
   }
   auto config = [&](const std::string& k, const std::string& v) {
     page.configuration.emplace_back(k, v);
@@ -737,8 +740,8 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   config("run folder", run_dir.string());
   config("seed", summary.contains("seed") ? summary["seed"].dump() : "-");
   config("course", fixed(course_cm, 1) + " cm");
-  config("quick run", summary.value("quick", false) ? "yes (a smoke run: few trials, short course)"
-                                                    : "no");
+  config("quick run",
+         summary.value("quick", false) ? "yes (a smoke run: few trials, short course)" : "no");
   config("uncertainty", text_of(summary, "uncertainty", policies.front().evaluation.uncertainty));
   std::string trials;
   for (const auto& p : policies) {

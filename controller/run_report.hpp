@@ -46,8 +46,8 @@ struct RunReportOptions {
 };
 
 struct RunReport {
-  std::filesystem::path dir;         // the report folder
-  std::filesystem::path index_html;  // dir / index.html
+  std::filesystem::path dir;                   // the report folder
+  std::filesystem::path index_html;            // dir / index.html
   std::vector<std::filesystem::path> figures;  // PNGs, relative to dir
   std::vector<std::string> notes;              // what was left out and why
 };

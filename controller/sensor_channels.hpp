@@ -11,8 +11,22 @@ namespace gaitcoach {
 // torso angles (2) and the eight FSRs. A SensorModel fits μ_s(t), σ_s(t) for each of these.
 inline constexpr int kSensorChannelCount = 16;
 enum SensorChannel : int {
-  kAccX, kAccY, kAccZ, kGyroX, kGyroY, kGyroZ, kAngleX, kAngleY,
-  kFsrLFL, kFsrLFR, kFsrLRL, kFsrLRR, kFsrRFL, kFsrRFR, kFsrRRL, kFsrRRR,
+  kAccX,
+  kAccY,
+  kAccZ,
+  kGyroX,
+  kGyroY,
+  kGyroZ,
+  kAngleX,
+  kAngleY,
+  kFsrLFL,
+  kFsrLFR,
+  kFsrLRL,
+  kFsrLRR,
+  kFsrRFL,
+  kFsrRFR,
+  kFsrRRL,
+  kFsrRRR,
 };
 
 // Column names with units: "acc_x_mps2", "gyro_y_radps", "angle_x_rad", "fsr_LFsrFL_kg", ...

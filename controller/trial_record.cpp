@@ -4,24 +4,30 @@
 
 namespace gaitcoach {
 
-std::string command_column(Joint j) { return "cmd_" + std::string(joint_name(j)) + "_rad"; }
-std::string position_column(Joint j) { return "pos_" + std::string(joint_name(j)) + "_rad"; }
+std::string command_column(Joint j) {
+  return "cmd_" + std::string(joint_name(j)) + "_rad";
+}
+std::string position_column(Joint j) {
+  return "pos_" + std::string(joint_name(j)) + "_rad";
+}
 
 std::vector<std::string> trial_columns() {
   std::vector<std::string> c{"time_s", "phase"};
   for (const auto& info : joint_table()) c.push_back(command_column(info.joint));
   for (const auto& info : joint_table()) c.push_back(position_column(info.joint));
   for (const auto& name : sensor_channel_names()) c.push_back(name);
-  for (const char* name : {"torso_x_m", "torso_y_m", "torso_z_m", "torso_roll_rad",
-                           "torso_pitch_rad", "torso_yaw_rad", "l_sole_x_m", "l_sole_y_m",
-                           "l_sole_z_m", "r_sole_x_m", "r_sole_y_m", "r_sole_z_m", "l_contact",
-                           "r_contact"}) {
+  for (const char* name :
+       {"torso_x_m", "torso_y_m", "torso_z_m", "torso_roll_rad", "torso_pitch_rad", "torso_yaw_rad",
+        "l_sole_x_m", "l_sole_y_m", "l_sole_z_m", "r_sole_x_m", "r_sole_y_m", "r_sole_z_m",
+        "l_contact", "r_contact"}) {
     c.push_back(name);
   }
   return c;
 }
 
-TrialRecorder::TrialRecorder() { table_.columns = trial_columns(); }
+TrialRecorder::TrialRecorder() {
+  table_.columns = trial_columns();
+}
 
 void TrialRecorder::add(const SensorFrame& frame, const JointCommand& command,
                         std::optional<double> phase, const Observation& truth) {

@@ -14,7 +14,9 @@ const JointArray<double>& WalkCycle::at(int t) const {
   return commands[static_cast<std::size_t>(((t % n) + n) % n)];
 }
 
-std::string cycle_joint_column(Joint j) { return std::string(joint_name(j)) + "_rad"; }
+std::string cycle_joint_column(Joint j) {
+  return std::string(joint_name(j)) + "_rad";
+}
 
 void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory& c) {
   if (c.cycle.T() == 0) throw InputError(dir.string() + ": refusing to write an empty walk cycle");
@@ -90,18 +92,20 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
                      " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
   }
   std::vector<std::size_t> columns;
-  for (const auto& info : joint_table()) columns.push_back(cycle.column(cycle_joint_column(info.joint)));
+  for (const auto& info : joint_table())
+    columns.push_back(cycle.column(cycle_joint_column(info.joint)));
   for (int t = 0; t < T; ++t) {
     JointArray<double> q{};
-    for (std::size_t j = 0; j < columns.size(); ++j) q[j] = cycle.rows[static_cast<std::size_t>(t)][columns[j]];
+    for (std::size_t j = 0; j < columns.size(); ++j)
+      q[j] = cycle.rows[static_cast<std::size_t>(t)][columns[j]];
     c.cycle.commands.push_back(q);
   }
 
   const CsvTable sensors = read_csv(dir / "sensor_model.csv");
   if (static_cast<int>(sensors.rows.size()) != T) {
     throw InputError((dir / "sensor_model.csv").string() + ": " +
-                     std::to_string(sensors.rows.size()) + " rows, cycle.json says T = " +
-                     std::to_string(T) + " (truncated file?)");
+                     std::to_string(sensors.rows.size()) +
+                     " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
   }
   std::vector<std::size_t> mean_cols, sigma_cols;
   for (const auto& name : sensor_channel_names()) {

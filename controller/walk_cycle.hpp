@@ -14,7 +14,7 @@ namespace gaitcoach {
 // a loop. Every joint is present; the papers' 12 Joints vary over the cycle, the others hold
 // their mean.
 struct WalkCycle {
-  double timestep_s = 0.02;  // the control period the cycle was captured at
+  double timestep_s = 0.02;                  // the control period the cycle was captured at
   std::vector<JointArray<double>> commands;  // T entries
 
   int T() const { return static_cast<int>(commands.size()); }

@@ -88,8 +88,8 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
   out.duration_s = truth.time_s;
   out.distance_m = truth.torso_position_m.x() - start.torso_position_m.x();
   out.lateral_drift_m = truth.torso_position_m.y() - start.torso_position_m.y();
-  out.completed = !out.fell && stop_requested_at >= 0 &&
-                  out.distance_m >= spec.distance_m - 1e-9 && engine.stopped();
+  out.completed = !out.fell && stop_requested_at >= 0 && out.distance_m >= spec.distance_m - 1e-9 &&
+                  engine.stopped();
   if (first_step_at >= 0) {
     const double end = stop_requested_at >= 0 ? stop_requested_at : truth.time_s;
     out.walking_time_s = std::max(0.0, end - first_step_at);

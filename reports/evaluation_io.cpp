@@ -13,7 +13,8 @@ nlohmann::ordered_json evaluation_to_json(const Evaluation& e, const nlohmann::j
   nlohmann::ordered_json j;
   j["policy"] = e.policy;
   j["engine"] = e.engine;
-  j["trained_on"] = e.trained_on.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(e.trained_on);
+  j["trained_on"] =
+      e.trained_on.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(e.trained_on);
   j["cycle"] = e.cycle;
   j["course_cm"] = e.course_cm;
   j["seed"] = e.seed;
@@ -58,11 +59,15 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
   Evaluation e;
   e.policy = field<std::string>(j, "policy", source);
   e.engine = j.contains("engine") && j["engine"].is_string() ? j["engine"].get<std::string>() : "";
-  e.trained_on = j.contains("trained_on") && j["trained_on"].is_string() ? j["trained_on"].get<std::string>() : "";
+  e.trained_on = j.contains("trained_on") && j["trained_on"].is_string()
+                     ? j["trained_on"].get<std::string>()
+                     : "";
   e.cycle = j.contains("cycle") && j["cycle"].is_string() ? j["cycle"].get<std::string>() : "";
   e.course_cm = field<double>(j, "course_cm", source);
   e.seed = j.contains("seed") ? field<std::uint64_t>(j, "seed", source) : 0;
-  e.uncertainty = j.contains("uncertainty") && j["uncertainty"].is_string() ? j["uncertainty"].get<std::string>() : "";
+  e.uncertainty = j.contains("uncertainty") && j["uncertainty"].is_string()
+                      ? j["uncertainty"].get<std::string>()
+                      : "";
   if (!j.contains("trials") || !j["trials"].is_array()) {
     throw InputError(source + ": missing \"trials\" array");
   }

@@ -68,16 +68,16 @@ cv::Mat frame_image(const Frame& frame, const FrameStyle& style) {
   const Eigen::Vector3d target(frame.torso_m.x(), frame.torso_m.y(), style.look_at_height_m);
   render::RenderStyle rs;
   rs.supersample = style.supersample;
-  const cv::Mat side = render::render(
-      frame.shapes,
-      render::Camera::side(target, style.elevation_rad, style.px_per_m, style.view_width_px,
-                           style.view_height_px),
-      rs);
-  const cv::Mat front = render::render(
-      frame.shapes,
-      render::Camera::front(target, style.elevation_rad, style.px_per_m, style.view_width_px,
-                            style.view_height_px),
-      rs);
+  const cv::Mat side =
+      render::render(frame.shapes,
+                     render::Camera::side(target, style.elevation_rad, style.px_per_m,
+                                          style.view_width_px, style.view_height_px),
+                     rs);
+  const cv::Mat front =
+      render::render(frame.shapes,
+                     render::Camera::front(target, style.elevation_rad, style.px_per_m,
+                                           style.view_width_px, style.view_height_px),
+                     rs);
   const double scale = text_scale(style);
   const int thick = scale > 0.6 ? 2 : 1;
   const int header = frame_header_px(style);
@@ -90,8 +90,7 @@ cv::Mat frame_image(const Frame& frame, const FrameStyle& style) {
            cv::Scalar(255, 255, 255), 2);
 
   const int baseline_y = header - 6 - static_cast<int>(std::lround(4 * scale));
-  cv::putText(out,
-              "t " + fixed(frame.time_s, 2) + " s   x " + fixed(frame.distance_cm, 1) + " cm",
+  cv::putText(out, "t " + fixed(frame.time_s, 2) + " s   x " + fixed(frame.distance_cm, 1) + " cm",
               {6, baseline_y}, kFont, scale, kText, thick, cv::LINE_AA);
   if (frame.fallen) {
     int b = 0;
@@ -129,7 +128,8 @@ cv::Mat filmstrip(const std::vector<Frame>& frames, const FilmstripOptions& opti
   }
   for (std::size_t i = 0; i < images.size(); ++i) {
     const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
-    images[i].copyTo(out(cv::Rect(kGap + c * (fw + kGap), header + kGap + r * (fh + kGap), fw, fh)));
+    images[i].copyTo(
+        out(cv::Rect(kGap + c * (fw + kGap), header + kGap + r * (fh + kGap), fw, fh)));
   }
   return out;
 }
@@ -163,9 +163,9 @@ VideoFile::VideoFile(const std::filesystem::path& path, double fps, cv::Size fra
   static std::atomic<unsigned long> counter{0};
   impl_->path = path;
   // The temporary name keeps the .avi extension: OpenCV picks the container by it.
-  impl_->tmp = path.parent_path() / ("." + path.stem().string() + ".tmp-" +
-                                     std::to_string(::getpid()) + "-" +
-                                     std::to_string(counter.fetch_add(1)) + ".avi");
+  impl_->tmp =
+      path.parent_path() / ("." + path.stem().string() + ".tmp-" + std::to_string(::getpid()) +
+                            "-" + std::to_string(counter.fetch_add(1)) + ".avi");
   impl_->size = frame_size_px;
   // FFmpeg's encoder where OpenCV has it (Debian's does); OpenCV's own MJPEG writer otherwise,
   // whose frames some decoders warn about.

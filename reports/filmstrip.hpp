@@ -24,7 +24,7 @@ struct Frame {
 };
 
 struct FrameStyle {
-  int view_width_px = 240;   // each of the two views
+  int view_width_px = 240;  // each of the two views
   int view_height_px = 280;
   double px_per_m = 400.0;
   double elevation_rad = 0.2;  // the cameras look down this much, so the floor grid shows

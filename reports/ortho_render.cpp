@@ -200,7 +200,8 @@ cv::Mat render(const std::vector<Shape>& shapes, const Camera& camera, const Ren
   cv::Mat image(H, W, CV_8UC3);
   for (int r = 0; r < H; ++r) {
     const double a = H > 1 ? static_cast<double>(r) / (H - 1) : 0.0;
-    const cv::Vec3d c = to_vec(style.background_top) * (1.0 - a) + to_vec(style.background_bottom) * a;
+    const cv::Vec3d c =
+        to_vec(style.background_top) * (1.0 - a) + to_vec(style.background_bottom) * a;
     image.row(r).setTo(cv::Scalar(c[0], c[1], c[2]));
   }
   cv::Mat depth(H, W, CV_64F, cv::Scalar(kInf));
@@ -224,15 +225,15 @@ cv::Mat render(const std::vector<Shape>& shapes, const Camera& camera, const Ren
         for (double coordinate : {p.x(), p.y()}) {
           const double k = std::round(coordinate / step);
           if (std::abs(coordinate - k * step) <= half_line) {
-            const bool major = style.major_every > 0 &&
-                               static_cast<long>(k) % style.major_every == 0;
+            const bool major =
+                style.major_every > 0 && static_cast<long>(k) % style.major_every == 0;
             color = major ? style.major_grid_color : style.grid_color;
             if (major) break;
           }
         }
-        image.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uchar>(color[0]),
-                                              cv::saturate_cast<uchar>(color[1]),
-                                              cv::saturate_cast<uchar>(color[2]));
+        image.at<cv::Vec3b>(r, c) =
+            cv::Vec3b(cv::saturate_cast<uchar>(color[0]), cv::saturate_cast<uchar>(color[1]),
+                      cv::saturate_cast<uchar>(color[2]));
         depth.at<double>(r, c) = t;
       }
     }
@@ -244,7 +245,8 @@ cv::Mat render(const std::vector<Shape>& shapes, const Camera& camera, const Ren
     const Eigen::Vector3d half = local_half_extent(s);
     double c0 = kInf, c1 = -kInf, r0 = kInf, r1 = -kInf;
     for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d local((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
+      const Eigen::Vector3d local((corner & 1 ? 1 : -1) * half.x(),
+                                  (corner & 2 ? 1 : -1) * half.y(),
                                   (corner & 4 ? 1 : -1) * half.z());
       const cv::Point2d p = cam.project(s.pose * local);
       c0 = std::min(c0, p.x);
@@ -274,9 +276,9 @@ cv::Mat render(const std::vector<Shape>& shapes, const Camera& camera, const Ren
         const double shade =
             (style.ambient + (1.0 - style.ambient) * diffuse) * (0.65 + 0.35 * facing);
         const cv::Vec3d v = base * shade;
-        image.at<cv::Vec3b>(r, c) = cv::Vec3b(cv::saturate_cast<uchar>(v[0]),
-                                              cv::saturate_cast<uchar>(v[1]),
-                                              cv::saturate_cast<uchar>(v[2]));
+        image.at<cv::Vec3b>(r, c) =
+            cv::Vec3b(cv::saturate_cast<uchar>(v[0]), cv::saturate_cast<uchar>(v[1]),
+                      cv::saturate_cast<uchar>(v[2]));
       }
     }
   }

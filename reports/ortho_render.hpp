@@ -16,9 +16,9 @@ struct Shape {
   enum class Kind { kBox, kSphere, kCapsule, kCylinder };
   Kind kind = Kind::kBox;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // shape frame in the world
-  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();     // full extents of a box
-  double radius_m = 0.0;  // sphere, capsule, cylinder
-  double length_m = 0.0;  // along the local z axis; a capsule's between its cap centres
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();    // full extents of a box
+  double radius_m = 0.0;                                   // sphere, capsule, cylinder
+  double length_m = 0.0;            // along the local z axis; a capsule's between its cap centres
   cv::Scalar color{170, 170, 170};  // BGR, lit from the front
 };
 
@@ -54,7 +54,7 @@ struct RenderStyle {
   cv::Scalar grid_color{150, 170, 155};
   cv::Scalar major_grid_color{90, 110, 95};
   double grid_step_m = 0.1;
-  int major_every = 10;            // a darker line every this many grid steps (1 m)
+  int major_every = 10;  // a darker line every this many grid steps (1 m)
   double grid_line_width_m = 0.004;
   // The direction the light travels: from above, in front of the robot and on its right, so
   // the faces both cameras see are lit.

@@ -579,8 +579,7 @@ void Axes::vline(double x, std::string label, RuleStyle style) {
   rules_.push_back({false, x, std::move(label), style});
 }
 
-void Axes::annotate(double x, double y, std::string text, std::optional<Color> color,
-                    bool below) {
+void Axes::annotate(double x, double y, std::string text, std::optional<Color> color, bool below) {
   if (!std::isfinite(x) || !std::isfinite(y)) {
     throw InputError(where(text) + ": the note's point is not finite");
   }

@@ -146,8 +146,8 @@ std::string report_html(const ReportPage& page) {
       << "</td><td class=\"l\">" << html_escape(p.engine.empty() ? "-" : p.engine)
       << "</td><td class=\"l\">" << html_escape(p.trained_on.empty() ? "-" : p.trained_on)
       << "</td><td>" << s.trials << "</td><td>" << cm(s.median_cm) << "</td><td>" << cm(s.q1_cm)
-      << "</td><td>" << cm(s.q3_cm) << "</td><td>" << cm(s.min_cm) << "</td><td>"
-      << cm(s.max_cm) << "</td><td>" << s.finished << "/" << s.trials << "</td><td class=\"l\">"
+      << "</td><td>" << cm(s.q3_cm) << "</td><td>" << cm(s.min_cm) << "</td><td>" << cm(s.max_cm)
+      << "</td><td>" << s.finished << "/" << s.trials << "</td><td class=\"l\">"
       << html_escape(p.paper.empty() ? "-" : p.paper) << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -204,12 +204,13 @@ std::string report_markdown(const ReportPage& page) {
      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& p : page.policies) {
     const DistanceSummary& s = p.summary;
-    md << "| " << md_escape(p.label) << (p.label != p.policy ? " (" + md_escape(p.policy) + ")" : "")
-       << " | " << md_escape(p.engine.empty() ? "-" : p.engine) << " | "
+    md << "| " << md_escape(p.label)
+       << (p.label != p.policy ? " (" + md_escape(p.policy) + ")" : "") << " | "
+       << md_escape(p.engine.empty() ? "-" : p.engine) << " | "
        << md_escape(p.trained_on.empty() ? "-" : p.trained_on) << " | " << s.trials << " | "
-       << cm(s.median_cm) << " | " << cm(s.q1_cm) << " | " << cm(s.q3_cm) << " | "
-       << cm(s.min_cm) << " | " << cm(s.max_cm) << " | " << s.finished << "/" << s.trials
-       << " | " << md_escape(p.paper.empty() ? "-" : p.paper) << " |\n";
+       << cm(s.median_cm) << " | " << cm(s.q1_cm) << " | " << cm(s.q3_cm) << " | " << cm(s.min_cm)
+       << " | " << cm(s.max_cm) << " | " << s.finished << "/" << s.trials << " | "
+       << md_escape(p.paper.empty() ? "-" : p.paper) << " |\n";
   }
   if (page.course_cm > 0.0) md << "\nCourse: " << cm(page.course_cm) << " cm.\n";
   for (const auto& s : sections_of(page)) {
@@ -226,7 +227,8 @@ std::string report_markdown(const ReportPage& page) {
     }
   }
   md << "\n## Configuration\n\n| | |\n|---|---|\n";
-  for (const auto& [k, v] : page.configuration) md << "| " << md_escape(k) << " | " << md_escape(v) << " |\n";
+  for (const auto& [k, v] : page.configuration)
+    md << "| " << md_escape(k) << " | " << md_escape(v) << " |\n";
   md << "| report drawn by | gaitcoach " << page.version << ", commit " << page.commit << " |\n";
   if (!page.notes.empty()) {
     md << "\n### Left out of this report\n\n";

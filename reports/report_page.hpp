@@ -31,7 +31,7 @@ struct ReportFigure {
   std::string section;  // the heading it is listed under, in order of first appearance
   std::string title;
   std::filesystem::path png;
-  std::string caption;  // what it shows, in a sentence or three
+  std::string caption;            // what it shows, in a sentence or three
   std::vector<ReportLink> links;  // its CSV, a video
 };
 

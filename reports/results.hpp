@@ -33,8 +33,9 @@ struct Evaluation {
 };
 
 // Distance statistics of an evaluation, over all trials (finished trials count with their
-// distance, the course length; `finished` counts trials that covered the course). Quartiles by linear interpolation between order statistics
-// (the "type 7" definition used by R, NumPy and most plotting libraries).
+// distance, the course length; `finished` counts trials that covered the course). Quartiles by
+// linear interpolation between order statistics (the "type 7" definition used by R, NumPy and most
+// plotting libraries).
 struct DistanceSummary {
   int trials = 0;
   int finished = 0;

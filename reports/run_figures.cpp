@@ -15,8 +15,8 @@ std::string where_of(const std::string& title) {
   return title.empty() ? "figure" : "figure '" + title + "'";
 }
 
-void check_series(const std::string& where, const std::string& series,
-                  const std::vector<double>& v, std::size_t n) {
+void check_series(const std::string& where, const std::string& series, const std::vector<double>& v,
+                  std::size_t n) {
   const std::string w = where + ", series '" + series + "'";
   if (v.size() != n) {
     throw InputError(w + ": " + std::to_string(v.size()) + " values but " + std::to_string(n) +
@@ -115,8 +115,8 @@ FigureData hip_roll_figure(const HipRollCycles& c, const std::string& title) {
   const plot::Color initial_color = plot::policy_color("open-loop");
   const plot::Color advised_color = plot::policy_color("advised");
   double lo = 1e300, hi = -1e300;
-  for (const auto* v : {&c.initial_left_rad, &c.initial_right_rad, &c.advised_left_rad,
-                        &c.advised_right_rad}) {
+  for (const auto* v :
+       {&c.initial_left_rad, &c.initial_right_rad, &c.advised_left_rad, &c.advised_right_rad}) {
     for (double x : *v) {
       lo = std::min(lo, x);
       hi = std::max(hi, x);
@@ -174,7 +174,8 @@ FigureData demonstration_figure(const DemonstrationPoints& p, const std::string&
   check_series(where, "left_y_mm", p.left_y_mm, n);
   check_series(where, "right_x_mm", p.right_x_mm, n);
   check_series(where, "right_y_mm", p.right_y_mm, n);
-  const std::size_t stride = max_points > 0 ? std::max<std::size_t>(1, (n + max_points - 1) / max_points) : 1;
+  const std::size_t stride =
+      max_points > 0 ? std::max<std::size_t>(1, (n + max_points - 1) / max_points) : 1;
 
   struct Panel {
     std::string name;
@@ -256,7 +257,8 @@ FigureData advice_rounds_figure(const std::vector<AdviceRound>& rounds, const st
   }
   for (const auto& r : rounds) {
     const std::string text =
-        r.op.empty() ? "initial" : r.op + " " + short_number(r.value) + (r.unit.empty() ? "" : " " + r.unit);
+        r.op.empty() ? "initial"
+                     : r.op + " " + short_number(r.value) + (r.unit.empty() ? "" : " " + r.unit);
     // Rejected advice below its cross, clear of the line through the kept rounds.
     ax.annotate(r.round, r.median_cm, text, std::nullopt, !r.kept);
   }
@@ -322,7 +324,8 @@ FigureData torso_path_figure(const std::string& policy, const std::vector<TorsoP
   }
   ax.vline(course_cm, "course end");
   double x_lo = 0.0;
-  for (const auto& t : paths) x_lo = std::min(x_lo, *std::min_element(t.x_cm.begin(), t.x_cm.end()));
+  for (const auto& t : paths)
+    x_lo = std::min(x_lo, *std::min_element(t.x_cm.begin(), t.x_cm.end()));
   ax.set_x_limits(x_lo - 0.02 * course_cm, std::nullopt);
   data.csv = std::move(csv);
   return data;

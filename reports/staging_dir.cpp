@@ -13,9 +13,9 @@ namespace {
 
 std::filesystem::path beside(const std::filesystem::path& dir, const std::string& what) {
   static std::atomic<unsigned long> counter{0};
-  return dir.parent_path() / ("." + dir.filename().string() + "." + what + "-" +
-                              std::to_string(::getpid()) + "-" +
-                              std::to_string(counter.fetch_add(1)));
+  return dir.parent_path() /
+         ("." + dir.filename().string() + "." + what + "-" + std::to_string(::getpid()) + "-" +
+          std::to_string(counter.fetch_add(1)));
 }
 
 }  // namespace

@@ -8,9 +8,7 @@
 #include "robot/error.hpp"
 
 namespace gaitcoach {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 FigureData trend_figure(const std::vector<TrendPoint>& points, const std::vector<TrendMark>& marks,
                         const TrendFigureOptions& options) {

@@ -16,7 +16,9 @@ struct FootCorrection {
     return left_x_mm == 0 && left_y_mm == 0 && right_x_mm == 0 && right_y_mm == 0;
   }
   std::array<double, 4> as_array() const { return {left_x_mm, left_y_mm, right_x_mm, right_y_mm}; }
-  static FootCorrection from_array(const std::array<double, 4>& a) { return {a[0], a[1], a[2], a[3]}; }
+  static FootCorrection from_array(const std::array<double, 4>& a) {
+    return {a[0], a[1], a[2], a[3]};
+  }
 };
 
 }  // namespace gaitcoach

@@ -43,17 +43,23 @@ constexpr std::array<Joint, kLolaJointCount> lola_to_joint() {
 }
 constexpr std::array<Joint, kLolaJointCount> kLolaToJoint = lola_to_joint();
 
-constexpr std::array<Joint, 12> kPaperJoints{LShoulderRoll, RShoulderRoll, LHipRoll,    RHipRoll,
-                                             LHipPitch,     RHipPitch,     LKneePitch,  RKneePitch,
-                                             LAnklePitch,   RAnklePitch,   LAnkleRoll,  RAnkleRoll};
+constexpr std::array<Joint, 12> kPaperJoints{LShoulderRoll, RShoulderRoll, LHipRoll,   RHipRoll,
+                                             LHipPitch,     RHipPitch,     LKneePitch, RKneePitch,
+                                             LAnklePitch,   RAnklePitch,   LAnkleRoll, RAnkleRoll};
 
 }  // namespace
 
-const std::array<JointInfo, kJointCount>& joint_table() { return kTable; }
+const std::array<JointInfo, kJointCount>& joint_table() {
+  return kTable;
+}
 
-const JointInfo& joint_info(Joint j) { return kTable.at(static_cast<std::size_t>(j)); }
+const JointInfo& joint_info(Joint j) {
+  return kTable.at(static_cast<std::size_t>(j));
+}
 
-std::string_view joint_name(Joint j) { return joint_info(j).name; }
+std::string_view joint_name(Joint j) {
+  return joint_info(j).name;
+}
 
 std::optional<Joint> joint_by_name(std::string_view name) {
   for (const auto& info : kTable) {
@@ -75,7 +81,9 @@ std::optional<int> lola_from_joint(Joint j) {
   return k;
 }
 
-bool is_leg_joint(Joint j) { return j >= LHipYawPitch && j <= RAnkleRoll; }
+bool is_leg_joint(Joint j) {
+  return j >= LHipYawPitch && j <= RAnkleRoll;
+}
 
 bool is_left(Joint j) {
   return joint_name(j).front() == 'L';
@@ -89,6 +97,8 @@ Joint mirror(Joint j) {
   return *joint_by_name(other);
 }
 
-const std::array<Joint, 12>& paper_joints() { return kPaperJoints; }
+const std::array<Joint, 12>& paper_joints() {
+  return kPaperJoints;
+}
 
 }  // namespace gaitcoach

@@ -52,7 +52,7 @@ struct JointInfo {
   int lola_index;  // -1 for RHipYawPitch, which LoLA does not carry
   double lower_rad;
   double upper_rad;
-  double urdf_effort_nm;    // the V50 URDF's effort value
+  double urdf_effort_nm;       // the V50 URDF's effort value
   double urdf_velocity_radps;  // the V50 URDF's velocity value
 };
 

@@ -52,7 +52,8 @@ Eigen::Isometry3d RobotModel::link_pose(const std::string& link_name,
   int li = find_link(link_name).value_or(-1);
   if (li < 0) throw InputError(source + ": the model has no link '" + link_name + "'");
   while (links[static_cast<std::size_t>(li)].parent_joint >= 0) {
-    const ModelJoint& j = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(li)].parent_joint)];
+    const ModelJoint& j =
+        joints[static_cast<std::size_t>(links[static_cast<std::size_t>(li)].parent_joint)];
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
     const double q = j.type == ModelJoint::Type::kFixed ? 0.0 : value_of(j);
     if (j.type == ModelJoint::Type::kPrismatic) {

@@ -50,7 +50,7 @@ struct ModelJoint {
 };
 
 enum class CollisionMode {
-  kModel,       // the URDF's own collision geometry (meshes load through assimp)
+  kModel,  // the URDF's own collision geometry (meshes load through assimp)
   // gaitcoach's primitive shapes, by link name, in place of all collision geometry of the links
   // our model has, and in place of collision meshes elsewhere
   kPrimitives,

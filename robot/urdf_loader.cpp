@@ -2,15 +2,15 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <fstream>
 #include <mutex>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "robot/error.hpp"
 #include "robot/model.hpp"
@@ -39,7 +39,9 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
   return t;
 }
 
-bool finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
+bool finite(const Eigen::Isometry3d& t) {
+  return t.matrix().allFinite();
+}
 
 std::filesystem::path resolve_mesh(const std::string& uri, const std::string& source,
                                    const std::string& link_name,
@@ -54,8 +56,8 @@ std::filesystem::path resolve_mesh(const std::string& uri, const std::string& so
     const auto it = options.package_paths.find(package);
     if (it == options.package_paths.end()) {
       throw InputError(source + ": link '" + link_name + "' uses mesh '" + uri +
-                       "' from unknown package '" + package + "' (give --package-path " +
-                       package + "=DIR, or --collision primitives)");
+                       "' from unknown package '" + package + "' (give --package-path " + package +
+                       "=DIR, or --collision primitives)");
     }
     return slash == std::string::npos ? it->second : it->second / rest.substr(slash + 1);
   }
@@ -105,8 +107,7 @@ std::vector<Eigen::Vector3d> load_mesh_points(const std::filesystem::path& file,
 
 CollisionShape convert_geometry(const urdf::Geometry& geometry, const urdf::Pose& origin,
                                 const std::string& source, const std::string& link_name,
-                                const std::filesystem::path& base_dir,
-                                const LoadOptions& options) {
+                                const std::filesystem::path& base_dir, const LoadOptions& options) {
   CollisionShape shape;
   shape.origin = to_isometry(origin);
   switch (geometry.type) {
@@ -190,8 +191,7 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
     console_bridge::restorePreviousOutputHandler();
     if (!parsed) {
       throw InputError(source_name + ": not a valid URDF" +
-                       (handler.first_error.empty() ? std::string()
-                                                    : ": " + handler.first_error));
+                       (handler.first_error.empty() ? std::string() : ": " + handler.first_error));
     }
   }
   if (!parsed->getRoot()) throw InputError(source_name + ": URDF has no root link");

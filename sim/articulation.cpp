@@ -10,7 +10,9 @@ namespace {
 
 constexpr double kNegligibleMassKg = 1e-3;
 
-bool moves(const ModelJoint& j) { return j.type != ModelJoint::Type::kFixed; }
+bool moves(const ModelJoint& j) {
+  return j.type != ModelJoint::Type::kFixed;
+}
 
 }  // namespace
 
@@ -23,16 +25,15 @@ std::pair<int, Eigen::Isometry3d> Articulation::locate(const std::string& link) 
   throw InputError("the simulated model has no link '" + link + "'");
 }
 
-Articulation build_articulation(const RobotModel& model,
-                                const JointArray<double>& armature_kgm2) {
+Articulation build_articulation(const RobotModel& model, const JointArray<double>& armature_kgm2) {
   const std::size_t n = model.links.size();
   std::vector<double> subtree_mass(n, 0.0);
   for (std::size_t i = n; i-- > 0;) {  // children come after parents
     subtree_mass[i] += model.links[i].mass_kg;
     const int pj = model.links[i].parent_joint;
     if (pj >= 0) {
-      subtree_mass[static_cast<std::size_t>(model.joints[static_cast<std::size_t>(pj)].parent_link)] +=
-          subtree_mass[i];
+      subtree_mass[static_cast<std::size_t>(
+          model.joints[static_cast<std::size_t>(pj)].parent_link)] += subtree_mass[i];
     }
   }
 
@@ -90,8 +91,9 @@ Articulation build_articulation(const RobotModel& model,
     const auto b = static_cast<std::size_t>(body_of_link[i]);
     const Eigen::Matrix3d r = link_in_body[i].linear();
     const Eigen::Vector3d d = link_in_body[i] * link.com_m - com[b];
-    inertia[b] += r * link.inertia_kgm2 * r.transpose() +
-                  link.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    inertia[b] +=
+        r * link.inertia_kgm2 * r.transpose() +
+        link.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   }
 
   for (const auto& info : joint_table()) {
@@ -144,12 +146,12 @@ Articulation build_articulation(const RobotModel& model,
   // Effective inertia of each joint: everything it moves, about its axis, at q = 0.
   std::vector<Eigen::Isometry3d> world(nb, Eigen::Isometry3d::Identity());
   for (std::size_t b = 1; b < nb; ++b) {
-    world[b] = world[static_cast<std::size_t>(art.bodies[b].parent_body)] *
-               art.bodies[b].parent_to_joint;
+    world[b] =
+        world[static_cast<std::size_t>(art.bodies[b].parent_body)] * art.bodies[b].parent_to_joint;
   }
-  const std::function<bool(std::size_t, std::size_t)> descends = [&](std::size_t d,
-                                                                     std::size_t a) {
-    for (int p = static_cast<int>(d); p >= 0; p = art.bodies[static_cast<std::size_t>(p)].parent_body) {
+  const std::function<bool(std::size_t, std::size_t)> descends = [&](std::size_t d, std::size_t a) {
+    for (int p = static_cast<int>(d); p >= 0;
+         p = art.bodies[static_cast<std::size_t>(p)].parent_body) {
       if (static_cast<std::size_t>(p) == a) return true;
     }
     return false;
@@ -162,8 +164,8 @@ Articulation build_articulation(const RobotModel& model,
       if (!descends(d, b)) continue;
       const SimBody& body = art.bodies[d];
       const Eigen::Isometry3d com_w = world[d] * body.body_to_com;
-      const Eigen::Matrix3d i_w = com_w.linear() * body.principal_inertia_kgm2.asDiagonal() *
-                                  com_w.linear().transpose();
+      const Eigen::Matrix3d i_w =
+          com_w.linear() * body.principal_inertia_kgm2.asDiagonal() * com_w.linear().transpose();
       const Eigen::Vector3d r = com_w.translation() - origin_w;
       const Eigen::Vector3d perp = r - r.dot(axis_w) * axis_w;
       total += axis_w.dot(i_w * axis_w) + body.mass_kg * perp.squaredNorm();

@@ -15,9 +15,9 @@ namespace gaitcoach {
 // (the official model's finger links, our massless grippers). Each body's frame for Bullet is
 // its principal centre-of-mass frame: Bullet wants a diagonal inertia.
 struct SimBody {
-  std::string owner_link;            // the model link whose frame is the body frame
-  int parent_body = -1;              // -1 for the base
-  int model_joint = -1;              // the joint into this body, -1 for the base
+  std::string owner_link;  // the model link whose frame is the body frame
+  int parent_body = -1;    // -1 for the base
+  int model_joint = -1;    // the joint into this body, -1 for the base
   double mass_kg = 0.0;
   Eigen::Vector3d principal_inertia_kgm2 = Eigen::Vector3d::Zero();
   Eigen::Isometry3d body_to_com = Eigen::Isometry3d::Identity();  // COM principal frame in body
@@ -30,7 +30,7 @@ struct SimBody {
 };
 
 struct Articulation {
-  std::vector<SimBody> bodies;  // parents before children; bodies[0] is the base
+  std::vector<SimBody> bodies;      // parents before children; bodies[0] is the base
   JointArray<int> body_of_joint{};  // the body each Nao joint moves, -1 when not simulated
   int mimic_follower_body = -1;     // RHipYawPitch's body, coupled to LHipYawPitch
   int mimic_leader_body = -1;
@@ -39,7 +39,6 @@ struct Articulation {
 };
 
 // armature(joint) is the reflected rotor inertia added about each joint's axis.
-Articulation build_articulation(const RobotModel& model,
-                                const JointArray<double>& armature_kgm2);
+Articulation build_articulation(const RobotModel& model, const JointArray<double>& armature_kgm2);
 
 }  // namespace gaitcoach

@@ -39,13 +39,15 @@ Floor::Floor(const FloorConfig& carpet, const UncertaintyConfig& u, std::uint64_
     object->setRollingFriction(carpet.rolling_friction);
     object->setSpinningFriction(carpet.spinning_friction);
     object->setRestitution(0.0);
-    object->setContactStiffnessAndDamping(carpet.contact_stiffness_npm, carpet.contact_damping_nspm);
+    object->setContactStiffnessAndDamping(carpet.contact_stiffness_npm,
+                                          carpet.contact_damping_nspm);
     shapes_.push_back(std::move(shape));
     objects_.push_back(std::move(object));
   };
 
   if (!height_field_) {
-    add_object(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0), btTransform::getIdentity());
+    add_object(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0),
+               btTransform::getIdentity());
     return;
   }
   const HeightField& h = *height_field_;

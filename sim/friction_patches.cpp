@@ -12,7 +12,8 @@ FrictionPatches FrictionPatches::generate(const PatchFrictionConfig& config,
   p.x0_m_ = area.x_min_m;
   p.y0_m_ = -area.half_width_m;
   p.patch_m_ = config.patch_m;
-  p.columns_ = std::max(1, static_cast<int>(std::ceil((area.x_max_m - area.x_min_m) / config.patch_m)));
+  p.columns_ =
+      std::max(1, static_cast<int>(std::ceil((area.x_max_m - area.x_min_m) / config.patch_m)));
   p.rows_ = std::max(1, static_cast<int>(std::ceil(2.0 * area.half_width_m / config.patch_m)));
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   p.factors_.resize(static_cast<std::size_t>(p.columns_) * static_cast<std::size_t>(p.rows_));

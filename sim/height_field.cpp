@@ -31,7 +31,8 @@ HeightField HeightField::generate(const UnevenFloorConfig& config, const FloorAr
   f.rows_ = static_cast<int>(std::ceil(2.0 * area.half_width_m / config.grid_m)) + 1;
 
   // Noise on a grid padded by the kernel's radius, so that the edges are as smooth as the middle.
-  const std::vector<double> kernel = gaussian_kernel(0.5 * config.correlation_length_m / config.grid_m);
+  const std::vector<double> kernel =
+      gaussian_kernel(0.5 * config.correlation_length_m / config.grid_m);
   const int radius = static_cast<int>(kernel.size() / 2);
   const int pw = f.columns_ + 2 * radius;
   const int ph = f.rows_ + 2 * radius;
@@ -41,22 +42,26 @@ HeightField HeightField::generate(const UnevenFloorConfig& config, const FloorAr
 
   // Separable blur: along x into `rows_blurred` (padded rows, unpadded columns), then along y.
   auto idx = [](int c, int r, int width) {
-    return static_cast<std::size_t>(r) * static_cast<std::size_t>(width) + static_cast<std::size_t>(c);
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(width) +
+           static_cast<std::size_t>(c);
   };
   std::vector<double> along_x(static_cast<std::size_t>(f.columns_) * static_cast<std::size_t>(ph));
   for (int r = 0; r < ph; ++r) {
     for (int c = 0; c < f.columns_; ++c) {
       double s = 0.0;
-      for (int k = 0; k <= 2 * radius; ++k) s += kernel[static_cast<std::size_t>(k)] * noise[idx(c + k, r, pw)];
+      for (int k = 0; k <= 2 * radius; ++k)
+        s += kernel[static_cast<std::size_t>(k)] * noise[idx(c + k, r, pw)];
       along_x[idx(c, r, f.columns_)] = s;
     }
   }
-  f.heights_m_.assign(static_cast<std::size_t>(f.columns_) * static_cast<std::size_t>(f.rows_), 0.0);
+  f.heights_m_.assign(static_cast<std::size_t>(f.columns_) * static_cast<std::size_t>(f.rows_),
+                      0.0);
   double peak = 0.0;
   for (int r = 0; r < f.rows_; ++r) {
     for (int c = 0; c < f.columns_; ++c) {
       double s = 0.0;
-      for (int k = 0; k <= 2 * radius; ++k) s += kernel[static_cast<std::size_t>(k)] * along_x[idx(c, r + k, f.columns_)];
+      for (int k = 0; k <= 2 * radius; ++k)
+        s += kernel[static_cast<std::size_t>(k)] * along_x[idx(c, r + k, f.columns_)];
       f.heights_m_[idx(c, r, f.columns_)] = s;
       peak = std::max(peak, std::abs(s));
     }

@@ -10,9 +10,9 @@ namespace gaitcoach {
 // The floor is SPL field carpet. Bullet multiplies the two bodies' friction coefficients; the
 // robot's links carry 1.0, so `friction` here is the combined coefficient foot-on-carpet.
 struct FloorConfig {
-  double friction = 0.8;            // sliding (Coulomb) coefficient, foot on carpet
-  double rolling_friction = 0.0;    // boxes do not roll; kept for other shapes
-  double spinning_friction = 0.005; // torsional friction per contact (m)
+  double friction = 0.8;                 // sliding (Coulomb) coefficient, foot on carpet
+  double rolling_friction = 0.0;         // boxes do not roll; kept for other shapes
+  double spinning_friction = 0.005;      // torsional friction per contact (m)
   double contact_stiffness_npm = 5.0e4;  // per contact point: the carpet's give
   double contact_damping_nspm = 3.0e2;
 };

@@ -35,8 +35,12 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
 
-btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btVector3 bt(const Eigen::Vector3d& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Eigen::Vector3d eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
 btTransform bt(const Eigen::Isometry3d& t) {
   const Eigen::Quaterniond q(t.linear());
   return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(t.translation()));
@@ -188,7 +192,8 @@ SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg)
     accel_bias[k] = noise_factor * config.noise.accelerometer_bias_sigma_mps2 * gauss(bias_rng);
     gyro_bias[k] = noise_factor * config.noise.gyroscope_bias_sigma_radps * gauss(bias_rng);
   }
-  for (double& b : angle_bias) b = noise_factor * config.noise.angle_bias_sigma_rad * gauss(bias_rng);
+  for (double& b : angle_bias)
+    b = noise_factor * config.noise.angle_bias_sigma_rad * gauss(bias_rng);
   if (u.factor(u.pushes) > 0 && u.pushes.force_n > 0) {
     pushes = std::make_unique<PushSchedule>(u.pushes, u.factor(u.pushes),
                                             source_stream(config.seed, "pushes"));
@@ -218,14 +223,16 @@ void SimRobot::Impl::build(const RobotModel& model) {
   {
     auto mass_rng = source_stream(config.seed, "mass");
     const UncertaintyConfig& u = config.uncertainty;
-    art = u.factor(u.mass) > 0 ? build_articulation(perturb_masses(model, u.mass, u.factor(u.mass), mass_rng), armature)
-                               : build_articulation(model, armature);
+    art = u.factor(u.mass) > 0
+              ? build_articulation(perturb_masses(model, u.mass, u.factor(u.mass), mass_rng),
+                                   armature)
+              : build_articulation(model, armature);
   }
   for (const auto& info : joint_table()) {
     if (info.joint == RHipYawPitch || info.joint == LHand || info.joint == RHand) continue;
     if (art.body_of_joint[info.joint] < 0) {
-      throw InputError(model.source + ": the model lacks the Nao joint '" +
-                       std::string(info.name) + "' that the simulation drives");
+      throw InputError(model.source + ": the model lacks the Nao joint '" + std::string(info.name) +
+                       "' that the simulation drives");
     }
   }
 
@@ -234,7 +241,7 @@ void SimRobot::Impl::build(const RobotModel& model) {
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btMultiBodyConstraintSolver>();
   world = std::make_unique<FloorFrictionWorld>(dispatcher.get(), broadphase.get(), solver.get(),
-                                              collision_config.get());
+                                               collision_config.get());
   world->setGravity(btVector3(0, 0, -kGravity));
   world->getSolverInfo().m_numIterations = config.solver_iterations;
   world->getDispatchInfo().m_deterministicOverlappingPairs = true;
@@ -254,7 +261,8 @@ void SimRobot::Impl::build(const RobotModel& model) {
     const SimBody& p = art.bodies[static_cast<std::size_t>(b.parent_body)];
     // Parent COM frame -> joint frame -> this COM frame, at q = 0.
     const Eigen::Isometry3d parent_com_to_joint = p.body_to_com.inverse() * b.parent_to_joint;
-    const Eigen::Matrix3d r_parent_com_to_com = parent_com_to_joint.linear() * b.body_to_com.linear();
+    const Eigen::Matrix3d r_parent_com_to_com =
+        parent_com_to_joint.linear() * b.body_to_com.linear();
     const Eigen::Quaterniond rot_parent_to_this(r_parent_com_to_com.transpose());
     const Eigen::Vector3d axis_in_com = b.body_to_com.linear().transpose() * b.axis;
     const Eigen::Vector3d pivot_in_parent_com = parent_com_to_joint.translation();
@@ -432,8 +440,8 @@ void SimRobot::Impl::apply_servo_torques() {
       // its torque reaches the joint only once the gear play is taken up.
       const double measured = body->getJointPos(link) + servo_error.encoder_offset_rad[j];
       const double stiffness = std::clamp(active.stiffness[j], 0.0, 1.0);
-      const double error = ServoError::through_play(active.position_rad[j] - measured,
-                                                    servo_error.backlash_rad[j]);
+      const double error =
+          ServoError::through_play(active.position_rad[j] - measured, servo_error.backlash_rad[j]);
       const double pd = p.kp * error - p.kd * qd;
       // The motor's torque-speed line: less torque the faster it already turns that way.
       double cap = stiffness * p.stall_torque_nm;
@@ -533,8 +541,8 @@ SensorFrame SimRobot::Impl::sense() {
     f.gyroscope_radps[kk] = gyro[k] + gyro_bias[kk] + noise(n.gyroscope_sigma_radps);
   }
   f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + angle_bias[0] + noise(n.angle_sigma_rad);
-  f.torso_angle_rad[1] = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + angle_bias[1] +
-                         noise(n.angle_sigma_rad);
+  f.torso_angle_rad[1] =
+      std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + angle_bias[1] + noise(n.angle_sigma_rad);
   for (std::size_t k = 0; k < kFsrCount; ++k) {
     const double mean_n = fsr_samples > 0 ? fsr_accumulated_n[k] / fsr_samples : 0.0;
     f.fsr_kg[k] = std::clamp(mean_n / kGravity + noise(n.fsr_sigma_kg), 0.0, kFsrSaturationKg);
@@ -625,7 +633,9 @@ void SimRobot::write(const JointCommand& command) {
   s.pending.push_back(c);
 }
 
-double SimRobot::cycle_s() const { return impl_->config.control_dt_s; }
+double SimRobot::cycle_s() const {
+  return impl_->config.control_dt_s;
+}
 
 GroundTruth SimRobot::ground_truth() const {
   const Impl& s = *impl_;
@@ -635,8 +645,8 @@ GroundTruth SimRobot::ground_truth() const {
   g.torso_position_m = torso.translation();
   g.torso_orientation = Eigen::Quaterniond(torso.linear());
   const Eigen::Vector3d omega = eig(s.body->getBaseOmega());
-  g.torso_velocity_mps = eig(s.body->getBaseVel()) +
-                         omega.cross(torso.translation() - eig(s.body->getBasePos()));
+  g.torso_velocity_mps =
+      eig(s.body->getBaseVel()) + omega.cross(torso.translation() - eig(s.body->getBasePos()));
   g.torso_angular_velocity_radps = omega;
   for (int f = 0; f < 2; ++f) {
     const Eigen::Vector3d sole = (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation();
@@ -650,7 +660,8 @@ GroundTruth SimRobot::ground_truth() const {
   g.torso_yaw_rad = std::atan2(r(1, 0), r(0, 0));
   const double tilt = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
   g.fallen = tilt > s.config.fall_tilt_rad || torso.translation().z() < s.config.fall_height_m;
-  for (const auto& info : joint_table()) g.joint_position_rad[info.joint] = s.joint_position(info.joint);
+  for (const auto& info : joint_table())
+    g.joint_position_rad[info.joint] = s.joint_position(info.joint);
   return g;
 }
 
@@ -664,9 +675,13 @@ std::vector<BodyPose> SimRobot::body_poses() const {
   return out;
 }
 
-double SimRobot::total_mass_kg() const { return impl_->total_mass; }
+double SimRobot::total_mass_kg() const {
+  return impl_->total_mass;
+}
 
-long SimRobot::physics_steps() const { return impl_->steps; }
+long SimRobot::physics_steps() const {
+  return impl_->steps;
+}
 
 std::uint64_t SimRobot::state_hash() const {
   const Impl& s = *impl_;

@@ -62,11 +62,13 @@ std::string number_text(double v) {
 }
 
 void check_range(const Field& field, const std::string& where) {
-  const double* v = std::get_if<double*>(&field.value) ? *std::get_if<double*>(&field.value) : nullptr;
+  const double* v =
+      std::get_if<double*>(&field.value) ? *std::get_if<double*>(&field.value) : nullptr;
   if (v == nullptr) return;
   if (!std::isfinite(*v) || *v < field.lo || *v > field.hi) {
-    throw InputError(where + ": '" + field.path() + "' = " + number_text(*v) + " is out of range [" +
-                     number_text(field.lo) + ", " + number_text(field.hi) + "]");
+    throw InputError(where + ": '" + field.path() + "' = " + number_text(*v) +
+                     " is out of range [" + number_text(field.lo) + ", " + number_text(field.hi) +
+                     "]");
   }
 }
 
@@ -77,7 +79,8 @@ void check_effective(const UncertaintyConfig& c, const std::string& where) {
     refuse("servo.kp_scatter times the scales reaches 1: a servo could lose its gain");
   }
   if (c.factor(c.friction_patches) * c.friction_patches.variation >= 1.0) {
-    refuse("friction_patches.variation times the scales reaches 1: a patch could lose its friction");
+    refuse(
+        "friction_patches.variation times the scales reaches 1: a patch could lose its friction");
   }
   if (c.factor(c.mass) * c.mass.mass_fraction >= 1.0) {
     refuse("mass.mass_fraction times the scales reaches 1: a link could lose its mass");
@@ -107,7 +110,9 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-std::string type_name(const nlohmann::json& j) { return j.type_name(); }
+std::string type_name(const nlohmann::json& j) {
+  return j.type_name();
+}
 
 }  // namespace
 
@@ -127,7 +132,8 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(spec + ": not valid JSON (" + e.what() + ")");
   }
-  if (!doc.is_object()) throw InputError(spec + ": expected a JSON object of uncertainty parameters");
+  if (!doc.is_object())
+    throw InputError(spec + ": expected a JSON object of uncertainty parameters");
 
   UncertaintyConfig c = UncertaintyConfig::defaults();
   if (const auto base = doc.find("base"); base != doc.end()) {
@@ -171,7 +177,8 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
     }
     if (!is_section(key)) throw InputError(spec + ": unknown key '" + key + "'");
     if (!value.is_object()) {
-      throw InputError(spec + ": '" + key + "' must be an object of parameters, not " + type_name(value));
+      throw InputError(spec + ": '" + key + "' must be an object of parameters, not " +
+                       type_name(value));
     }
     for (const auto& [inner, v] : value.items()) {
       Field* f = find(key, inner);

@@ -56,7 +56,7 @@ struct PatchFrictionConfig {
 struct UnevenFloorConfig {
   bool enabled = false;
   double scale = 1.0;
-  double amplitude_m = 0.0025;       // scaled
+  double amplitude_m = 0.0025;        // scaled
   double correlation_length_m = 0.2;  // distance at which the correlation falls to 1/e
   double grid_m = 0.05;               // heightfield sample spacing
 };

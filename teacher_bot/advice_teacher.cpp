@@ -10,7 +10,9 @@
 namespace gaitcoach {
 namespace {
 
-int sign_of(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
+int sign_of(double v) {
+  return v > 0 ? 1 : (v < 0 ? -1 : 0);
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -74,8 +76,8 @@ std::vector<AdviceChoice> AdviceTeacher::candidates(const SeenExecution& seen) c
   }
   const double sway = median(sway_m);
   const bool feet_catch =
-      stumbling > 0 &&
-      static_cast<double>(stumbling) >= options_.stumble_share * static_cast<double>(seen.trials.size());
+      stumbling > 0 && static_cast<double>(stumbling) >=
+                           options_.stumble_share * static_cast<double>(seen.trials.size());
   const double f = std::clamp(options_.large_sway_m / std::max(sway, 1e-12),
                               options_.min_swing_factor, options_.max_swing_factor);
   const std::string n = std::to_string(seen.trials.size());

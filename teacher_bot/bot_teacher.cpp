@@ -23,7 +23,9 @@ double beyond_deadband(double v, double deadband) {
 }
 
 // Mixes the run's seed so that the hands' noise is not the robot's noise stream.
-std::uint64_t hand_seed(std::uint64_t seed) { return seed * 0x9E3779B97F4A7C15ULL + 0x7EAC4E7ULL; }
+std::uint64_t hand_seed(std::uint64_t seed) {
+  return seed * 0x9E3779B97F4A7C15ULL + 0x7EAC4E7ULL;
+}
 
 }  // namespace
 
@@ -70,8 +72,8 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
   const double c = std::cos(seen.torso_yaw_rad), s = std::sin(seen.torso_yaw_rad);
   const Eigen::Vector3d& w = seen.torso_angular_velocity_radps;
   const std::array<double, 4> now{seen.torso_roll_rad - *usual_roll_rad_,
-                                  seen.torso_pitch_rad - *usual_pitch_rad_,
-                                  c * w.x() + s * w.y(), -s * w.x() + c * w.y()};
+                                  seen.torso_pitch_rad - *usual_pitch_rad_, c * w.x() + s * w.y(),
+                                  -s * w.x() + c * w.y()};
   const double keep =
       first ? 0.0 : (options_.perception_s > 0 ? std::exp(-dt_s / options_.perception_s) : 0.0);
   for (std::size_t i = 0; i < now.size(); ++i) {
@@ -80,8 +82,8 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
 
   const double roll_ahead_rad = perceived_[0] + options_.lookahead_s * perceived_[2];
   const double pitch_ahead_rad = perceived_[1] + options_.lookahead_s * perceived_[3];
-  const double y_mm = -options_.roll_gain_mm_per_rad *
-                      beyond_deadband(roll_ahead_rad, options_.roll_deadband_rad);
+  const double y_mm =
+      -options_.roll_gain_mm_per_rad * beyond_deadband(roll_ahead_rad, options_.roll_deadband_rad);
   const double x_mm = options_.pitch_gain_mm_per_rad *
                       beyond_deadband(pitch_ahead_rad, options_.pitch_deadband_rad);
   if (seen.fallen) {

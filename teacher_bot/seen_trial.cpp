@@ -24,11 +24,16 @@ SeenFall seen_fall(const Observation& o) {
 
 std::string to_string(SeenFall fall) {
   switch (fall) {
-    case SeenFall::kNone: return "none";
-    case SeenFall::kForward: return "forward";
-    case SeenFall::kBackward: return "backward";
-    case SeenFall::kLeft: return "left";
-    case SeenFall::kRight: return "right";
+    case SeenFall::kNone:
+      return "none";
+    case SeenFall::kForward:
+      return "forward";
+    case SeenFall::kBackward:
+      return "backward";
+    case SeenFall::kLeft:
+      return "left";
+    case SeenFall::kRight:
+      return "right";
   }
   return "none";
 }

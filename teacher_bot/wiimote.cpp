@@ -71,9 +71,9 @@ void HandModel::reset(std::uint64_t seed) {
 
 HandleAngles HandModel::move(const HandleAngles& desired, double time_s) {
   require(std::isfinite(time_s), "hand model: the time must be finite");
-  require(!started_ || time_s >= last_time_s_,
-          "hand model: time went back from " + std::to_string(last_time_s_) + " s to " +
-              std::to_string(time_s) + " s");
+  require(!started_ || time_s >= last_time_s_, "hand model: time went back from " +
+                                                   std::to_string(last_time_s_) + " s to " +
+                                                   std::to_string(time_s) + " s");
   const double dt_s = started_ ? time_s - last_time_s_ : 0.0;
 
   pending_.push_back({time_s, desired});

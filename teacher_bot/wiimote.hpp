@@ -20,7 +20,9 @@ struct HandleAngles {
   std::array<double, 4> as_array() const {
     return {nunchuk_yaw_rad, nunchuk_pitch_rad, wiimote_yaw_rad, wiimote_pitch_rad};
   }
-  static HandleAngles from_array(const std::array<double, 4>& a) { return {a[0], a[1], a[2], a[3]}; }
+  static HandleAngles from_array(const std::array<double, 4>& a) {
+    return {a[0], a[1], a[2], a[3]};
+  }
 };
 
 // The paper's scaling factor: millimetres of foot displacement per radian of handle rotation.

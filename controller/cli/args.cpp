@@ -41,8 +41,8 @@ void Args::parse(const std::vector<std::string>& argv) {
       if (s.name == name) found = &s;
     }
     if (found == nullptr) {
-      throw InputError("gaitcoach " + command_ + ": unknown flag '--" + name +
-                       "' (see gaitcoach " + command_ + " --help)");
+      throw InputError("gaitcoach " + command_ + ": unknown flag '--" + name + "' (see gaitcoach " +
+                       command_ + " --help)");
     }
     std::string value;
     if (found->value_name.empty()) {
@@ -105,8 +105,8 @@ double Args::number(const std::string& name) const {
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || errno != 0 || !std::isfinite(v)) {
-    throw InputError("gaitcoach " + command_ + ": --" + name + " expects a number, got '" +
-                     text + "'");
+    throw InputError("gaitcoach " + command_ + ": --" + name + " expects a number, got '" + text +
+                     "'");
   }
   return v;
 }
@@ -130,8 +130,8 @@ long Args::integer(const std::string& name, long min_value, long max_value) cons
   }
   if (v < min_value || v > max_value) {
     throw InputError("gaitcoach " + command_ + ": --" + name + " must be between " +
-                     std::to_string(min_value) + " and " + std::to_string(max_value) +
-                     ", got " + text);
+                     std::to_string(min_value) + " and " + std::to_string(max_value) + ", got " +
+                     text);
   }
   return v;
 }
@@ -143,8 +143,8 @@ std::string Args::choice(const std::string& name, const std::vector<std::string>
   }
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
-  throw InputError("gaitcoach " + command_ + ": --" + name + " must be one of " + list +
-                   ", got '" + v + "'");
+  throw InputError("gaitcoach " + command_ + ": --" + name + " must be one of " + list + ", got '" +
+                   v + "'");
 }
 
 std::string Args::help_text(const std::string& summary, const std::string& usage) const {
@@ -152,8 +152,10 @@ std::string Args::help_text(const std::string& summary, const std::string& usage
   out << "usage: gaitcoach " << command_ << " " << usage << "\n\n" << summary << "\n\nflags:\n";
   for (const auto& s : specs_) {
     std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
-    if (left.size() < 30) left.resize(30, ' ');
-    else left += "\n" + std::string(30, ' ');
+    if (left.size() < 30)
+      left.resize(30, ' ');
+    else
+      left += "\n" + std::string(30, ' ');
     out << left << s.help;
     if (!s.default_value.empty()) out << " (default: " << s.default_value << ")";
     if (s.repeatable) out << " (repeatable)";

@@ -11,18 +11,9 @@ namespace gaitcoach::cli {
 
 std::vector<Command> all_commands() {
   return {
-      stand_command(),
-      walk_command(),
-      capture_command(),
-      demonstrate_command(),
-      train_command(),
-      evaluate_command(),
-      report_command(),
-      film_command(),
-      pipeline_command(),
-      regress_command(),
-      sim_robot_command(),
-      run_command(),
+      stand_command(),    walk_command(),     capture_command(),   demonstrate_command(),
+      train_command(),    evaluate_command(), report_command(),    film_command(),
+      pipeline_command(), regress_command(),  sim_robot_command(), run_command(),
   };
 }
 
@@ -35,7 +26,8 @@ namespace {
 void print_overview(std::ostream& out) {
   out << "usage: gaitcoach COMMAND [FLAGS]\n\n"
          "gaitcoach teaches a Nao humanoid a more stable walk, unattended: it records a walk\n"
-         "engine, plays its walk cycle back, lets a synthetic teacher advise and correct it, learns\n"
+         "engine, plays its walk cycle back, lets a synthetic teacher advise and correct it, "
+         "learns\n"
          "a correction policy, and measures distance walked before falling, on a Bullet Nao or on\n"
          "the real robot over LoLA.\n\ncommands:\n";
   for (const auto& c : all_commands()) {

@@ -11,7 +11,8 @@ namespace {
 int run_capture(const Args& args) {
   std::vector<std::string> dirs = args.all("trials");
   for (const auto& p : args.positional()) dirs.push_back(p);
-  if (dirs.empty()) throw InputError("gaitcoach capture: give --trials DIR (a `gaitcoach walk` output)");
+  if (dirs.empty())
+    throw InputError("gaitcoach capture: give --trials DIR (a `gaitcoach walk` output)");
   CaptureOptions options;
   options.T = static_cast<int>(args.integer("T", 0, 10000));
   options.skip_cycles = static_cast<int>(args.integer("skip-cycles", 0, 100));

@@ -68,12 +68,13 @@ int run_demonstrate(const Args& args) {
       });
   if (tty) std::cerr << "\n";
 
-  const DemoDirectory demo = demo_directory(recording, teacher, spec, config.control_dt_s,
-                                            cycle.cycle.T(), relative_cycle_dir(out_dir, cycle_path));
+  const DemoDirectory demo =
+      demo_directory(recording, teacher, spec, config.control_dt_s, cycle.cycle.T(),
+                     relative_cycle_dir(out_dir, cycle_path));
   save_demo_directory(out_dir, demo);
 
-  std::cout << spec.sessions << " session(s) of " << spec.minutes << " min: "
-            << recording.runs.size() << " runs, " << recording.falls() << " falls, "
+  std::cout << spec.sessions << " session(s) of " << spec.minutes
+            << " min: " << recording.runs.size() << " runs, " << recording.falls() << " falls, "
             << recording.demonstrations.size() << " points; wrote "
             << (out_dir / "demonstrations.csv").string() << "\n";
   return 0;

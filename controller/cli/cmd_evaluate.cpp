@@ -38,17 +38,23 @@ int run_evaluate(const Args& args) {
   History history = History::open(db);  // open first: a bad database fails before hours of work
 
   const bool tty = isatty(STDERR_FILENO);
-  EvaluationRun run = evaluate(*policy, sim_factory(model, config), spec,
-                               [&](std::size_t d, std::size_t n) {
-                                 if (tty) std::cerr << "\revaluate " << policy_name << ": " << d << "/" << n << " trials" << (d == n ? "\n" : "") << std::flush;
-                               });
+  EvaluationRun run =
+      evaluate(*policy, sim_factory(model, config), spec, [&](std::size_t d, std::size_t n) {
+        if (tty)
+          std::cerr << "\revaluate " << policy_name << ": " << d << "/" << n << " trials"
+                    << (d == n ? "\n" : "") << std::flush;
+      });
   run.evaluation.cycle = cycle_dir.string();
-  run.evaluation.engine = cycle.info.value("engine", nlohmann::json("")).is_string() ? cycle.info.value("engine", std::string()) : "";
+  run.evaluation.engine = cycle.info.value("engine", nlohmann::json("")).is_string()
+                              ? cycle.info.value("engine", std::string())
+                              : "";
   run.evaluation.uncertainty = args.declared("uncertainty") ? args.str("uncertainty") : "default";
   if (const auto t = args.maybe("trained-on")) run.evaluation.trained_on = *t;
 
-  nlohmann::json extra = {{"gaitcoach", version()}, {"commit", git_commit()},
-                          {"timed_out", 0}, {"control_dt_s", config.control_dt_s},
+  nlohmann::json extra = {{"gaitcoach", version()},
+                          {"commit", git_commit()},
+                          {"timed_out", 0},
+                          {"control_dt_s", config.control_dt_s},
                           {"physics_dt_s", config.physics_dt_s}};
   int timed_out = 0;
   for (std::size_t i = 0; i < run.trials.size(); ++i) {
@@ -65,11 +71,15 @@ int run_evaluate(const Args& args) {
   RunInfo info;
   info.run_time = iso_now();
   info.git_commit = git_commit();
-  nlohmann::ordered_json cfg = {{"cycle", cycle_dir.string()}, {"policy", policy_name},
+  nlohmann::ordered_json cfg = {{"cycle", cycle_dir.string()},
+                                {"policy", policy_name},
                                 {"policy_dir", policy_dir ? policy_dir->string() : ""},
-                                {"trials", spec.trials}, {"course_m", spec.course_m},
-                                {"seed", spec.seed}, {"uncertainty", run.evaluation.uncertainty},
-                                {"physics_dt_s", config.physics_dt_s}, {"control_dt_s", config.control_dt_s}};
+                                {"trials", spec.trials},
+                                {"course_m", spec.course_m},
+                                {"seed", spec.seed},
+                                {"uncertainty", run.evaluation.uncertainty},
+                                {"physics_dt_s", config.physics_dt_s},
+                                {"control_dt_s", config.control_dt_s}};
   info.config_hash = config_hash(cfg.dump());
   info.scenario = args.str("scenario");
   info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
@@ -89,13 +99,16 @@ Command evaluate_command() {
   Command c;
   c.name = "evaluate";
   c.summary = "measure distance walked before falling over seeded trials";
-  c.usage = "--cycle CYCLE_DIR --policy NAME [--trials 10] [--course 11.3] [--seed S] [--threads N] --out DIR";
+  c.usage =
+      "--cycle CYCLE_DIR --policy NAME [--trials 10] [--course 11.3] [--seed S] [--threads N] "
+      "--out DIR";
   c.description =
       "Each trial plays the cycle with the policy until the robot falls or its torso has covered\n"
       "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
       "appends the run to the results history (an SQLite database).";
   c.flags = {{"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
-             {"policy", "NAME", "open-loop, advised, closed-loop, sensor-joint or hand-tuned", "open-loop"},
+             {"policy", "NAME", "open-loop, advised, closed-loop, sensor-joint or hand-tuned",
+              "open-loop"},
              {"policy-dir", "DIR", "the learned policy (closed-loop, sensor-joint)", ""},
              {"trials", "N", "number of seeded trials", "10"},
              {"course", "M", "course length in metres", "11.3"},

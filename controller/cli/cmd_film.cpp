@@ -15,7 +15,8 @@ int run_film(const Args& args) {
   const std::filesystem::path out = args.str("out");
   if (out.empty()) throw InputError("gaitcoach film: give --out FILE.png");
   if (out.extension() != ".png") {
-    throw InputError("--out '" + out.string() + "': the filmstrip is a PNG, its name must end in .png");
+    throw InputError("--out '" + out.string() +
+                     "': the filmstrip is a PNG, its name must end in .png");
   }
   // Checked before minutes of simulation, not after.
   auto check_dir = [](const std::filesystem::path& file, const char* flag) {

@@ -46,7 +46,9 @@ int run_pipeline_command(const Args& args) {
 Command pipeline_command() {
   Command c;
   c.name = "pipeline";
-  c.summary = "run the papers' whole study unattended: record, capture, advise, demonstrate, train, evaluate";
+  c.summary =
+      "run the papers' whole study unattended: record, capture, advise, demonstrate, train, "
+      "evaluate";
   c.usage = "--out DIR [--quick] [--seed S] [--threads N]";
   c.description =
       "Records both walk engines, captures their walk cycles, lets the synthetic teacher advise\n"

@@ -16,15 +16,16 @@ namespace {
 std::string summary_markdown(const std::vector<Evaluation>& evaluations) {
   std::ostringstream md;
   md << "# Distance before falling\n\n"
-     << "| policy | engine | trials | median (cm) | q1 (cm) | q3 (cm) | min (cm) | max (cm) | finished |\n"
+     << "| policy | engine | trials | median (cm) | q1 (cm) | q3 (cm) | min (cm) | max (cm) | "
+        "finished |\n"
      << "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   md.setf(std::ios::fixed);
   md.precision(1);
   for (const auto& e : evaluations) {
     const DistanceSummary s = summarize(e);
     md << "| " << e.policy << " | " << (e.engine.empty() ? "-" : e.engine) << " | " << s.trials
-       << " | " << s.median_cm << " | " << s.q1_cm << " | " << s.q3_cm << " | " << s.min_cm
-       << " | " << s.max_cm << " | " << s.finished << "/" << s.trials << " |\n";
+       << " | " << s.median_cm << " | " << s.q1_cm << " | " << s.q3_cm << " | " << s.min_cm << " | "
+       << s.max_cm << " | " << s.finished << "/" << s.trials << " |\n";
   }
   return md.str();
 }

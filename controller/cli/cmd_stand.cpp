@@ -21,7 +21,8 @@ int run_stand(const Args& args) {
 
   const auto cycles = static_cast<long>(std::lround(seconds / robot.cycle_s()));
   // Sensor averages over the last second, once the robot has settled.
-  const long average_from = std::max(0L, cycles - static_cast<long>(std::lround(1.0 / robot.cycle_s())));
+  const long average_from =
+      std::max(0L, cycles - static_cast<long>(std::lround(1.0 / robot.cycle_s())));
   std::array<double, 3> accel{};
   double fsr_total = 0.0;
   long averaged = 0;
@@ -36,7 +37,8 @@ int run_stand(const Args& args) {
       fell_at = frame.time_s;
     }
     if (k >= average_from) {
-      for (int a = 0; a < 3; ++a) accel[static_cast<std::size_t>(a)] += frame.accelerometer_mps2[static_cast<std::size_t>(a)];
+      for (int a = 0; a < 3; ++a)
+        accel[static_cast<std::size_t>(a)] += frame.accelerometer_mps2[static_cast<std::size_t>(a)];
       for (double v : frame.fsr_kg) fsr_total += v;
       ++averaged;
     }
@@ -46,7 +48,8 @@ int run_stand(const Args& args) {
   for (auto& a : accel) a /= static_cast<double>(averaged);
   fsr_total /= static_cast<double>(averaged);
   const GroundTruth truth = robot.ground_truth();
-  const double steps_per_second = static_cast<double>(robot.physics_steps()) / std::max(wall_s, 1e-9);
+  const double steps_per_second =
+      static_cast<double>(robot.physics_steps()) / std::max(wall_s, 1e-9);
 
   if (args.has("json")) {
     nlohmann::ordered_json j;
@@ -81,13 +84,17 @@ Command stand_command() {
   Command c;
   c.name = "stand";
   c.summary = "stand the simulated Nao on carpet and report how it stands";
-  c.usage = "--seconds S [--urdf FILE] [--package-path NAME=DIR]... [--collision MODE] [--seed N] [--json]";
+  c.usage =
+      "--seconds S [--urdf FILE] [--package-path NAME=DIR]... [--collision MODE] [--seed N] "
+      "[--json]";
   c.description =
       "Puts the Nao in a slightly bent-knee posture on the carpet floor and holds it with its\n"
       "servos. Exits 0 when it stood the whole time, 1 when it fell.";
   c.flags = {{"seconds", "S", "simulated seconds to stand", "10"},
-             {"json", "", "print one JSON object: fallen, seconds, torso_height_m, total_mass_kg, "
-                          "fsr_total_kg, accelerometer, steps_per_second", ""}};
+             {"json", "",
+              "print one JSON object: fallen, seconds, torso_height_m, total_mass_kg, "
+              "fsr_total_kg, accelerometer, steps_per_second",
+              ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_stand;

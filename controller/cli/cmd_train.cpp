@@ -5,8 +5,8 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/demonstration.hpp"
 #include "controller/train.hpp"
-#include "robot/kinematics.hpp"
 #include "robot/error.hpp"
+#include "robot/kinematics.hpp"
 
 namespace gaitcoach::cli {
 namespace {

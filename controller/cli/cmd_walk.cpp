@@ -6,9 +6,9 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/sim_factory.hpp"
 #include "controller/parallel.hpp"
 #include "controller/walk_recording.hpp"
-#include "controller/cli/sim_factory.hpp"
 #include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"
@@ -54,9 +54,12 @@ int run_walk(const Args& args) {
   std::vector<std::uint64_t> seeds;
   for (long i = 0; i < trials; ++i) seeds.push_back(seed + static_cast<std::uint64_t>(i));
   const bool tty = isatty(STDERR_FILENO);
-  const auto outcomes = run_walk_trials(factory, spec, seeds, threads, [&](std::size_t d, std::size_t n) {
-    if (tty) std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "") << std::flush;
-  });
+  const auto outcomes =
+      run_walk_trials(factory, spec, seeds, threads, [&](std::size_t d, std::size_t n) {
+        if (tty)
+          std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "")
+                    << std::flush;
+      });
 
   nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s}};
   const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra);
@@ -87,14 +90,16 @@ Command walk_command() {
       "distance, then stops and stands. Writes DIR/trial_NNN.csv (one row per control cycle:\n"
       "commands, measured joints, sensors, ground truth, the engine's phase; docs/recordings.md)\n"
       "and DIR/summary.json.";
-  c.flags = {{"engine", "NAME", "zmp (preview control, the papers' W2) or sine (open loop, W1)", "zmp"},
-             {"speed", "V", "forward speed in m/s", "0.1"},
-             {"distance", "D", "metres to walk in each trial", "3"},
-             {"trials", "N", "number of seeded trials", "10"},
-             {"threads", "N", "trials run in parallel on this many threads", std::to_string(default_threads())},
-             {"max-seconds", "S", "simulated time limit per trial", "120"},
-             {"param", "NAME=VALUE", "override an engine parameter", "", true},
-             {"out", "DIR", "output directory", ""}};
+  c.flags = {
+      {"engine", "NAME", "zmp (preview control, the papers' W2) or sine (open loop, W1)", "zmp"},
+      {"speed", "V", "forward speed in m/s", "0.1"},
+      {"distance", "D", "metres to walk in each trial", "3"},
+      {"trials", "N", "number of seeded trials", "10"},
+      {"threads", "N", "trials run in parallel on this many threads",
+       std::to_string(default_threads())},
+      {"max-seconds", "S", "simulated time limit per trial", "120"},
+      {"param", "NAME=VALUE", "override an engine parameter", "", true},
+      {"out", "DIR", "output directory", ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_walk;

@@ -10,8 +10,8 @@ namespace gaitcoach::cli {
 
 struct Command {
   std::string name;
-  std::string summary;  // one line for `gaitcoach --help`
-  std::string usage;    // after `gaitcoach NAME`
+  std::string summary;      // one line for `gaitcoach --help`
+  std::string usage;        // after `gaitcoach NAME`
   std::string description;  // a paragraph for `gaitcoach NAME --help`
   std::vector<FlagSpec> flags;
   std::function<int(const Args&)> run;

@@ -36,8 +36,7 @@ std::vector<FlagSpec> sim_flags() {
   return {
       {"seed", "N", "seed of every random source in the simulation", "1"},
       {"physics-dt", "S", "physics step in seconds", "0.001"},
-      {"control-dt", "S", "control cycle in seconds (0.02 ALMotion, 0.01 DCM, 0.012 LoLA)",
-       "0.02"},
+      {"control-dt", "S", "control cycle in seconds (0.02 ALMotion, 0.01 DCM, 0.012 LoLA)", "0.02"},
       {"no-noise", "", "switch sensor noise off", ""},
       {"uncertainty", "SPEC",
        "none (a perfect world), default, or a JSON file of uncertainty parameters "

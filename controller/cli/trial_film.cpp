@@ -25,7 +25,8 @@ cv::Scalar part_color(const std::string& link) {
   const bool left = (!link.empty() && link[0] == 'L') || link.rfind("l_", 0) == 0;
   const bool right = (!link.empty() && link[0] == 'R') || link.rfind("r_", 0) == 0;
   const bool foot = link.find("ankle") != std::string::npos ||
-                    link.find("Ankle") != std::string::npos || link.find("sole") != std::string::npos;
+                    link.find("Ankle") != std::string::npos ||
+                    link.find("sole") != std::string::npos;
   if (left) return foot ? cv::Scalar(150, 90, 20) : cv::Scalar(220, 150, 60);
   if (right) return foot ? cv::Scalar(20, 90, 170) : cv::Scalar(60, 150, 235);
   if (link.find("Head") != std::string::npos) return {235, 235, 235};
@@ -136,10 +137,11 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
                      const SimConfig& base_config, const TrialFilmOptions& options) {
   const fs::path json_path = evaluation_dir / "evaluation.json";
   const Evaluation evaluation = read_evaluation(evaluation_dir);
-  if (evaluation.trials.empty()) throw InputError(json_path.string() + ": the evaluation has no trials");
+  if (evaluation.trials.empty())
+    throw InputError(json_path.string() + ": the evaluation has no trials");
   if (index < 0 || index >= static_cast<int>(evaluation.trials.size())) {
-    throw InputError("--index " + std::to_string(index) + " is out of range: " +
-                     json_path.string() + " holds trials 0 to " +
+    throw InputError("--index " + std::to_string(index) +
+                     " is out of range: " + json_path.string() + " holds trials 0 to " +
                      std::to_string(evaluation.trials.size() - 1));
   }
   if (options.every_cycles < 1) throw InputError("--every must be at least 1");
@@ -157,7 +159,8 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
       config.physics_dt_s = extra["physics_dt_s"];
     }
   }
-  if (!evaluation.uncertainty.empty()) config.uncertainty = load_uncertainty(evaluation.uncertainty);
+  if (!evaluation.uncertainty.empty())
+    config.uncertainty = load_uncertainty(evaluation.uncertainty);
 
   const fs::path cycle_dir = find_cycle_dir(evaluation_dir, evaluation.cycle);
   const CycleDirectory cycle = load_cycle_directory(cycle_dir);
@@ -185,8 +188,8 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
   std::unique_ptr<film::VideoFile> video;
   const film::FrameStyle& vs = options.video_style;
   if (options.video) {
-    video = std::make_unique<film::VideoFile>(*options.video, 1.0 / (video_every * config.control_dt_s),
-                                              film::frame_size(vs));
+    video = std::make_unique<film::VideoFile>(
+        *options.video, 1.0 / (video_every * config.control_dt_s), film::frame_size(vs));
   }
   std::vector<film::Frame> strip;
   auto frame_of = [&](long cycle_index, const SimRobot& robot) {
@@ -227,12 +230,14 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
   EvaluatedTrial trial = run_evaluation_trial(*controller, filmed, spec, recorded.seed);
 
   // The last moment (the fall, or the course end) is always in the film.
-  if (cycles > 0 && ((options.png && last_strip != cycles - 1) || (video && last_video != cycles - 1))) {
+  if (cycles > 0 &&
+      ((options.png && last_strip != cycles - 1) || (video && last_video != cycles - 1))) {
     film::Frame f = frame_of(cycles - 1, sim);
     if (video && last_video != cycles - 1) {
       // Hold the last picture for a second, so a player shows how the trial ended.
       const cv::Mat image = film::frame_image(f, vs);
-      for (int k = 0; k < std::max(1, static_cast<int>(1.0 / (video_every * config.control_dt_s))); ++k) {
+      for (int k = 0; k < std::max(1, static_cast<int>(1.0 / (video_every * config.control_dt_s)));
+           ++k) {
         video->add(image);
       }
     }
@@ -250,13 +255,13 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
                                            " (seed " + std::to_string(recorded.seed) + ")"
                                      : options.title;
     char sub[256];
-    std::snprintf(sub, sizeof sub,
-                  "%.1f cm in %.2f s, %s; a frame every %d cycles (%.2f s); side view left, "
-                  "front view right",
-                  out.distance_cm, out.time_s,
-                  out.fell ? ("fell " + to_string(trial.result.fall_direction)).c_str()
-                           : "did not fall",
-                  options.every_cycles, options.every_cycles * config.control_dt_s);
+    std::snprintf(
+        sub, sizeof sub,
+        "%.1f cm in %.2f s, %s; a frame every %d cycles (%.2f s); side view left, "
+        "front view right",
+        out.distance_cm, out.time_s,
+        out.fell ? ("fell " + to_string(trial.result.fall_direction)).c_str() : "did not fall",
+        options.every_cycles, options.every_cycles * config.control_dt_s);
     fo.subtitle = sub;
     fo.columns = options.columns;
     fo.frame = options.strip_style;

@@ -18,10 +18,10 @@ namespace gaitcoach::cli {
 // physics steps when recorded), so it is the same trial, and drawn from the simulated bodies'
 // poses with the model's collision shapes.
 struct TrialFilmOptions {
-  int every_cycles = 25;                     // filmstrip: one frame every N control cycles
-  std::optional<std::filesystem::path> png;  // the filmstrip
-  std::optional<std::filesystem::path> video;  // .avi, Motion-JPEG, a frame every video_every
-  int video_every = 0;                         // 0: the cycles of 1/25 s (real time at 25 fps)
+  int every_cycles = 25;                            // filmstrip: one frame every N control cycles
+  std::optional<std::filesystem::path> png;         // the filmstrip
+  std::optional<std::filesystem::path> video;       // .avi, Motion-JPEG, a frame every video_every
+  int video_every = 0;                              // 0: the cycles of 1/25 s (real time at 25 fps)
   std::optional<std::filesystem::path> policy_dir;  // for learned policies, else evaluation.json's
   double max_time_s = 600.0;
   int columns = 6;

@@ -56,7 +56,8 @@ void BM_EvaluateOpenLoopTenTrials(benchmark::State& state) {
     for (const auto& t : run.evaluation.trials) simulated_s += t.time_s;
     benchmark::DoNotOptimize(run);
   }
-  state.counters["simulated_s_per_evaluation"] = simulated_s / static_cast<double>(state.iterations());
+  state.counters["simulated_s_per_evaluation"] =
+      simulated_s / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_EvaluateOpenLoopTenTrials)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 

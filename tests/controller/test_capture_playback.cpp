@@ -176,7 +176,8 @@ TEST(Playback, RepeatsTheCycleExactly) {
   const int first = 10;  // 0.2 s of blending at 20 ms
   ASSERT_EQ(positions[static_cast<std::size_t>(first)], 0);
   for (int k = first; k < first + 2 * T; ++k) {
-    EXPECT_EQ(commands[static_cast<std::size_t>(k)], commands[static_cast<std::size_t>(k + T)]) << k;
+    EXPECT_EQ(commands[static_cast<std::size_t>(k)], commands[static_cast<std::size_t>(k + T)])
+        << k;
     EXPECT_EQ(positions[static_cast<std::size_t>(k)], (k - first) % T);
     EXPECT_EQ(commands[static_cast<std::size_t>(k)], c.cycle.at(k - first));
   }

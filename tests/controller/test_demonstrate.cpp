@@ -292,9 +292,9 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
   EXPECT_EQ(absent.status, 2);
   EXPECT_FALSE(fs::exists(dir / "nothing"));
   // The teacher's rule from the command line: a negative gain is refused before any simulation.
-  const auto negative = testing::run_gaitcoach("demonstrate --cycle " + (dir / "cycle").string() +
-                                               " --teacher-gain -5 --out " +
-                                               (dir / "nothing").string());
+  const auto negative =
+      testing::run_gaitcoach("demonstrate --cycle " + (dir / "cycle").string() +
+                             " --teacher-gain -5 --out " + (dir / "nothing").string());
   EXPECT_EQ(negative.status, 2) << negative.err;
   EXPECT_THAT(negative.err, ::testing::StartsWith("error:"));
   EXPECT_FALSE(fs::exists(dir / "nothing"));

@@ -92,32 +92,24 @@ TEST(TrialCsv, RoundTripsExactly) {
 
 TEST(TrialCsv, BadInputNamesFileLineAndColumn) {
   const auto dir = testing::temp_dir("trial-csv-bad");
-  {
-    std::ofstream(dir / "short.csv") << "a,b\n1,2\n3\n";
-  }
+  { std::ofstream(dir / "short.csv") << "a,b\n1,2\n3\n"; }
   try {
     read_csv(dir / "short.csv");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("short.csv:3"), std::string::npos) << e.what();
   }
-  {
-    std::ofstream(dir / "word.csv") << "a,b\n1,x\n";
-  }
+  { std::ofstream(dir / "word.csv") << "a,b\n1,x\n"; }
   try {
     read_csv(dir / "word.csv");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("column 'b'"), std::string::npos) << e.what();
   }
-  {
-    std::ofstream(dir / "nan.csv") << "a\nnan\n";
-  }
+  { std::ofstream(dir / "nan.csv") << "a\nnan\n"; }
   EXPECT_THROW(read_csv(dir / "nan.csv"), InputError);
   EXPECT_THROW(read_csv(dir / "missing.csv"), InputError);
-  {
-    std::ofstream(dir / "cols.csv") << "a,b\n1,2\n";
-  }
+  { std::ofstream(dir / "cols.csv") << "a,b\n1,2\n"; }
   EXPECT_THROW(read_trial(dir / "cols.csv"), InputError);
 }
 

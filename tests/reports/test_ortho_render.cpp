@@ -62,14 +62,14 @@ TEST(OrthoRender, ForwardIsRightInTheSideViewAndLeftIsRightInTheFrontView) {
   // A box 0.3 m ahead of the target appears right of centre from the side; a box 0.3 m to the
   // robot's left appears right of centre from the front.
   const cv::Scalar green(0, 200, 0);
-  const cv::Mat side = render::render({box_at({0.3, 0.0, 0.5}, 0.1, green)},
-                                      render::Camera::side({0, 0, 0.5}, 0.0, 100.0, 100, 100),
-                                      plain());
+  const cv::Mat side =
+      render::render({box_at({0.3, 0.0, 0.5}, 0.1, green)},
+                     render::Camera::side({0, 0, 0.5}, 0.0, 100.0, 100, 100), plain());
   EXPECT_TRUE(is_green(side.at<cv::Vec3b>(50, 80)));
   EXPECT_TRUE(is_background(side.at<cv::Vec3b>(50, 20)));
-  const cv::Mat front = render::render({box_at({0.0, 0.3, 0.5}, 0.1, green)},
-                                       render::Camera::front({0, 0, 0.5}, 0.0, 100.0, 100, 100),
-                                       plain());
+  const cv::Mat front =
+      render::render({box_at({0.0, 0.3, 0.5}, 0.1, green)},
+                     render::Camera::front({0, 0, 0.5}, 0.0, 100.0, 100, 100), plain());
   EXPECT_TRUE(is_green(front.at<cv::Vec3b>(50, 80)));
   EXPECT_TRUE(is_background(front.at<cv::Vec3b>(50, 20)));
 }
@@ -93,8 +93,8 @@ TEST(OrthoRender, CapsuleHasRoundEndsAndIsShadedByItsNormal) {
   // A capsule along x (rotated from its local z): radius 0.1 m, 0.4 m between cap centres.
   render::Shape c;
   c.kind = render::Shape::Kind::kCapsule;
-  c.pose = Eigen::Translation3d(0.0, 0.0, 0.5) *
-           Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitY());
+  c.pose =
+      Eigen::Translation3d(0.0, 0.0, 0.5) * Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitY());
   c.radius_m = 0.1;
   c.length_m = 0.4;
   c.color = cv::Scalar(0, 200, 0);

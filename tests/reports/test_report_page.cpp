@@ -46,8 +46,9 @@ ReportPage page_with_figures(const fs::path& dir) {
   TorsoPath p{0, 7, true, {0.0, 1.0}, {0.0, 50.0}, {0.0, 2.0}};
   FigureData b = torso_path_figure("open-loop", {p}, 200.0, "Torso path");
   write_figure(b, dir / "torso_path.png");
-  page.figures = {{"Beyond", "Advice", "advice_rounds.png", "rounds <b>&</b>", {{"CSV", "advice_rounds.csv"}}},
-                  {"Beyond", "Paths", "torso_path.png", "paths", {{"CSV", "torso_path.csv"}}}};
+  page.figures = {
+      {"Beyond", "Advice", "advice_rounds.png", "rounds <b>&</b>", {{"CSV", "advice_rounds.csv"}}},
+      {"Beyond", "Paths", "torso_path.png", "paths", {{"CSV", "torso_path.csv"}}}};
   return page;
 }
 
@@ -87,7 +88,7 @@ TEST(ReportPage, OpensFromDiskWithoutScriptsOrNetwork) {
   EXPECT_THAT(html, Not(HasSubstr("<script")));
   EXPECT_THAT(html, Not(HasSubstr("http://")));
   EXPECT_THAT(html, Not(HasSubstr("https://")));
-  EXPECT_THAT(html, Not(HasSubstr("src=\"/")));  // relative links only
+  EXPECT_THAT(html, Not(HasSubstr("src=\"/")));                     // relative links only
   EXPECT_THAT(html, HasSubstr("rounds &lt;b&gt;&amp;&lt;/b&gt;"));  // captions are escaped
 }
 

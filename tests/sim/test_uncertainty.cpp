@@ -1,7 +1,7 @@
 // The uncertainty model: seeded per trial, selectable, and each source doing what it says.
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -229,7 +229,8 @@ TEST(UnevenFloor, HeightsHaveTheAmplitudeAndCorrelationLength) {
     }
     return s / static_cast<double>(count) / (sd * sd);
   };
-  const int per_length = static_cast<int>(std::lround(u.floor.correlation_length_m / h.spacing_m()));
+  const int per_length =
+      static_cast<int>(std::lround(u.floor.correlation_length_m / h.spacing_m()));
   EXPECT_GT(correlation(1), 0.8);
   EXPECT_NEAR(correlation(per_length), std::exp(-1.0), 0.12);
   EXPECT_LT(std::abs(correlation(5 * per_length)), 0.1);
@@ -280,8 +281,8 @@ TEST(UnevenFloor, RobotStandsFiveSecondsOnIt) {
   // under each sole (the same seed gives the same floor).
   const Floor floor(config.floor, u, config.seed);
   for (const Eigen::Vector3d& sole : {g.left_sole_m, g.right_sole_m}) {
-    const double top = floor.highest_m(sole.x() - 0.05, sole.x() + 0.11, sole.y() - 0.045,
-                                       sole.y() + 0.045);
+    const double top =
+        floor.highest_m(sole.x() - 0.05, sole.x() + 0.11, sole.y() - 0.045, sole.y() + 0.045);
     EXPECT_NEAR(sole.z(), top, 1.5e-3) << "sole at " << sole.transpose();
   }
 }

@@ -9,8 +9,12 @@
 
 namespace gaitcoach::testing {
 
-std::filesystem::path source_dir() { return GAITCOACH_SOURCE_DIR; }
-std::filesystem::path shared_dir() { return GAITCOACH_SHARED_DIR; }
+std::filesystem::path source_dir() {
+  return GAITCOACH_SOURCE_DIR;
+}
+std::filesystem::path shared_dir() {
+  return GAITCOACH_SHARED_DIR;
+}
 
 std::filesystem::path temp_dir(const std::string& name) {
   const char* base = std::getenv("GAITCOACH_TEST_TMP");

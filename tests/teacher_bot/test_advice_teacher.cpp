@@ -22,7 +22,8 @@ SeenTrial trial(double distance_m, SeenFall fall, double sway_m = 0.01, int stum
 // Three trials, all falling the same way after `distance_m`.
 SeenExecution all_fell(SeenFall fall, double distance_m, double sway_m, int stumbles = 0) {
   SeenExecution e;
-  for (int i = 0; i < 3; ++i) e.trials.push_back(trial(distance_m + 0.1 * i, fall, sway_m, stumbles));
+  for (int i = 0; i < 3; ++i)
+    e.trials.push_back(trial(distance_m + 0.1 * i, fall, sway_m, stumbles));
   return e;
 }
 

@@ -74,7 +74,9 @@ TEST(BotTeacher, MovesTheFeetTowardWhereTheTorsoFalls) {
 TEST(BotTeacher, MoreTiltMeansALargerCorrectionWithinTheHandlesReach) {
   auto last_y = [](double roll_rad) {
     BotTeacher teacher(steady_teacher(), 1);
-    return watch(teacher, [&](double t) { return tilted(t, roll_rad, 0); }).back().second.right_y_mm;
+    return watch(teacher, [&](double t) { return tilted(t, roll_rad, 0); })
+        .back()
+        .second.right_y_mm;
   };
   const double small = last_y(0.1), medium = last_y(0.15), large = last_y(0.5);
   EXPECT_LT(small, 0);

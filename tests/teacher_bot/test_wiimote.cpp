@@ -24,7 +24,8 @@ TEST(WiimoteMapping, EachHandleAxisMovesItsOwnFootAxisByGammaTimesRadians) {
     a[axis] += turn_rad;
     const auto mm = mapping.correction(HandleAngles::from_array(a)).as_array();
     for (std::size_t k = 0; k < 4; ++k) {
-      EXPECT_NEAR(mm[k], k == axis ? 50.0 * turn_rad : 0.0, 1e-12) << "axis " << axis << " foot " << k;
+      EXPECT_NEAR(mm[k], k == axis ? 50.0 * turn_rad : 0.0, 1e-12)
+          << "axis " << axis << " foot " << k;
     }
   }
   HandleAngles tilted = neutral;
@@ -91,8 +92,8 @@ TEST(HandModel, AStepInTheDesiredAngleAppearsAfterTheReactionDelay) {
     HandOptions options = steady_hands();
     options.reaction_delay_s = delay_s;
     HandModel hands(options, {}, 7);
-    const auto held =
-        drive(hands, [](double t) { return pitch_only(t >= 1.0 - 1e-9 ? 0.3 : 0.0); }, 2.0);
+    const auto held = drive(
+        hands, [](double t) { return pitch_only(t >= 1.0 - 1e-9 ? 0.3 : 0.0); }, 2.0);
     for (const auto& [t, a] : held) {
       if (t < 1.0 + delay_s - 1e-6) {
         EXPECT_EQ(a.wiimote_pitch_rad, 0.0) << "delay " << delay_s << " at t = " << t;
@@ -109,7 +110,12 @@ TEST(HandModel, HandlesStayWithinTheirRangeOfNeutral) {
   options.range_rad = 0.6;
   const HandleAngles neutral{0.0, 0.1, 0.0, -0.1};
   HandModel hands(options, neutral, 7);
-  const auto up = drive(hands, [](double) { return HandleAngles{2, 2, -2, 2}; }, 1.0);
+  const auto up = drive(
+      hands,
+      [](double) {
+        return HandleAngles{2, 2, -2, 2};
+      },
+      1.0);
   const HandleAngles last = up.back().second;
   EXPECT_NEAR(last.nunchuk_yaw_rad, 0.6, 1e-12);
   EXPECT_NEAR(last.nunchuk_pitch_rad, 0.7, 1e-12);
@@ -126,7 +132,8 @@ TEST(HandModel, HandlesTurnNoFasterThanTheWristCan) {
   options.reaction_delay_s = 0.0;
   options.max_rate_radps = 1.0;
   HandModel hands(options, {}, 7);
-  const auto held = drive(hands, [](double t) { return pitch_only(t > 0 ? 0.5 : 0.0); }, 1.0);
+  const auto held = drive(
+      hands, [](double t) { return pitch_only(t > 0 ? 0.5 : 0.0); }, 1.0);
   for (std::size_t k = 1; k < held.size(); ++k) {
     EXPECT_LE(held[k].second.wiimote_pitch_rad - held[k - 1].second.wiimote_pitch_rad,
               1.0 * kDt_s + 1e-12);
@@ -148,7 +155,8 @@ TEST(HandModel, ImpreciseHandsAreSeededAndAboutAsImpreciseAsConfigured) {
   auto record = [&](std::uint64_t seed) {
     HandModel hands(options, {}, seed);
     std::vector<double> v;
-    for (const auto& [t, a] : drive(hands, [](double) { return pitch_only(0.2); }, 200.0)) {
+    for (const auto& [t, a] : drive(
+             hands, [](double) { return pitch_only(0.2); }, 200.0)) {
       if (t > 1.0) v.push_back(a.wiimote_pitch_rad);
     }
     return v;
@@ -168,7 +176,8 @@ TEST(HandModel, ImpreciseHandsAreSeededAndAboutAsImpreciseAsConfigured) {
   EXPECT_LT(sd, 1.5 * options.noise_rad);
 
   HandModel hands(options, {}, 3);
-  drive(hands, [](double) { return pitch_only(0.4); }, 3.0);
+  drive(
+      hands, [](double) { return pitch_only(0.4); }, 3.0);
   hands.reset(3);
   EXPECT_EQ(hands.held().wiimote_pitch_rad, 0.0);
 }
