@@ -150,16 +150,9 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T,
     for (const auto& row : r.rows) {
       if (row[time_col] > end_s) break;
       const int t = static_cast<int>(std::lround(row[t_col]));
-      if (t < 0 || t >= T) {
-        previous = t;
-        continue;
-      }
-      if (!started) {
-        started = previous >= 0 && t < previous;
-        previous = t;
-        if (!started) continue;
-      }
+      started = started || (previous >= 0 && t >= 0 && t < previous);
       previous = t;
+      if (!started || t < 0 || t >= T) continue;
       const auto k = static_cast<std::size_t>(t);
       for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
         const double v = row[sc[c]];

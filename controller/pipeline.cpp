@@ -6,13 +6,9 @@
 #include "controller/advise.hpp"
 #include "controller/build_info.hpp"
 #include "controller/capture.hpp"
-#include "controller/closed_loop.hpp"
-#include "controller/correction_function.hpp"
 #include "controller/demonstrate.hpp"
 #include "controller/evaluation.hpp"
-#include "controller/lwr_policy.hpp"
-#include "controller/playback.hpp"
-#include "controller/sensor_joint_policy.hpp"
+#include "controller/policy_factory.hpp"
 #include "controller/train.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "controller/walk_recording.hpp"
@@ -79,9 +75,16 @@ struct Stage {
     return captured.cycle;
   }
 
-  Evaluation evaluate_policy(const WalkPolicy& policy, const std::string& label,
-                             const std::string& engine, const std::string& cycle_dir,
-                             const std::string& trained_on, const std::string& policy_dir = "") {
+  // Evaluates a policy built the way `gaitcoach evaluate` builds it (make_policy), so that the
+  // evaluation's record (cycle, policy, policy_dir) re-creates it exactly.
+  Evaluation evaluate_policy(const std::string& policy_name, const CycleDirectory& cycle,
+                             const std::string& label, const std::string& engine,
+                             const std::string& cycle_dir, const std::string& trained_on,
+                             const std::string& policy_dir = "") {
+    const std::unique_ptr<WalkPolicy> built = make_policy(
+        policy_name, cycle,
+        policy_dir.empty() ? std::nullopt : std::optional<std::filesystem::path>(policy_dir));
+    const WalkPolicy& policy = *built;
     EvaluationSpec spec;
     spec.course_m = options.course_m;
     spec.trials = options.evaluation_trials;
@@ -150,8 +153,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   const CycleDirectory sine = stage.record_and_capture("sine");
   const std::string zmp_dir = (options.out / "cycles/zmp").string();
   const std::string sine_dir = (options.out / "cycles/sine").string();
-  stage.evaluate_policy(OpenLoopPolicy(zmp.cycle), "zmp-open-loop", "zmp", zmp_dir, "");
-  stage.evaluate_policy(OpenLoopPolicy(sine.cycle), "sine-open-loop", "sine", sine_dir, "");
+  stage.evaluate_policy("open-loop", zmp, "zmp-open-loop", "zmp", zmp_dir, "");
+  stage.evaluate_policy("open-loop", sine, "sine-open-loop", "sine", sine_dir, "");
 
   // Phase 2: the synthetic teacher advises the ZMP cycle.
   const NaoKinematics& kinematics = nao_kinematics();
@@ -185,8 +188,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   }
   save_cycle_directory(options.out / "cycles/zmp-advised", advised);
   const std::string advised_dir = (options.out / "cycles/zmp-advised").string();
-  stage.evaluate_policy(OpenLoopPolicy(advised.cycle, "advised"), "zmp-advised", "zmp", advised_dir,
-                        "");
+  stage.evaluate_policy("advised", advised, "zmp-advised", "zmp", advised_dir, "");
 
   // Phase 3: real-time corrections on the advised cycle, selection, the learned policies.
   DemonstrateSpec demo_spec;
@@ -211,21 +213,16 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
                    TrainSpec{}, policy_dir);
   log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
       std::to_string(trained.selection.total) + " demonstration points");
-  auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(policy_dir));
-  stage.evaluate_policy(ClosedLoopPolicy(advised.cycle, advised.sensors, lwr), "zmp-closed-loop",
-                        "zmp", advised_dir, "zmp", policy_dir.string());
-  stage.evaluate_policy(
-      SensorJointPolicy(advised.cycle, load_sensor_joint_model(policy_dir / "sensor_joint.json")),
-      "zmp-sensor-joint", "zmp", advised_dir, "zmp", policy_dir.string());
-  stage.evaluate_policy(
-      HandTunedPolicy(advised.cycle, centred_on(HandTunedGains{}, advised.sensors)),
-      "zmp-hand-tuned", "zmp", advised_dir, "");
+  const std::string learned = policy_dir.string();
+  stage.evaluate_policy("closed-loop", advised, "zmp-closed-loop", "zmp", advised_dir, "zmp",
+                        learned);
+  stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint", "zmp", advised_dir, "zmp",
+                        learned);
+  stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "");
 
-  // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle, at
-  // the same fraction of the period, gated on the sine cycle's own sensor model.
-  auto transferred = std::make_shared<const RescaledCorrection>(lwr, lwr->T(), sine.cycle.T());
-  stage.evaluate_policy(ClosedLoopPolicy(sine.cycle, sine.sensors, transferred), "sine-closed-loop",
-                        "sine", sine_dir, "zmp", policy_dir.string());
+  // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle (at
+  // the same fraction of the period, gated on the sine cycle's own sensor model: make_policy).
+  stage.evaluate_policy("closed-loop", sine, "sine-closed-loop", "sine", sine_dir, "zmp", learned);
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

@@ -28,15 +28,14 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
   }
   if (name == "closed-loop") {
     // Algorithm 1: the LWR correction policy, gated on the cycle's own sensor model.
-    std::shared_ptr<const CorrectionFunction> lwr =
-        std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
-    const int trained_T = static_cast<const LwrPolicy&>(*lwr).T();
-    if (trained_T != cycle.cycle.T()) {
+    auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
+    std::shared_ptr<const CorrectionFunction> correction = lwr;
+    if (lwr->T() != cycle.cycle.T()) {
       // Trained on another cycle (the transfer experiment): asked at the same fraction of the
       // period.
-      lwr = std::make_shared<const RescaledCorrection>(lwr, trained_T, cycle.cycle.T());
+      correction = std::make_shared<const RescaledCorrection>(lwr, lwr->T(), cycle.cycle.T());
     }
-    return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, lwr);
+    return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, correction);
   }
   if (name == "sensor-joint") {
     return std::make_unique<SensorJointPolicy>(
