@@ -7,6 +7,7 @@
 #include <set>
 #include <utility>
 
+#include "controller/sensor_smoother.hpp"
 #include "reports/atomic_write.hpp"
 #include "reports/csv.hpp"
 #include "robot/error.hpp"
@@ -192,6 +193,10 @@ void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& 
   if (std::filesystem::exists(dir)) std::filesystem::rename(dir, old);
   std::filesystem::rename(tmp, dir);
   std::filesystem::remove_all(old);
+}
+
+int demonstration_smoothing_window(const DemoDirectory& demo, const std::filesystem::path& dir) {
+  return smoothing_window_field(demo.info, (dir / "demo.json").string());
 }
 
 DemoDirectory load_demo_directory(const std::filesystem::path& dir) {

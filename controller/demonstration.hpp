@@ -77,6 +77,10 @@ void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& 
 // Throws InputError for a missing folder or file, demo.json without a string cycle_dir or
 // whose "points" disagrees with the CSV (a truncated file), and every error of the CSV reader.
 DemoDirectory load_demo_directory(const std::filesystem::path& dir);
+// The running mean's window (control cycles) the demonstrations' S was smoothed with: demo.json's
+// smoothing_window, SensorSmoother::kDefaultWindow when an older demo.json has none. Throws
+// InputError naming the file for one that is not a positive integer.
+int demonstration_smoothing_window(const DemoDirectory& demo, const std::filesystem::path& dir);
 // cycle_dir resolved against the demo directory when relative.
 std::filesystem::path resolved_cycle_dir(const std::filesystem::path& demo_dir,
                                          const DemoDirectory& demo);

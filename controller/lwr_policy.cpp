@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "controller/sensor_smoother.hpp"
 #include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
 
@@ -181,6 +182,10 @@ LwrPolicy load_policy_directory(const std::filesystem::path& dir) {
                      " rows (truncated file?)");
   }
   return LwrPolicy(T, std::move(set.points));
+}
+
+int policy_smoothing_window(const std::filesystem::path& dir) {
+  return smoothing_window_field(load_policy_info(dir), (dir / "policy.json").string());
 }
 
 }  // namespace gaitcoach

@@ -75,6 +75,10 @@ void save_policy_directory(const std::filesystem::path& dir, const LwrPolicy& po
 // Throws InputError for a missing folder or file, a policy.json that is not an "lwr" policy with
 // an integer T, or whose "points" disagrees with the CSV, and every error of the CSV reader.
 LwrPolicy load_policy_directory(const std::filesystem::path& dir);
+// The running mean's window (control cycles) the policy's demonstrations were smoothed with:
+// policy.json's smoothing_window, SensorSmoother::kDefaultWindow when an older one has none.
+// Throws InputError naming the file for one that is not a positive integer.
+int policy_smoothing_window(const std::filesystem::path& dir);
 // policy.json as written, for callers that want the extra fields.
 nlohmann::json load_policy_info(const std::filesystem::path& dir);
 

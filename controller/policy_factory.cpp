@@ -35,7 +35,9 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
       // period.
       correction = std::make_shared<const RescaledCorrection>(lwr, lwr->T(), cycle.cycle.T());
     }
-    return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, correction);
+    ClosedLoopOptions options;
+    options.smoothing_window = policy_smoothing_window(*policy_dir);
+    return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, correction, options);
   }
   if (name == "sensor-joint") {
     return std::make_unique<SensorJointPolicy>(

@@ -26,4 +26,14 @@ const std::array<double, kSensorChannelCount>& SensorSmoother::add(
   return mean_;
 }
 
+int smoothing_window_field(const nlohmann::json& info, const std::string& file) {
+  if (!info.contains("smoothing_window")) return SensorSmoother::kDefaultWindow;
+  const auto& w = info["smoothing_window"];
+  if (!w.is_number_integer() || w.get<long>() < 1 || w.get<long>() > 100000) {
+    throw InputError(file + ": smoothing_window must be a positive integer (control cycles), got " +
+                     w.dump());
+  }
+  return w.get<int>();
+}
+
 }  // namespace gaitcoach

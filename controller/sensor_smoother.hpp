@@ -1,6 +1,8 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "controller/sensor_channels.hpp"
@@ -29,5 +31,10 @@ class SensorSmoother {
   std::size_t next_ = 0;
   std::array<double, kSensorChannelCount> mean_{};
 };
+
+// The window a demo.json or policy.json records as "smoothing_window": kDefaultWindow when the
+// file (an older one) has none. Throws InputError naming `file` for one that is not a positive
+// integer.
+int smoothing_window_field(const nlohmann::json& info, const std::string& file);
 
 }  // namespace gaitcoach

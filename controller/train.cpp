@@ -13,6 +13,8 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
                           const NaoKinematics& kinematics, const TrainSpec& spec,
                           const std::filesystem::path& out_dir) {
   const int T = cycle.cycle.T();
+  // Algorithm 1 must smooth S as the demonstrations did: the policy carries the window.
+  const int smoothing_window = demonstration_smoothing_window(demo, demo_dir);
   for (std::size_t i = 0; i < demo.demonstrations.size(); ++i) {
     if (demo.demonstrations.points[i].t >= T) {
       throw InputError((demo_dir / "demonstrations.csv").string() + ":" + std::to_string(i + 2) +
@@ -34,6 +36,7 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
       joint_demonstrations_from_feet(kinematics, cycle.cycle, demo.demonstrations));
 
   nlohmann::ordered_json extra;
+  extra["smoothing_window"] = smoothing_window;
   extra["cycle_dir"] = std::filesystem::absolute(cycle_dir).lexically_normal().string();
   extra["demos"] = std::filesystem::absolute(demo_dir).lexically_normal().string();
   extra["selection"] = spec.select ? to_json(spec.selection) : nlohmann::json("none (--keep-all)");

@@ -22,6 +22,45 @@ double beyond_deadband(double v, double deadband) {
   return 0.0;
 }
 
+// Every option by the name the demonstration's log gives it.
+struct NamedOption {
+  const char* name;
+  double& (*field)(BotTeacherOptions&);
+};
+
+const NamedOption kOptions[] = {
+    {"roll_gain_mm_per_rad",
+     [](BotTeacherOptions& o) -> double& { return o.roll_gain_mm_per_rad; }},
+    {"pitch_gain_mm_per_rad",
+     [](BotTeacherOptions& o) -> double& { return o.pitch_gain_mm_per_rad; }},
+    {"lookahead_s", [](BotTeacherOptions& o) -> double& { return o.lookahead_s; }},
+    {"roll_deadband_rad", [](BotTeacherOptions& o) -> double& { return o.roll_deadband_rad; }},
+    {"pitch_deadband_rad", [](BotTeacherOptions& o) -> double& { return o.pitch_deadband_rad; }},
+    {"usual_tilt_s", [](BotTeacherOptions& o) -> double& { return o.usual_tilt_s; }},
+    {"perception_s", [](BotTeacherOptions& o) -> double& { return o.perception_s; }},
+    {"stance_roll_share", [](BotTeacherOptions& o) -> double& { return o.stance_roll_share; }},
+    {"lean_roll_gain_mm_per_rad",
+     [](BotTeacherOptions& o) -> double& { return o.lean_roll_gain_mm_per_rad; }},
+    {"lean_pitch_gain_mm_per_rad",
+     [](BotTeacherOptions& o) -> double& { return o.lean_pitch_gain_mm_per_rad; }},
+    {"lean_s", [](BotTeacherOptions& o) -> double& { return o.lean_s; }},
+    {"lean_roll_deadband_rad",
+     [](BotTeacherOptions& o) -> double& { return o.lean_roll_deadband_rad; }},
+    {"lean_pitch_deadband_rad",
+     [](BotTeacherOptions& o) -> double& { return o.lean_pitch_deadband_rad; }},
+    {"lean_reference_start_s",
+     [](BotTeacherOptions& o) -> double& { return o.lean_reference_start_s; }},
+    {"lean_reference_end_s",
+     [](BotTeacherOptions& o) -> double& { return o.lean_reference_end_s; }},
+    {"gamma_mm_per_rad", [](BotTeacherOptions& o) -> double& { return o.gamma_mm_per_rad; }},
+    {"reaction_delay_s", [](BotTeacherOptions& o) -> double& { return o.hands.reaction_delay_s; }},
+    {"hand_noise_rad", [](BotTeacherOptions& o) -> double& { return o.hands.noise_rad; }},
+    {"hand_noise_correlation_s",
+     [](BotTeacherOptions& o) -> double& { return o.hands.noise_correlation_s; }},
+    {"hand_range_rad", [](BotTeacherOptions& o) -> double& { return o.hands.range_rad; }},
+    {"hand_max_rate_radps", [](BotTeacherOptions& o) -> double& { return o.hands.max_rate_radps; }},
+};
+
 // Mixes the run's seed so that the hands' noise is not the robot's noise stream.
 std::uint64_t hand_seed(std::uint64_t seed) {
   return seed * 0x9E3779B97F4A7C15ULL + 0x7EAC4E7ULL;
@@ -40,6 +79,20 @@ BotTeacher::BotTeacher(BotTeacherOptions options, std::uint64_t seed)
   require_non_negative(options.pitch_deadband_rad, "pitch_deadband_rad");
   require_non_negative(options.perception_s, "perception_s");
   require_non_negative(options.stance_roll_share, "stance_roll_share");
+  require_non_negative(options.lean_roll_deadband_rad, "lean_roll_deadband_rad");
+  require_non_negative(options.lean_pitch_deadband_rad, "lean_pitch_deadband_rad");
+  require_non_negative(options.lean_reference_start_s, "lean_reference_start_s");
+  if (!std::isfinite(options.lean_roll_gain_mm_per_rad) ||
+      !std::isfinite(options.lean_pitch_gain_mm_per_rad)) {
+    throw InputError("bot teacher: the lean gains must be finite numbers");
+  }
+  if (!(std::isfinite(options.lean_s) && options.lean_s > 0)) {
+    throw InputError("bot teacher: lean_s must be a positive number of seconds");
+  }
+  if (!(std::isfinite(options.lean_reference_end_s) &&
+        options.lean_reference_end_s > options.lean_reference_start_s)) {
+    throw InputError("bot teacher: lean_reference_end_s must come after lean_reference_start_s");
+  }
   if (!(std::isfinite(options.usual_tilt_s) && options.usual_tilt_s > 0)) {
     throw InputError("bot teacher: usual_tilt_s must be a positive number of seconds");
   }
@@ -50,6 +103,9 @@ void BotTeacher::reset(std::uint64_t seed) {
   usual_roll_rad_.reset();
   usual_pitch_rad_.reset();
   perceived_.fill(0.0);
+  lean_.fill(0.0);
+  reference_sum_.fill(0.0);
+  reference_samples_ = 0;
   last_time_s_ = 0.0;
   wanted_ = {};
 }
@@ -80,6 +136,26 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
     perceived_[i] = keep * perceived_[i] + (1.0 - keep) * now[i];
   }
 
+  // The lean, and what the robot looked like walking well at the start of the run.
+  const std::array<double, 2> tilt{seen.torso_roll_rad, seen.torso_pitch_rad};
+  const double lean_keep = first ? 0.0 : std::exp(-dt_s / options_.lean_s);
+  for (std::size_t i = 0; i < tilt.size(); ++i) {
+    lean_[i] = lean_keep * lean_[i] + (1.0 - lean_keep) * tilt[i];
+  }
+  if (time_s >= options_.lean_reference_start_s && time_s < options_.lean_reference_end_s) {
+    reference_sum_[0] += tilt[0];
+    reference_sum_[1] += tilt[1];
+    ++reference_samples_;
+  }
+  double lean_y_mm = 0.0, lean_x_mm = 0.0;
+  if (time_s >= options_.lean_reference_end_s && reference_samples_ > 0) {
+    const double n = static_cast<double>(reference_samples_);
+    lean_y_mm = -options_.lean_roll_gain_mm_per_rad *
+                beyond_deadband(lean_[0] - reference_sum_[0] / n, options_.lean_roll_deadband_rad);
+    lean_x_mm = options_.lean_pitch_gain_mm_per_rad *
+                beyond_deadband(lean_[1] - reference_sum_[1] / n, options_.lean_pitch_deadband_rad);
+  }
+
   const double roll_ahead_rad = perceived_[0] + options_.lookahead_s * perceived_[2];
   const double pitch_ahead_rad = perceived_[1] + options_.lookahead_s * perceived_[3];
   const double y_mm =
@@ -94,7 +170,8 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
         seen.left_contact && !seen.right_contact ? options_.stance_roll_share : 1.0;
     const double right_share =
         seen.right_contact && !seen.left_contact ? options_.stance_roll_share : 1.0;
-    wanted_ = {x_mm, left_share * y_mm, x_mm, right_share * y_mm};
+    wanted_ = {x_mm + lean_x_mm, left_share * y_mm + lean_y_mm, x_mm + lean_x_mm,
+               right_share * y_mm + lean_y_mm};
   }
 
   const HandleAngles held = hands_.move(mapping_.angles_for(wanted_), time_s);
@@ -102,21 +179,28 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
 }
 
 std::vector<std::pair<std::string, double>> BotTeacher::parameters() const {
-  const HandOptions& h = options_.hands;
-  return {{"roll_gain_mm_per_rad", options_.roll_gain_mm_per_rad},
-          {"pitch_gain_mm_per_rad", options_.pitch_gain_mm_per_rad},
-          {"lookahead_s", options_.lookahead_s},
-          {"roll_deadband_rad", options_.roll_deadband_rad},
-          {"pitch_deadband_rad", options_.pitch_deadband_rad},
-          {"usual_tilt_s", options_.usual_tilt_s},
-          {"perception_s", options_.perception_s},
-          {"stance_roll_share", options_.stance_roll_share},
-          {"gamma_mm_per_rad", options_.gamma_mm_per_rad},
-          {"reaction_delay_s", h.reaction_delay_s},
-          {"hand_noise_rad", h.noise_rad},
-          {"hand_noise_correlation_s", h.noise_correlation_s},
-          {"hand_range_rad", h.range_rad},
-          {"hand_max_rate_radps", h.max_rate_radps}};
+  BotTeacherOptions copy = options_;
+  std::vector<std::pair<std::string, double>> out;
+  for (const NamedOption& o : kOptions) out.emplace_back(o.name, o.field(copy));
+  return out;
+}
+
+void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name, double value) {
+  for (const NamedOption& o : kOptions) {
+    if (name == o.name) {
+      o.field(options) = value;
+      return;
+    }
+  }
+  std::string known;
+  for (const NamedOption& o : kOptions) known += std::string(known.empty() ? "" : ", ") + o.name;
+  throw InputError("bot teacher: no option '" + name + "' (the options: " + known + ")");
+}
+
+std::vector<std::string> bot_teacher_option_names() {
+  std::vector<std::string> names;
+  for (const NamedOption& o : kOptions) names.emplace_back(o.name);
+  return names;
 }
 
 }  // namespace gaitcoach

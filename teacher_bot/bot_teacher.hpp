@@ -3,30 +3,38 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "teacher_bot/teacher.hpp"
 #include "teacher_bot/wiimote.hpp"
 
 namespace gaitcoach {
 
-// How the synthetic teacher decides. The rule is a person's "catch it where it is going": it
-// predicts the torso's tilt a moment ahead, p = (tilt − usual tilt) + tilt_rate · lookahead_s,
-// and moves the feet toward that side, gain_mm_per_rad · (|p| − deadband_rad) when |p| exceeds
-// the deadband. Pitch forward (p > 0 about Y) moves both feet forward (+X), roll to the right
-// (p > 0 about X) moves the feet to the right (−Y): all of it for a free foot, stepping under
-// the torso, stance_roll_share of it for a foot on the floor.
+// How the synthetic teacher decides. Its rule has two parts, both "move the feet toward where the
+// torso is going": pitch forward (about Y, > 0) moves both feet forward (+X), roll to the right
+// (about X, > 0) moves the feet to the right (−Y).
 //
-// The gains are the Nao's lever: its centre of mass is about 0.26 m above the soles, so a tilt θ
-// carries it 260 mm/rad · θ past the feet. A capture point would look 1/ω = sqrt(h/g) ≈ 0.16 s
-// ahead; on the simulated Nao, behind a 0.25 s reaction delay, that much rate feedback set the
-// feet swinging at the step frequency and the robot fell sooner than without the teacher, so
-// the teacher looks 0.05 s ahead and perceives the torso over 0.05 s. Moving the foot on the
-// floor sideways did not help there either (stance_roll_share 0). The deadband ignores the sway
-// of an ordinary step, which a person watching learns to tell from trouble; the usual tilt is
-// what the robot looked like over the last few seconds.
+// The slow part, on by default, keeps the robot upright: the tilt averaged over about a walk
+// cycle (the lean; the sway of the steps averages out) against what the robot looked like in
+// its first good seconds, lean_gain_mm_per_rad per radian beyond a deadband, on both feet. On
+// the simulated Nao the open-loop cycle falls after its mean pitch and roll have drifted for a
+// few seconds, which a person sees coming and a 0.25 s reaction delay does not spoil.
+//
+// The fast part, off by default, is "catch it where it is going": it predicts the tilt a
+// moment ahead, p = (tilt − usual tilt) + tilt_rate · lookahead_s, and moves the feet
+// gain_mm_per_rad · (|p| − deadband_rad) when |p| exceeds the deadband: all of it for a free
+// foot, stepping under the torso, stance_roll_share of it for a foot on the floor. Its natural
+// gain is the Nao's lever (the centre of mass about 0.26 m above the soles: 260 mm/rad), but
+// the tilt it reacts to is mostly the walk's own sway, which leaves any deadband every step;
+// answered 0.25 s late it forced the gait out of its rhythm and the robot fell sooner than with
+// nobody correcting (docs/teacher.md). The usual tilt is what the robot looked like over the
+// last few seconds.
 struct BotTeacherOptions {
-  double roll_gain_mm_per_rad = 260.0;
-  double pitch_gain_mm_per_rad = 260.0;
+  // Off by default (see the lean below and docs/teacher.md): behind a person's reaction delay
+  // this fast part did not catch the simulated Nao's falls, it shortened its runs.
+  double roll_gain_mm_per_rad = 0.0;
+  double pitch_gain_mm_per_rad = 0.0;
   double lookahead_s = 0.05;
   double roll_deadband_rad = 0.04;
   double pitch_deadband_rad = 0.04;
@@ -39,9 +47,30 @@ struct BotTeacherOptions {
   // In single support, the part of the sideways correction given to the foot on the floor
   // (the free foot gets all of it; in double support both do).
   double stance_roll_share = 0.0;
+  // The slow part of the rule, "keep it upright": a person sees the robot start to lean and
+  // trims both feet under the lean over the next steps, which a reaction delay does not spoil.
+  // The lean is the tilt averaged over about lean_s (a walk cycle or so, which averages the
+  // sway of the steps out), judged against what the robot looked like in its first good
+  // seconds: the mean tilt from lean_reference_start_s to lean_reference_end_s of the run.
+  // Beyond the deadband, the feet go lean_gain_mm_per_rad per radian toward the lean (the same
+  // directions as above; a negative gain reverses them). 0 switches the trim off. The trim is
+  // what keeps the simulated Nao walking (docs/teacher.md has the measurements).
+  double lean_roll_gain_mm_per_rad = 500.0;
+  double lean_pitch_gain_mm_per_rad = 500.0;
+  double lean_s = 1.0;
+  double lean_roll_deadband_rad = 0.0;
+  double lean_pitch_deadband_rad = 0.0;
+  double lean_reference_start_s = 2.0;
+  double lean_reference_end_s = 6.0;
   double gamma_mm_per_rad = kPaperGamma_mm_per_rad;
   HandOptions hands;
 };
+
+// Sets the option `name` (the names parameters() reports) to `value`; throws InputError naming
+// the option for an unknown name. The values are checked when a BotTeacher is made.
+void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name, double value);
+// The names set_bot_teacher_option knows, in the order parameters() reports them.
+std::vector<std::string> bot_teacher_option_names();
 
 // The synthetic teacher's real-time corrections: the rule above gives the foot displacements it
 // wants, which become handle angles, which its hands (reaction delay, noise, range, rate) turn
@@ -70,6 +99,10 @@ class BotTeacher : public Teacher {
   std::optional<double> usual_pitch_rad_;
   // What the teacher perceives: {roll, pitch} deviations and {roll, pitch} rates.
   std::array<double, 4> perceived_{};
+  // The lean: {roll, pitch} averaged over lean_s, and the reference from the first seconds.
+  std::array<double, 2> lean_{};
+  std::array<double, 2> reference_sum_{};
+  int reference_samples_ = 0;
   double last_time_s_ = 0.0;
   FootCorrection wanted_;
 };

@@ -111,6 +111,27 @@ double Args::number(const std::string& name) const {
   return v;
 }
 
+std::vector<std::pair<std::string, double>> Args::named_numbers(const std::string& name) const {
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& spec : all(name)) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("gaitcoach " + command_ + ": --" + name + " expects NAME=NUMBER, got '" +
+                       spec + "'");
+    }
+    const std::string text = spec.substr(eq + 1);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || errno != 0 || !std::isfinite(v)) {
+      throw InputError("gaitcoach " + command_ + ": --" + name + " " + spec.substr(0, eq) + ": '" +
+                       text + "' is not a number");
+    }
+    out.emplace_back(spec.substr(0, eq), v);
+  }
+  return out;
+}
+
 double Args::positive(const std::string& name) const {
   const double v = number(name);
   if (!(v > 0)) {

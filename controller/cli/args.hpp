@@ -3,6 +3,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gaitcoach::cli {
@@ -32,6 +33,8 @@ class Args {
   std::vector<std::string> all(const std::string& name) const;
   double number(const std::string& name) const;
   double positive(const std::string& name) const;
+  // Every value of a repeatable NAME=NUMBER flag, in the order given.
+  std::vector<std::pair<std::string, double>> named_numbers(const std::string& name) const;
   long integer(const std::string& name, long min_value, long max_value) const;
   std::string choice(const std::string& name, const std::vector<std::string>& choices) const;
   const std::vector<std::string>& positional() const { return positional_; }

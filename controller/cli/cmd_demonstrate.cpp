@@ -44,6 +44,9 @@ int run_demonstrate(const Args& args) {
   teacher_options.roll_deadband_rad = teacher_options.pitch_deadband_rad =
       args.number("teacher-deadband");
   teacher_options.lookahead_s = args.number("teacher-lookahead");
+  for (const auto& [name, value] : args.named_numbers("teacher-param")) {
+    set_bot_teacher_option(teacher_options, name, value);
+  }
 
   const CycleDirectory cycle = load_cycle_directory(cycle_path);
   const RobotModel model = load_model(args);
@@ -104,9 +107,13 @@ Command demonstrate_command() {
              {"gamma", "MM", "mm of foot displacement per radian of handle rotation", "50"},
              {"reaction-delay", "S", "the teacher's reaction delay in seconds", "0.25"},
              {"hand-noise", "RAD", "standard deviation of the teacher's hand imprecision", "0.02"},
-             {"teacher-gain", "MM_PER_RAD", "feet moved per radian of predicted tilt", "260"},
+             {"teacher-gain", "MM_PER_RAD",
+              "feet moved per radian of predicted tilt (the fast part of the rule; 0: off)", "0"},
              {"teacher-deadband", "RAD", "predicted tilt the teacher lets pass", "0.04"},
              {"teacher-lookahead", "S", "how far ahead the teacher predicts the tilt", "0.05"},
+             {"teacher-param", "NAME=VALUE",
+              "set any option of the teacher by the name demo.json logs (after the flags above)",
+              "", true},
              {"out", "DIR", "demonstration directory to write", ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

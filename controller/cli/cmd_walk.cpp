@@ -16,29 +16,12 @@
 namespace gaitcoach::cli {
 namespace {
 
-nlohmann::json parse_params(const std::vector<std::string>& specs) {
-  nlohmann::json o = nlohmann::json::object();
-  for (const auto& spec : specs) {
-    const auto eq = spec.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--param expects NAME=NUMBER, got '" + spec + "'");
-    }
-    const std::string value = spec.substr(eq + 1);
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size()) {
-      throw InputError("--param " + spec.substr(0, eq) + ": '" + value + "' is not a number");
-    }
-    o[spec.substr(0, eq)] = v;
-  }
-  return o;
-}
-
 int run_walk(const Args& args) {
   WalkTrialSpec spec;
   spec.engine.engine = args.choice("engine", {"zmp", "sine"});
   spec.engine.speed_mps = args.positive("speed");
-  spec.engine.overrides = parse_params(args.all("param"));
+  spec.engine.overrides = nlohmann::json::object();
+  for (const auto& [name, value] : args.named_numbers("param")) spec.engine.overrides[name] = value;
   spec.distance_m = args.positive("distance");
   spec.max_time_s = args.positive("max-seconds");
   const long trials = args.integer("trials", 1, 10000);

@@ -4,6 +4,7 @@
 
 #include "controller/demonstration.hpp"
 #include "controller/lwr_policy.hpp"
+#include "controller/policy_factory.hpp"
 #include "controller/sensor_joint_policy.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
@@ -13,7 +14,9 @@ namespace {
 
 // A cycle directory and a demonstration directory beside it: one run that recovers from
 // 4 sigma under the teacher's corrections, one that gets worse and falls.
-std::filesystem::path make_demos(const std::filesystem::path& base) {
+std::filesystem::path make_demos(const std::filesystem::path& base,
+                                 const nlohmann::json& smoothing_window = 7) {
+  std::filesystem::create_directories(base);
   const int T = 10;
   CycleDirectory cycle;
   cycle.cycle = testing::synthetic_walk_cycle(T);
@@ -24,6 +27,7 @@ std::filesystem::path make_demos(const std::filesystem::path& base) {
 
   DemoDirectory demo;
   demo.cycle_dir = "../cycle";
+  demo.info["smoothing_window"] = smoothing_window;
   for (int run = 0; run < 2; ++run) {
     for (int k = 0; k < 40; ++k) {
       Demonstration d;
@@ -62,6 +66,10 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   const nlohmann::json info = load_policy_info(base / "policy");
   EXPECT_EQ(info["selection_counts"]["kept"], s.report.kept);
   EXPECT_EQ(info["selection_counts"]["total"], 80);
+  // Algorithm 1 smooths S over the window the demonstrations were recorded with.
+  EXPECT_EQ(info["smoothing_window"], 7);
+  const auto closed_loop = make_policy("closed-loop", cycle, base / "policy");
+  EXPECT_EQ(closed_loop->describe()["smoothing_window"], 7);
   // The sensor-joint model beside it learns from every point.
   const SensorJointModel sj = load_sensor_joint_model(base / "policy" / "sensor_joint.json");
   EXPECT_EQ(sj.points, 80u);
@@ -78,6 +86,14 @@ TEST(CliTrain, BadInputIsOneSentenceAndExitStatus2) {
                              (base / "p").string() + "' --min-recovery 2");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--min-recovery"), std::string::npos) << r.err;
+  // A demo.json whose smoothing window is no window: named, nothing written.
+  const auto odd = make_demos(base / "odd", 2.5);
+  r = testing::run_gaitcoach("train --demos '" + odd.string() + "' --out '" +
+                             (base / "odd-policy").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("demo.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("smoothing_window"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "odd-policy"));
   std::ofstream(demos / "demo.json") << R"({"points": 80})";
   r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
                              (base / "p").string() + "'");

@@ -267,9 +267,10 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
   cycle.sensors.sigma.assign(50, {});
   save_cycle_directory(dir / "cycle", cycle);
 
-  const auto r = testing::run_gaitcoach("demonstrate --cycle " + (dir / "cycle").string() +
-                                        " --minutes 0.05 --sessions 1 --seed 3 --out " +
-                                        (dir / "demo").string());
+  const auto r = testing::run_gaitcoach(
+      "demonstrate --cycle " + (dir / "cycle").string() +
+      " --minutes 0.05 --sessions 1 --seed 3 --teacher-param lean_s=2.5 --out " +
+      (dir / "demo").string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("points"));
   const DemoDirectory demo = load_demo_directory(dir / "demo");
@@ -279,6 +280,7 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
   for (const auto& d : demo.demonstrations.points) EXPECT_LT(d.t, 50);
   EXPECT_EQ(demo.info["teacher"], "bot");
   EXPECT_EQ(demo.info["teacher_parameters"]["gamma_mm_per_rad"], 50.0);
+  EXPECT_EQ(demo.info["teacher_parameters"]["lean_s"], 2.5);
   EXPECT_EQ(demo.info["points"], demo.demonstrations.size());
   EXPECT_TRUE(demo.info.contains("run_log"));
 
@@ -298,6 +300,17 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
   EXPECT_EQ(negative.status, 2) << negative.err;
   EXPECT_THAT(negative.err, ::testing::StartsWith("error:"));
   EXPECT_FALSE(fs::exists(dir / "nothing"));
+  // --teacher-param: an unknown option and a value that is no number are named.
+  for (const auto& [flag, named] :
+       {std::pair{"lean_gain=3", "'lean_gain'"}, std::pair{"lean_s=fast", "'fast' is not a number"},
+        std::pair{"lean_s", "NAME=NUMBER"}}) {
+    const auto bad =
+        testing::run_gaitcoach("demonstrate --cycle " + (dir / "cycle").string() +
+                               " --teacher-param " + flag + " --out " + (dir / "nothing").string());
+    EXPECT_EQ(bad.status, 2) << flag;
+    EXPECT_THAT(bad.err, ::testing::HasSubstr(named)) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "nothing"));
+  }
 }
 
 }  // namespace

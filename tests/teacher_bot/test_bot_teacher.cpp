@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "robot/error.hpp"
@@ -12,6 +14,7 @@ namespace gaitcoach {
 namespace {
 
 constexpr double kDt_s = 0.02;
+constexpr double kPi = 3.14159265358979323846;
 
 Observation upright(double t) {
   Observation o;
@@ -29,20 +32,37 @@ Observation tilted(double t, double roll_rad, double pitch_rad) {
   return o;
 }
 
-// Two seconds upright (the teacher learns how the robot usually looks), then `scene(t)` for
-// one second; returns the teacher's corrections during the scene.
-std::vector<std::pair<double, FootCorrection>> watch(
-    BotTeacher& teacher, const std::function<Observation(double)>& scene) {
+// `upright_s` seconds upright (the teacher learns how the robot usually looks), then `scene(t)`
+// for `scene_s`; returns the teacher's corrections during the scene.
+std::vector<std::pair<double, FootCorrection>> watch_for(
+    BotTeacher& teacher, double upright_s, double scene_s,
+    const std::function<Observation(double)>& scene) {
   std::vector<std::pair<double, FootCorrection>> out;
-  for (int k = 0; k * kDt_s < 2.0 - 1e-9; ++k) teacher.correct(upright(k * kDt_s), k * kDt_s);
-  for (int k = 0; k * kDt_s <= 1.0 + 1e-9; ++k) {
-    const double t = 2.0 + k * kDt_s;
+  const int before = static_cast<int>(std::lround(upright_s / kDt_s));
+  for (int k = 0; k < before; ++k) teacher.correct(upright(k * kDt_s), k * kDt_s);
+  for (int k = 0; k * kDt_s <= scene_s + 1e-9; ++k) {
+    const double t = before * kDt_s + k * kDt_s;
     out.push_back({t, teacher.correct(scene(t), t)});
   }
   return out;
 }
 
+std::vector<std::pair<double, FootCorrection>> watch(
+    BotTeacher& teacher, const std::function<Observation(double)>& scene) {
+  return watch_for(teacher, 2.0, 1.0, scene);
+}
+
+// The fast part of the rule alone, with steady hands.
 BotTeacherOptions steady_teacher() {
+  BotTeacherOptions o;
+  o.roll_gain_mm_per_rad = o.pitch_gain_mm_per_rad = 260.0;
+  o.lean_roll_gain_mm_per_rad = o.lean_pitch_gain_mm_per_rad = 0.0;
+  o.hands.noise_rad = 0.0;
+  return o;
+}
+
+// The default teacher (the lean trim alone) with steady hands.
+BotTeacherOptions trimming_teacher() {
   BotTeacherOptions o;
   o.hands.noise_rad = 0.0;
   return o;
@@ -140,6 +160,111 @@ TEST(BotTeacher, ReactsOnlyAfterItsReactionDelay) {
   EXPECT_LT(teacher.wanted().right_y_mm, 0.0);
 }
 
+TEST(BotTeacher, TrimsBothFeetUnderALean) {
+  struct Case {
+    const char* what;
+    double roll_rad, pitch_rad;
+    double x_mm, y_mm;  // both feet
+  };
+  const BotTeacherOptions o = trimming_teacher();
+  const double lean_rad = 0.03;
+  const Case cases[] = {
+      {"leaning forward", 0.0, lean_rad, o.lean_pitch_gain_mm_per_rad * lean_rad, 0.0},
+      {"leaning back", 0.0, -lean_rad, -o.lean_pitch_gain_mm_per_rad * lean_rad, 0.0},
+      {"leaning right", lean_rad, 0.0, 0.0, -o.lean_roll_gain_mm_per_rad * lean_rad},
+      {"leaning left", -lean_rad, 0.0, 0.0, o.lean_roll_gain_mm_per_rad * lean_rad}};
+  for (const Case& c : cases) {
+    BotTeacher teacher(o, 1);
+    // Upright past the reference window, then a steady lean for five lean time constants.
+    const auto seen = watch_for(teacher, o.lean_reference_end_s + 1.0, 5.0 * o.lean_s,
+                                [&](double t) { return tilted(t, c.roll_rad, c.pitch_rad); });
+    const FootCorrection last = seen.back().second;
+    // The lean is followed with a first-order lag: within 2 % after five time constants.
+    const double tolerance_mm = 0.02 * std::max(std::abs(c.x_mm), std::abs(c.y_mm));
+    EXPECT_NEAR(last.left_x_mm, c.x_mm, tolerance_mm) << c.what;
+    EXPECT_NEAR(last.right_x_mm, c.x_mm, tolerance_mm) << c.what;
+    EXPECT_NEAR(last.left_y_mm, c.y_mm, tolerance_mm) << c.what;
+    EXPECT_NEAR(last.right_y_mm, c.y_mm, tolerance_mm) << c.what;
+  }
+}
+
+TEST(BotTeacher, TheSwayOfTheStepsAveragesOutOfTheLean) {
+  const BotTeacherOptions o = trimming_teacher();
+  const double amplitude_rad = 0.04;
+  auto largest_y = [&](const std::function<double(double)>& roll) {
+    BotTeacher teacher(o, 1);
+    double largest = 0.0;
+    const double start_s = o.lean_reference_end_s + 1.0;
+    for (const auto& [t, c] :
+         watch_for(teacher, start_s, 8.0, [&](double t) { return tilted(t, roll(t), 0.0); })) {
+      // Once settled: the last three seconds.
+      if (t >= start_s + 5.0) largest = std::max(largest, std::abs(c.right_y_mm));
+    }
+    return largest;
+  };
+  // Side to side once a second, as the walk sways, against the same tilt held.
+  const double sway = largest_y([&](double t) { return amplitude_rad * std::sin(2 * kPi * t); });
+  const double held = largest_y([&](double) { return amplitude_rad; });
+  EXPECT_GT(held, 0.9 * o.lean_roll_gain_mm_per_rad * amplitude_rad);
+  EXPECT_LT(sway, 0.2 * held);
+}
+
+TEST(BotTeacher, ALeanTheRobotHadFromTheStartIsNotTrimmed) {
+  const BotTeacherOptions o = trimming_teacher();
+  BotTeacher teacher(o, 1);
+  // Walking bent forward from the first step: that is how this robot walks well.
+  for (int k = 0; k * kDt_s < o.lean_reference_end_s + 5.0; ++k) {
+    const double t = k * kDt_s;
+    const FootCorrection c = teacher.correct(tilted(t, 0.02, 0.05), t);
+    EXPECT_NEAR(c.left_x_mm, 0.0, 1e-9) << t;
+    EXPECT_NEAR(c.right_y_mm, 0.0, 1e-9) << t;
+  }
+}
+
+TEST(BotTeacher, TrimsNothingBeforeItHasSeenTheRobotWalkWell) {
+  const BotTeacherOptions o = trimming_teacher();
+  BotTeacher teacher(o, 1);
+  // Leaning more and more from the start: nothing to compare with until the reference is taken.
+  for (int k = 0; k * kDt_s < o.lean_reference_end_s; ++k) {
+    const double t = k * kDt_s;
+    EXPECT_TRUE(teacher.correct(tilted(t, 0.01 * t, 0.01 * t), t).is_zero()) << t;
+  }
+}
+
+TEST(BotTeacher, OptionsAreSetByTheirLoggedNames) {
+  BotTeacherOptions o;
+  set_bot_teacher_option(o, "lean_pitch_gain_mm_per_rad", -120.0);
+  set_bot_teacher_option(o, "hand_noise_rad", 0.0);
+  EXPECT_EQ(o.lean_pitch_gain_mm_per_rad, -120.0);
+  EXPECT_EQ(o.hands.noise_rad, 0.0);
+  // Every name parameters() logs can be set, and only that option changes.
+  const auto logged = BotTeacher(o, 1).parameters();
+  ASSERT_EQ(logged.size(), bot_teacher_option_names().size());
+  for (std::size_t i = 0; i < logged.size(); ++i) {
+    BotTeacherOptions copy = o;
+    set_bot_teacher_option(copy, logged[i].first, logged[i].second + 0.5);
+    const auto changed = BotTeacher(copy, 1).parameters();
+    for (std::size_t k = 0; k < logged.size(); ++k) {
+      EXPECT_EQ(changed[k].second, logged[k].second + (k == i ? 0.5 : 0.0))
+          << "setting " << logged[i].first << ": " << logged[k].first;
+    }
+  }
+  try {
+    set_bot_teacher_option(o, "lean_gain", 1.0);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'lean_gain'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lean_roll_gain_mm_per_rad"), std::string::npos);
+  }
+  // A negative lean gain reverses the trim.
+  BotTeacherOptions reversed = trimming_teacher();
+  reversed.lean_pitch_gain_mm_per_rad = -reversed.lean_pitch_gain_mm_per_rad;
+  BotTeacher backwards(reversed, 1);
+  const auto seen = watch_for(backwards, reversed.lean_reference_end_s + 1.0, 3.0,
+                              [](double t) { return tilted(t, 0.0, 0.03); });
+  EXPECT_LT(seen.back().second.left_x_mm, 0.0);
+}
+
 TEST(BotTeacher, IsDeterministicForASeedAndStartsAfreshOnReset) {
   auto run = [](BotTeacher& teacher) {
     std::vector<double> v;
@@ -172,6 +297,15 @@ TEST(BotTeacher, DescribesItselfAndRefusesBadOptions) {
   EXPECT_THROW(BotTeacher{bad}, InputError);
   bad = {};
   bad.hands.reaction_delay_s = -0.2;
+  EXPECT_THROW(BotTeacher{bad}, InputError);
+  bad = {};
+  bad.lean_s = 0;
+  EXPECT_THROW(BotTeacher{bad}, InputError);
+  bad = {};
+  bad.lean_reference_end_s = bad.lean_reference_start_s;
+  EXPECT_THROW(BotTeacher{bad}, InputError);
+  bad = {};
+  bad.lean_roll_deadband_rad = -0.01;
   EXPECT_THROW(BotTeacher{bad}, InputError);
 }
 
