@@ -6,6 +6,7 @@
 #include "controller/parallel.hpp"
 #include "controller/playback.hpp"
 #include "controller/sensor_channels.hpp"
+#include "controller/sensor_smoother.hpp"
 #include "robot/error.hpp"
 #include "teacher_bot/seen_trial.hpp"
 
@@ -129,9 +130,10 @@ nlohmann::ordered_json to_json(const AdviseResult& result, const AdviseSpec& spe
   return j;
 }
 
-SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T,
-                             double before_fall_s) {
+SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T, double before_fall_s,
+                             int smoothing_window) {
   if (T < 1) throw InputError("sensor model: T must be at least 1");
+  if (smoothing_window < 1) throw InputError("sensor model: the smoothing window must be >= 1");
   std::vector<std::array<double, kSensorChannelCount>> sum(static_cast<std::size_t>(T)),
       sum_sq(static_cast<std::size_t>(T));
   std::vector<long> count(static_cast<std::size_t>(T), 0);
@@ -147,15 +149,20 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T,
     // From the first return to t = 0 on: the cycle's first pass is the entry from standing.
     bool started = false;
     int previous = -1;
+    SensorSmoother smoother(smoothing_window);
     for (const auto& row : r.rows) {
       if (row[time_col] > end_s) break;
+      std::array<double, kSensorChannelCount> reading{};
+      for (std::size_t c = 0; c < kSensorChannelCount; ++c) reading[c] = row[sc[c]];
+      // Smoothed over every row, as the controller smooths from its first cycle.
+      const auto& smoothed = smoother.add(reading);
       const int t = static_cast<int>(std::lround(row[t_col]));
       started = started || (previous >= 0 && t >= 0 && t < previous);
       previous = t;
-      if (!started || t < 0 || t >= T) continue;
+      if (!started || t < 0 || t >= T || smoother.count() < smoothing_window) continue;
       const auto k = static_cast<std::size_t>(t);
       for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
-        const double v = row[sc[c]];
+        const double v = smoothing_window == 1 ? reading[c] : smoothed[c];
         sum[k][c] += v;
         sum_sq[k][c] += v * v;
       }

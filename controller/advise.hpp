@@ -63,8 +63,10 @@ nlohmann::ordered_json to_json(const AdviseResult& result, const AdviseSpec& spe
 // μ_s(t), σ_s(t) of a cycle from the records of its playback: the readings at each cycle
 // position t, from every trial's first full cycle on (the entry from standing left out) and up to
 // `before_fall_s` before a fall (the readings of a walk losing its balance are not the stable
-// walk's). Throws InputError when some position t has fewer than two readings.
+// walk's). With smoothing_window > 1 the model is of the readings smoothed as Algorithm 1 smooths
+// them: each trial's running mean over that many control cycles, from the first full window on.
+// Throws InputError when some position t has fewer than two readings.
 SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T,
-                             double before_fall_s = 2.0);
+                             double before_fall_s = 2.0, int smoothing_window = 1);
 
 }  // namespace gaitcoach

@@ -9,6 +9,7 @@
 #include "controller/demonstrate.hpp"
 #include "controller/evaluation.hpp"
 #include "controller/policy_factory.hpp"
+#include "controller/sensor_smoother.hpp"
 #include "controller/train.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "controller/walk_recording.hpp"
@@ -186,6 +187,20 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
       log(std::string("cycles/zmp-advised: kept the source sensor model: ") + e.what());
     }
   }
+  // Algorithm 1's S: the accelerometer's running mean over one walk cycle. The teacher answers
+  // the lean of the last second or so, which a shorter mean buries under each step's
+  // accelerations (docs/teacher.md); the gate compares S with the same smoothing of the stable
+  // walk's readings, fitted on what the teacher last watched.
+  int smoothing_window = SensorSmoother::kDefaultWindow;
+  try {
+    const int window = advised.cycle.T();
+    advised.smoothed = SmoothedSensorModel{
+        window, fit_sensor_model(advice.final.trials, advised.cycle.T(), 2.0, window)};
+    smoothing_window = window;
+  } catch (const InputError& e) {
+    log(std::string("cycles/zmp-advised: no model of smoothed readings, S smoothed over ") +
+        std::to_string(smoothing_window) + " control cycles: " + e.what());
+  }
   save_cycle_directory(options.out / "cycles/zmp-advised", advised);
   const std::string advised_dir = (options.out / "cycles/zmp-advised").string();
   stage.evaluate_policy("advised", advised, "zmp-advised", "zmp", advised_dir, "");
@@ -196,6 +211,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   demo_spec.minutes = options.demonstration_minutes;
   demo_spec.seed = options.seed + 3000;
   demo_spec.course_m = options.course_m;
+  demo_spec.smoothing_window = smoothing_window;
   BotTeacher teacher({}, demo_spec.seed);
   const DemonstrationRecording recording =
       record_demonstrations(advised.cycle, factory, teacher, kinematics, demo_spec);
@@ -222,7 +238,16 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
 
   // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle (at
   // the same fraction of the period, gated on the sine cycle's own sensor model: make_policy).
-  stage.evaluate_policy("closed-loop", sine, "sine-closed-loop", "sine", sine_dir, "zmp", learned);
+  // The gate needs the sine walk's readings smoothed as S is: watched on the advice's seeds.
+  CycleDirectory sine_gated = sine;
+  if (smoothing_window > SensorSmoother::kDefaultWindow) {
+    const WatchedExecution watched = watch_execution(sine.cycle, factory, advise_spec);
+    sine_gated.smoothed = SmoothedSensorModel{
+        smoothing_window, fit_sensor_model(watched.trials, sine.cycle.T(), 2.0, smoothing_window)};
+    save_cycle_directory(sine_dir, sine_gated);
+  }
+  stage.evaluate_policy("closed-loop", sine_gated, "sine-closed-loop", "sine", sine_dir, "zmp",
+                        learned);
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

@@ -5,6 +5,7 @@
 #include "controller/lwr_policy.hpp"
 #include "controller/playback.hpp"
 #include "controller/sensor_joint_policy.hpp"
+#include "controller/sensor_smoother.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
@@ -13,6 +14,20 @@ const std::vector<std::string>& policy_names() {
   static const std::vector<std::string> names{"open-loop", "advised", "closed-loop", "sensor-joint",
                                               "hand-tuned"};
   return names;
+}
+
+const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window) {
+  if (cycle.smoothed && cycle.smoothed->window == smoothing_window) return cycle.smoothed->model;
+  // A few control cycles of smoothing barely change the readings: the cycle's own model serves.
+  if (smoothing_window <= SensorSmoother::kDefaultWindow) return cycle.sensors;
+  throw InputError(
+      "the policy smooths S over " + std::to_string(smoothing_window) +
+      " control cycles, but the cycle directory has no sensor model of readings smoothed so " +
+      (cycle.smoothed
+           ? "(its smoothed model is over " + std::to_string(cycle.smoothed->window) + ")"
+           : "(only of the unsmoothed readings)") +
+      ": use a cycle the pipeline wrote, or demonstrations recorded with --smoothing " +
+      std::to_string(SensorSmoother::kDefaultWindow));
 }
 
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
@@ -37,11 +52,14 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     }
     ClosedLoopOptions options;
     options.smoothing_window = policy_smoothing_window(*policy_dir);
-    return std::make_unique<ClosedLoopPolicy>(cycle.cycle, cycle.sensors, correction, options);
+    return std::make_unique<ClosedLoopPolicy>(
+        cycle.cycle, gate_model(cycle, options.smoothing_window), correction, options);
   }
   if (name == "sensor-joint") {
+    SensorJointOptions options;
+    options.smoothing_window = policy_smoothing_window(*policy_dir);
     return std::make_unique<SensorJointPolicy>(
-        cycle.cycle, load_sensor_joint_model(*policy_dir / "sensor_joint.json"));
+        cycle.cycle, load_sensor_joint_model(*policy_dir / "sensor_joint.json"), options);
   }
   if (name == "hand-tuned") {
     return std::make_unique<HandTunedPolicy>(cycle.cycle,

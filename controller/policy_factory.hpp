@@ -14,10 +14,16 @@ namespace gaitcoach {
 // Names the evaluation accepts for --policy, in the papers' words.
 const std::vector<std::string>& policy_names();
 
+// The sensor model the anomaly gate of a policy smoothing S over `smoothing_window` control
+// cycles compares with: the cycle's smoothed model of that window, or for a window of up to
+// SensorSmoother::kDefaultWindow the cycle's own. Throws InputError when the cycle has neither.
+const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window);
+
 // Builds a policy by name over a cycle directory. Policies that were learned (closed-loop,
 // sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a cycle
 // of another length (another engine's) is asked at the same fraction of the period
-// (RescaledCorrection), gated on this cycle's sensor model. Throws InputError for an unknown name,
+// (RescaledCorrection), gated on this cycle's sensor model (gate_model: S smoothed as the
+// demonstrations were, policy.json's smoothing_window). Throws InputError for an unknown name,
 // a missing or unexpected policy directory.
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
                                         const std::optional<std::filesystem::path>& policy_dir);

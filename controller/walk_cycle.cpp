@@ -18,10 +18,61 @@ std::string cycle_joint_column(Joint j) {
   return std::string(joint_name(j)) + "_rad";
 }
 
+namespace {
+
+void write_sensor_model(const std::filesystem::path& file, const SensorModel& model) {
+  CsvTable sensors;
+  sensors.columns.push_back("t");
+  for (const auto& name : sensor_channel_names()) sensors.columns.push_back("mean_" + name);
+  for (const auto& name : sensor_channel_names()) sensors.columns.push_back("sigma_" + name);
+  for (int t = 0; t < model.T(); ++t) {
+    std::vector<double> row{static_cast<double>(t)};
+    for (double v : model.mean[static_cast<std::size_t>(t)]) row.push_back(v);
+    for (double v : model.sigma[static_cast<std::size_t>(t)]) row.push_back(v);
+    sensors.rows.push_back(std::move(row));
+  }
+  write_csv(file, sensors);
+}
+
+SensorModel read_sensor_model(const std::filesystem::path& file, int T) {
+  const CsvTable sensors = read_csv(file);
+  if (static_cast<int>(sensors.rows.size()) != T) {
+    throw InputError(file.string() + ": " + std::to_string(sensors.rows.size()) +
+                     " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
+  }
+  std::vector<std::size_t> mean_cols, sigma_cols;
+  for (const auto& name : sensor_channel_names()) {
+    mean_cols.push_back(sensors.column("mean_" + name));
+    sigma_cols.push_back(sensors.column("sigma_" + name));
+  }
+  SensorModel model;
+  for (int t = 0; t < T; ++t) {
+    std::array<double, kSensorChannelCount> m{}, s{};
+    for (std::size_t k = 0; k < mean_cols.size(); ++k) {
+      m[k] = sensors.rows[static_cast<std::size_t>(t)][mean_cols[k]];
+      s[k] = sensors.rows[static_cast<std::size_t>(t)][sigma_cols[k]];
+      if (s[k] < 0) {
+        throw InputError(file.string() + ":" + std::to_string(t + 2) + ": sigma of " +
+                         sensor_channel_names()[k] + " is negative");
+      }
+    }
+    model.mean.push_back(m);
+    model.sigma.push_back(s);
+  }
+  return model;
+}
+
+constexpr const char* kSmoothedFile = "smoothed_sensor_model.csv";
+
+}  // namespace
+
 void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory& c) {
   if (c.cycle.T() == 0) throw InputError(dir.string() + ": refusing to write an empty walk cycle");
-  if (c.sensors.T() != c.cycle.T()) {
+  if (c.sensors.T() != c.cycle.T() || (c.smoothed && c.smoothed->model.T() != c.cycle.T())) {
     throw InputError(dir.string() + ": the sensor model and the walk cycle differ in length");
+  }
+  if (c.smoothed && c.smoothed->window < 1) {
+    throw InputError(dir.string() + ": the smoothed sensor model's window must be at least 1");
   }
   const std::filesystem::path tmp = dir.string() + ".tmp";
   std::filesystem::remove_all(tmp);
@@ -37,19 +88,14 @@ void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory
   }
   write_csv(tmp / "walk_cycle.csv", cycle);
 
-  CsvTable sensors;
-  sensors.columns.push_back("t");
-  for (const auto& name : sensor_channel_names()) sensors.columns.push_back("mean_" + name);
-  for (const auto& name : sensor_channel_names()) sensors.columns.push_back("sigma_" + name);
-  for (int t = 0; t < c.sensors.T(); ++t) {
-    std::vector<double> row{static_cast<double>(t)};
-    for (double v : c.sensors.mean[static_cast<std::size_t>(t)]) row.push_back(v);
-    for (double v : c.sensors.sigma[static_cast<std::size_t>(t)]) row.push_back(v);
-    sensors.rows.push_back(std::move(row));
-  }
-  write_csv(tmp / "sensor_model.csv", sensors);
+  write_sensor_model(tmp / "sensor_model.csv", c.sensors);
 
   nlohmann::ordered_json info = c.info;
+  info.erase("smoothed_sensor_model");
+  if (c.smoothed) {
+    write_sensor_model(tmp / kSmoothedFile, c.smoothed->model);
+    info["smoothed_sensor_model"] = {{"file", kSmoothedFile}, {"window", c.smoothed->window}};
+  }
   info["T"] = c.cycle.T();
   info["timestep_s"] = c.cycle.timestep_s;
   write_file_atomic(tmp / "cycle.json", info.dump(2) + "\n");
@@ -101,29 +147,16 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
     c.cycle.commands.push_back(q);
   }
 
-  const CsvTable sensors = read_csv(dir / "sensor_model.csv");
-  if (static_cast<int>(sensors.rows.size()) != T) {
-    throw InputError((dir / "sensor_model.csv").string() + ": " +
-                     std::to_string(sensors.rows.size()) +
-                     " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
-  }
-  std::vector<std::size_t> mean_cols, sigma_cols;
-  for (const auto& name : sensor_channel_names()) {
-    mean_cols.push_back(sensors.column("mean_" + name));
-    sigma_cols.push_back(sensors.column("sigma_" + name));
-  }
-  for (int t = 0; t < T; ++t) {
-    std::array<double, kSensorChannelCount> m{}, s{};
-    for (std::size_t k = 0; k < mean_cols.size(); ++k) {
-      m[k] = sensors.rows[static_cast<std::size_t>(t)][mean_cols[k]];
-      s[k] = sensors.rows[static_cast<std::size_t>(t)][sigma_cols[k]];
-      if (s[k] < 0) {
-        throw InputError((dir / "sensor_model.csv").string() + ":" + std::to_string(t + 2) +
-                         ": sigma of " + sensor_channel_names()[k] + " is negative");
-      }
+  c.sensors = read_sensor_model(dir / "sensor_model.csv", T);
+  if (c.info.contains("smoothed_sensor_model")) {
+    const auto& m = c.info["smoothed_sensor_model"];
+    if (!m.is_object() || !m.contains("window") || !m["window"].is_number_integer() ||
+        m["window"].get<long>() < 1 || m["window"].get<long>() > 100000) {
+      throw InputError(info_path.string() +
+                       ": smoothed_sensor_model needs a positive integer window, got " + m.dump());
     }
-    c.sensors.mean.push_back(m);
-    c.sensors.sigma.push_back(s);
+    c.smoothed =
+        SmoothedSensorModel{m["window"].get<int>(), read_sensor_model(dir / kSmoothedFile, T)};
   }
   return c;
 }

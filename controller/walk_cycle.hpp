@@ -3,6 +3,7 @@
 #include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "controller/sensor_channels.hpp"
@@ -30,13 +31,24 @@ struct SensorModel {
   int T() const { return static_cast<int>(mean.size()); }
 };
 
+// The same model of the readings smoothed by a running mean over `window` control cycles, as
+// Algorithm 1 smooths them: the anomaly gate of a policy that smooths S over that window compares
+// it with this model.
+struct SmoothedSensorModel {
+  int window = 1;
+  SensorModel model;
+};
+
 // A cycle directory, the unit every command after capture takes:
 //   walk_cycle.csv    t, <Joint>_rad for every joint
 //   sensor_model.csv  t, mean_<channel>, sigma_<channel> for every sensor channel
-//   cycle.json        T, timestep_s, source engine and parameters, cycles averaged, trials
+//   cycle.json        T, timestep_s, source engine and parameters, cycles averaged, trials;
+//                     "smoothed_sensor_model": {"file", "window"} when there is one
+//   smoothed_sensor_model.csv  (optional) the same columns, of the smoothed readings
 struct CycleDirectory {
   WalkCycle cycle;
   SensorModel sensors;
+  std::optional<SmoothedSensorModel> smoothed;
   nlohmann::json info = nlohmann::json::object();
 };
 

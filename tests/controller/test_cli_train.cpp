@@ -23,6 +23,8 @@ std::filesystem::path make_demos(const std::filesystem::path& base,
   cycle.sensors.mean.assign(T, {});
   cycle.sensors.sigma.assign(T, {});
   for (auto& s : cycle.sensors.sigma) s.fill(1.0);
+  // The stable walk's readings smoothed as the demonstrations' were, for the anomaly gate.
+  cycle.smoothed = SmoothedSensorModel{7, cycle.sensors};
   save_cycle_directory(base / "cycle", cycle);
 
   DemoDirectory demo;
