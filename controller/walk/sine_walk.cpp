@@ -5,6 +5,13 @@
 #include "robot/error.hpp"
 
 namespace gaitcoach {
+namespace {
+
+// How long the engine stands after its closing step before it reports stopped: as long as the
+// ZMP engine's final stand, about what the simulated Nao takes to stop rocking after the step.
+constexpr double kStandAfterStopS = 1.0;
+
+}  // namespace
 
 SineWalkParams SineWalk::params_from(const nlohmann::json& o, double speed_mps, double cycle_s) {
   SineWalkParams p;
@@ -100,7 +107,7 @@ JointCommand SineWalk::step(const SensorFrame& frame) {
   if (standing) {
     torso_x = 0.5 * (left_x_ + right_x_);
     if (standing_since_s_ < 0) standing_since_s_ = time_s_;
-    stopped_ = time_s_ - standing_since_s_ >= 0.5;
+    stopped_ = time_s_ - standing_since_s_ >= kStandAfterStopS;
   } else if (blend_.done(blend_t)) {
     const double tau = gait_time_s_;
     gait_time_s_ += cycle_s_;
@@ -116,11 +123,20 @@ JointCommand SineWalk::step(const SensorFrame& frame) {
     if (tau >= 0) {
       const double s = std::clamp(tau / step_s_ - step_index_, 0.0, 1.0);
       const double ds = p_.double_support_ratio;
-      const double sigma = std::clamp((s - 0.5 * ds) / (1.0 - ds), 0.0, 1.0);
+      // The closing step ends the walk gently. Its foot comes down at the end of the step, not
+      // half a double support before it: set down later and more slowly, it lands flatter (a
+      // sole that lands tilted stays tilted once loaded, and leaves the Nao on the edge of one
+      // foot or rocking on its heels). And the torso, which covers half a step in it, sets off at
+      // walking speed and slows evenly to rest over the feet, instead of halving its speed and
+      // then stopping dead.
+      const bool closing = step_index_ == final_step_;
+      const double swing_span = closing ? 1.0 - 0.5 * ds : 1.0 - ds;
+      const double sigma = std::clamp((s - 0.5 * ds) / swing_span, 0.0, 1.0);
       const double swing_x = step_.swing_from_x + (step_.swing_to_x - step_.swing_from_x) *
                                                       (0.5 - 0.5 * std::cos(M_PI * sigma));
       const double lift = p_.foot_lift_m * std::sin(M_PI * sigma);
-      torso_x = step_.torso_from_x + (step_.torso_to_x - step_.torso_from_x) * s;
+      const double torso_s = closing ? s * (2.0 - s) : s;
+      torso_x = step_.torso_from_x + (step_.torso_to_x - step_.torso_from_x) * torso_s;
       if (step_.left_swings) {
         left_x = swing_x;
         left_z = lift;

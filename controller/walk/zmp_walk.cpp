@@ -133,6 +133,21 @@ JointCommand ZmpWalk::step(const SensorFrame& frame) {
   const double lead_m = feet_world.left_m.x() - feet_world.right_m.x();
   arms_posture(-p_.arm_swing_gain * lead_m, q);
   legs_from_feet(nao_kinematics(), feet, p_.torso_pitch_rad, 0.0, q);
+  // The footstep that brings the feet together lands level. The walk rocks the torso sideways
+  // toward each swing foot (up to about 0.08 rad of roll), so a sole commanded parallel to the
+  // torso lands on its outer edge, and once loaded the contact holds it at that tilt (the
+  // simulated soles' rolling friction): the torso stays over that foot, rolled, and the other
+  // foot hangs in the air. The last swing leg is solved for the torso's measured roll instead,
+  // blended in over the swing.
+  const int last_footstep = static_cast<int>(plan_->footsteps().size()) - 1;
+  if (stop_requested_ && feet_world.step_index == last_footstep &&
+      feet_world.stance != Stance::kBoth) {
+    const Side swing = feet_world.stance == Stance::kRight ? Side::kLeft : Side::kRight;
+    JointArray<double> level{};
+    legs_from_feet(nao_kinematics(), feet, p_.torso_pitch_rad,
+                   smoothstep(feet_world.swing_progress) * frame.torso_angle_rad[0], level);
+    write_leg_angles(read_leg_angles(level, swing), swing, q);
+  }
 
   // Gyro damping: turn the ankles and hips against the torso's rotation.
   if (blend_.done(t)) {

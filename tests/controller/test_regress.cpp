@@ -29,10 +29,10 @@ using ::testing::Not;
 // below all good ones, or every good trial finishing and every damaged one falling).
 constexpr const char* kCell = "zmp";
 
-// The example damage, hip roll swing x 1.5, does not make this captured cycle worse: on
-// 6 trials it finished 2 of 6 one-metre courses where the undamaged cycle finished none (the
-// open-loop playback seems to under-deliver the lateral swing). Three times the swing tips the
-// robot over within the first steps: a damage whose effect the test can be sure of.
+// The example damage, hip roll swing x 1.5, is not one whose effect the test can be sure
+// of: what it does depends on the walk the cycle was captured from (on 6 trials it has finished
+// more of the one-metre courses than the undamaged cycle, and fewer). Three times the swing tips
+// the robot over within the first steps: a damage whose effect the test can be sure of.
 constexpr double kDamage = 3.0;
 
 class Regress : public ::testing::Test {
@@ -132,7 +132,9 @@ TEST_F(Regress, SameBuildTwiceIsNoChangeAndDamageIsARegressionAndRepairAnImprove
   EXPECT_EQ(c2["verdict"], "~");
   EXPECT_EQ(c2["distance"]["p_two_sided"], 1.0);
   EXPECT_EQ(c2["distance"]["median_change_cm"], 0.0);
-  EXPECT_EQ(c2["finishes"]["p_two_sided"], 1.0);
+  // Fisher's p for two equal tables is 1 up to the rounding of its sum, as in test_stats.cpp
+  // (4 of 6 finished against 4 of 6, for one, gives 1 - 1.1e-16).
+  EXPECT_NEAR(c2["finishes"]["p_two_sided"].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(c2["evaluation"]["trials"].size(), 6u);
   EXPECT_EQ(j2["baseline_updated"], true);
   // "~", never a percentage, for a change within noise.

@@ -40,10 +40,7 @@ TEST_P(EngineWalks, OneMetreWithoutFallingLikeAWalk) {
   EXPECT_LT(std::abs(o.lateral_drift_m), 0.25);
 }
 
-// Known defect, left failing rather than loosened: after its stop the ZMP engine stands on its
-// right foot with the left foot off the floor for the whole last half second, and the sine
-// engine's left-foot contact flickers (18 of 25 cycles). Enable when the stop is fixed.
-TEST_P(EngineWalks, DISABLED_StopsAndStands) {
+TEST_P(EngineWalks, StopsAndStands) {
   const WalkTrialOutcome o = walk_one_metre(GetParam(), 4);
   ASSERT_TRUE(o.completed);
   // The last half second is standing: no phase, both feet on the floor (contact is judged per
