@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "controller/sensor_smoother.hpp"
 #include "controller/trial_record.hpp"
 #include "reports/results.hpp"
 #include "robot/error.hpp"
@@ -212,6 +213,31 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   model.sigma.assign(static_cast<std::size_t>(T), {});
   std::vector<std::array<double, kSensorChannelCount>> sum_sq(static_cast<std::size_t>(T));
   const double n = static_cast<double>(kept.size());
+  // The readings smoothed as Algorithm 1 smooths them, trial by trial from the first row.
+  const bool smooth = options.smoothing_window > 1;
+  std::vector<CsvTable> smoothed_trials;
+  if (smooth) {
+    for (const auto& trial : trials) {
+      CsvTable m;
+      std::array<std::size_t, kSensorChannelCount> sc{};
+      for (std::size_t k = 0; k < sc.size(); ++k) {
+        sc[k] = trial.table.column(sensor_channel_names()[k]);
+        m.columns.push_back(sensor_channel_names()[k]);
+      }
+      SensorSmoother smoother(options.smoothing_window);
+      for (const auto& row : trial.table.rows) {
+        std::array<double, kSensorChannelCount> reading{};
+        for (std::size_t k = 0; k < sc.size(); ++k) reading[k] = row[sc[k]];
+        const auto& mean = smoother.add(reading);
+        m.rows.emplace_back(mean.begin(), mean.end());
+      }
+      smoothed_trials.push_back(std::move(m));
+    }
+  }
+  SensorModel smoothed_model;
+  smoothed_model.mean.assign(static_cast<std::size_t>(T), {});
+  smoothed_model.sigma.assign(static_cast<std::size_t>(T), {});
+  std::vector<std::array<double, kSensorChannelCount>> smoothed_sum_sq(static_cast<std::size_t>(T));
   JointArray<double> overall{};
   for (const auto& s : kept) {
     const CsvTable& t = trials[s.trial].table;
@@ -231,6 +257,11 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
         const double v = sample(t, sc[c], row);
         model.mean[static_cast<std::size_t>(k)][c] += v / n;
         sum_sq[static_cast<std::size_t>(k)][c] += v * v;
+        if (smooth) {
+          const double m = sample(smoothed_trials[s.trial], c, row);
+          smoothed_model.mean[static_cast<std::size_t>(k)][c] += m / n;
+          smoothed_sum_sq[static_cast<std::size_t>(k)][c] += m * m;
+        }
       }
     }
   }
@@ -242,16 +273,25 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
     }
     q[RHipYawPitch] = q[LHipYawPitch];
   }
-  for (int k = 0; k < T; ++k) {
-    for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
-      const double m = model.mean[static_cast<std::size_t>(k)][c];
-      const double var =
-          n > 1 ? (sum_sq[static_cast<std::size_t>(k)][c] - n * m * m) / (n - 1) : 0.0;
-      model.sigma[static_cast<std::size_t>(k)][c] = std::sqrt(std::max(0.0, var));
+  auto finish_sigma = [&](SensorModel& m,
+                          const std::vector<std::array<double, kSensorChannelCount>>& sq) {
+    for (int k = 0; k < T; ++k) {
+      for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
+        const double mean = m.mean[static_cast<std::size_t>(k)][c];
+        const double var =
+            n > 1 ? (sq[static_cast<std::size_t>(k)][c] - n * mean * mean) / (n - 1) : 0.0;
+        m.sigma[static_cast<std::size_t>(k)][c] = std::sqrt(std::max(0.0, var));
+      }
     }
-  }
+  };
+  finish_sigma(model, sum_sq);
   result.cycle.cycle = std::move(cycle);
   result.cycle.sensors = std::move(model);
+  if (smooth) {
+    finish_sigma(smoothed_model, smoothed_sum_sq);
+    result.cycle.smoothed =
+        SmoothedSensorModel{options.smoothing_window, std::move(smoothed_model)};
+  }
   nlohmann::json names = nlohmann::json::array();
   for (const auto& t : trials) names.push_back(t.name);
   result.cycle.info = {{"method", result.method},

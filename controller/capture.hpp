@@ -25,6 +25,10 @@ struct CaptureOptions {
   int T = 0;  // 0: the median cycle length
   int skip_cycles = 1;
   bool use_phase = true;  // false forces the periodicity method
+  // > 1: also the model of the readings smoothed by a running mean over this many control
+  // cycles (rows of the recording), as Algorithm 1 smooths S; the cycle directory's
+  // smoothed_sensor_model. 0 or 1: none.
+  int smoothing_window = 0;
 };
 
 struct RecordedTrial {

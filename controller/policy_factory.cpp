@@ -26,7 +26,8 @@ const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window)
       (cycle.smoothed
            ? "(its smoothed model is over " + std::to_string(cycle.smoothed->window) + ")"
            : "(only of the unsmoothed readings)") +
-      ": use a cycle the pipeline wrote, or demonstrations recorded with --smoothing " +
+      ": capture the cycle with --smoothing " + std::to_string(smoothing_window) +
+      " (the pipeline's cycles have one), or record the demonstrations with --smoothing " +
       std::to_string(SensorSmoother::kDefaultWindow));
 }
 

@@ -17,6 +17,7 @@ int run_capture(const Args& args) {
   options.T = static_cast<int>(args.integer("T", 0, 10000));
   options.skip_cycles = static_cast<int>(args.integer("skip-cycles", 0, 100));
   options.use_phase = args.choice("method", {"phase", "periodicity"}) == "phase";
+  options.smoothing_window = static_cast<int>(args.integer("smoothing", 0, 100000));
   std::vector<RecordedTrial> trials;
   std::vector<std::string> skipped;
   nlohmann::json engine = nullptr, parameters = nullptr;
@@ -58,7 +59,11 @@ Command capture_command() {
              {"out", "CYCLE_DIR", "the cycle directory to write", ""},
              {"T", "N", "timesteps per cycle (0: the median cycle length)", "0"},
              {"skip-cycles", "N", "cycles left out at the start of each trial", "1"},
-             {"method", "NAME", "phase (the engine's, when recorded) or periodicity", "phase"}};
+             {"method", "NAME", "phase (the engine's, when recorded) or periodicity", "phase"},
+             {"smoothing", "N",
+              "also model the readings' running mean over N control cycles, for the gate of a "
+              "policy whose demonstrations were smoothed so (0: none)",
+              "0"}};
   c.run = run_capture;
   return c;
 }

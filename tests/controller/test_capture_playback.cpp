@@ -99,6 +99,32 @@ TEST(Capture, SensorModelGivesKnownMeanAndSigma) {
   EXPECT_LT(sigma_sum / 50, 0.21);
 }
 
+TEST(Capture, ModelsTheRunningMeanWhenAsked) {
+  std::vector<RecordedTrial> trials;
+  for (std::uint64_t s = 1; s <= 6; ++s) trials.push_back(synthetic_trial(50, 2000, true, s, 0.2));
+  const CaptureResult plain = capture_cycle(trials, {});
+  EXPECT_FALSE(plain.cycle.smoothed);
+  CaptureOptions over_a_cycle;
+  over_a_cycle.smoothing_window = 50;
+  const CaptureResult r = capture_cycle(trials, over_a_cycle);
+  ASSERT_TRUE(r.cycle.smoothed);
+  EXPECT_EQ(r.cycle.smoothed->window, 50);
+  // The cycle and its own model are what they are without the option.
+  EXPECT_EQ(r.cycle.sensors.mean, plain.cycle.sensors.mean);
+  EXPECT_EQ(r.cycle.sensors.sigma, plain.cycle.sensors.sigma);
+  for (int t = 0; t < 50; ++t) EXPECT_EQ(r.cycle.cycle.at(t), plain.cycle.cycle.at(t));
+  // Over one period the swing of AccX averages out, and the noise by sqrt(50).
+  double sigma_sum = 0.0;
+  for (int t = 0; t < 50; ++t) {
+    const auto k = static_cast<std::size_t>(t);
+    EXPECT_NEAR(r.cycle.smoothed->model.mean[k][kAccX], 0.0, 0.03) << t;
+    EXPECT_NEAR(r.cycle.smoothed->model.mean[k][kAccZ], 9.81, 0.03) << t;
+    sigma_sum += r.cycle.smoothed->model.sigma[k][kAccZ];
+  }
+  EXPECT_GT(sigma_sum / 50, 0.5 * 0.2 / std::sqrt(50.0));
+  EXPECT_LT(sigma_sum / 50, 1.5 * 0.2 / std::sqrt(50.0));
+}
+
 TEST(Capture, RefusesNoTrialsAndNoCycles) {
   EXPECT_THROW(capture_cycle({}, {}), InputError);
   std::vector<RecordedTrial> flat{synthetic_trial(1e9, 100, false, 1, 0.0)};
