@@ -142,27 +142,25 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T, d
     if (r.rows.empty()) continue;
     const std::size_t time_col = r.column("time_s");
     const std::size_t t_col = r.column("t");
-    std::array<std::size_t, kSensorChannelCount> sc{};
-    for (std::size_t k = 0; k < sc.size(); ++k) sc[k] = r.column(sensor_channel_names()[k]);
     const double end_s = trial.result.fell ? trial.result.time_s - before_fall_s
                                            : std::numeric_limits<double>::infinity();
     // From the first return to t = 0 on: the cycle's first pass is the entry from standing.
     bool started = false;
     int previous = -1;
-    SensorSmoother smoother(smoothing_window);
-    for (const auto& row : r.rows) {
+    // Smoothed over every row, as the controller smooths from its first cycle.
+    const CsvTable smoothed = smoothed_sensor_rows(r, smoothing_window);
+    for (std::size_t i = 0; i < r.rows.size(); ++i) {
+      const auto& row = r.rows[i];
       if (row[time_col] > end_s) break;
-      std::array<double, kSensorChannelCount> reading{};
-      for (std::size_t c = 0; c < kSensorChannelCount; ++c) reading[c] = row[sc[c]];
-      // Smoothed over every row, as the controller smooths from its first cycle.
-      const auto& smoothed = smoother.add(reading);
       const int t = static_cast<int>(std::lround(row[t_col]));
       started = started || (previous >= 0 && t >= 0 && t < previous);
       previous = t;
-      if (!started || t < 0 || t >= T || smoother.count() < smoothing_window) continue;
+      if (!started || t < 0 || t >= T || i + 1 < static_cast<std::size_t>(smoothing_window)) {
+        continue;
+      }
       const auto k = static_cast<std::size_t>(t);
       for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
-        const double v = smoothing_window == 1 ? reading[c] : smoothed[c];
+        const double v = smoothed.rows[i][c];
         sum[k][c] += v;
         sum_sq[k][c] += v * v;
       }

@@ -218,20 +218,7 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   std::vector<CsvTable> smoothed_trials;
   if (smooth) {
     for (const auto& trial : trials) {
-      CsvTable m;
-      std::array<std::size_t, kSensorChannelCount> sc{};
-      for (std::size_t k = 0; k < sc.size(); ++k) {
-        sc[k] = trial.table.column(sensor_channel_names()[k]);
-        m.columns.push_back(sensor_channel_names()[k]);
-      }
-      SensorSmoother smoother(options.smoothing_window);
-      for (const auto& row : trial.table.rows) {
-        std::array<double, kSensorChannelCount> reading{};
-        for (std::size_t k = 0; k < sc.size(); ++k) reading[k] = row[sc[k]];
-        const auto& mean = smoother.add(reading);
-        m.rows.emplace_back(mean.begin(), mean.end());
-      }
-      smoothed_trials.push_back(std::move(m));
+      smoothed_trials.push_back(smoothed_sensor_rows(trial.table, options.smoothing_window));
     }
   }
   SensorModel smoothed_model;

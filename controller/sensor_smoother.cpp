@@ -26,6 +26,23 @@ const std::array<double, kSensorChannelCount>& SensorSmoother::add(
   return mean_;
 }
 
+CsvTable smoothed_sensor_rows(const CsvTable& recording, int window) {
+  CsvTable out;
+  std::array<std::size_t, kSensorChannelCount> sc{};
+  for (std::size_t k = 0; k < sc.size(); ++k) {
+    sc[k] = recording.column(sensor_channel_names()[k]);
+    out.columns.push_back(sensor_channel_names()[k]);
+  }
+  SensorSmoother smoother(window);
+  for (const auto& row : recording.rows) {
+    std::array<double, kSensorChannelCount> reading{};
+    for (std::size_t k = 0; k < sc.size(); ++k) reading[k] = row[sc[k]];
+    const auto& mean = smoother.add(reading);
+    out.rows.emplace_back(mean.begin(), mean.end());
+  }
+  return out;
+}
+
 int smoothing_window_field(const nlohmann::json& info, const std::string& file) {
   if (!info.contains("smoothing_window")) return SensorSmoother::kDefaultWindow;
   const auto& w = info["smoothing_window"];

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "controller/sensor_channels.hpp"
+#include "reports/csv.hpp"
 
 namespace gaitcoach {
 
@@ -31,6 +32,12 @@ class SensorSmoother {
   std::size_t next_ = 0;
   std::array<double, kSensorChannelCount> mean_{};
 };
+
+// Every row's running mean over `window` rows (control cycles) of a recording's sensor
+// channels, as a SensorSmoother fed the rows from the first gives it: a table with one column per
+// channel (sensor_channel_names()) and a row per recording row. Throws InputError for a missing
+// channel column or a window below 1.
+CsvTable smoothed_sensor_rows(const CsvTable& recording, int window);
 
 // The window a demo.json or policy.json records as "smoothing_window": kDefaultWindow when the
 // file (an older one) has none. Throws InputError naming `file` for one that is not a positive
