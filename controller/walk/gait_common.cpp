@@ -81,4 +81,14 @@ void refuse_unknown(const nlohmann::json& overrides, const std::vector<std::stri
   }
 }
 
+void KneeLead::apply(JointArray<double>& q, bool active) {
+  const std::array<double, 2> planned{q[LKneePitch], q[RKneePitch]};
+  if (has_last_ && active && lead_s_ > 0) {
+    q[LKneePitch] += lead_s_ * (planned[0] - last_[0]) / cycle_s_;
+    q[RKneePitch] += lead_s_ * (planned[1] - last_[1]) / cycle_s_;
+  }
+  last_ = planned;
+  has_last_ = true;
+}
+
 }  // namespace gaitcoach

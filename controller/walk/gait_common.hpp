@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -26,6 +27,24 @@ void legs_from_feet(const NaoKinematics& kinematics, const FeetTarget& feet, dou
 // The walk engines' arm posture: arms at the sides, swung in pitch by `swing_rad` (left arm
 // forward for positive values, right arm back).
 void arms_posture(double swing_rad, JointArray<double>& joints);
+
+// Leads the knee commands against their servos' lag: each knee's command gets its rate of
+// change over the last control cycle times `lead_s` added to it. The servos hold a knee tens of
+// milliseconds behind its command, most of all the swing knee straightening before its foot
+// lands; without a lead that foot lands late and on its toe (docs/walk-engines.md).
+class KneeLead {
+ public:
+  KneeLead(double lead_s, double cycle_s) : lead_s_(lead_s), cycle_s_(cycle_s) {}
+  // `q` holds the engine's planned command; `active` false (while blending from standing) only
+  // remembers it.
+  void apply(JointArray<double>& q, bool active);
+
+ private:
+  double lead_s_;
+  double cycle_s_;
+  bool has_last_ = false;
+  std::array<double, 2> last_{};
+};
 
 // gaitcoach's own Nao, for the engines' kinematics.
 const NaoKinematics& nao_kinematics();

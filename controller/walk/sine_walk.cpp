@@ -27,6 +27,7 @@ SineWalkParams SineWalk::params_from(const nlohmann::json& o, double speed_mps, 
   p.hip_x_offset_m = param(o, "hip_x_offset_m", p.hip_x_offset_m, known);
   p.arm_swing_rad = param(o, "arm_swing_rad", p.arm_swing_rad, known);
   p.start_blend_s = param(o, "start_blend_s", p.start_blend_s, known);
+  p.knee_lead_s = param(o, "knee_lead_s", p.knee_lead_s, known);
   refuse_unknown(o, known, "sine");
   if (p.step_timesteps < 5) throw InputError("sine walk: step_timesteps must be at least 5");
   p.step_length_m = speed_mps * p.step_timesteps * cycle_s;
@@ -38,6 +39,9 @@ SineWalkParams SineWalk::params_from(const nlohmann::json& o, double speed_mps, 
   if (p.double_support_ratio < 0 || p.double_support_ratio >= 0.9) {
     throw InputError("sine walk: double_support_ratio must be in [0, 0.9)");
   }
+  if (!(p.knee_lead_s >= 0 && p.knee_lead_s <= 0.1)) {
+    throw InputError("sine walk: knee_lead_s must lie in [0, 0.1] s");
+  }
   return p;
 }
 
@@ -46,7 +50,8 @@ SineWalk::SineWalk(const SineWalkParams& params, double speed_mps, double cycle_
       speed_mps_(speed_mps),
       cycle_s_(cycle_s),
       step_s_(params.step_timesteps * cycle_s),
-      blend_(params.start_blend_s) {
+      blend_(params.start_blend_s),
+      knee_lead_(params.knee_lead_s, cycle_s) {
   gait_time_s_ = -p_.sway_lead * step_s_;
   step_.left_swings = true;
   step_.stance_x = step_.swing_from_x = 0.0;
@@ -70,7 +75,8 @@ nlohmann::json SineWalk::parameters() const {
           {"double_support_ratio", p_.double_support_ratio},
           {"torso_pitch_rad", p_.torso_pitch_rad},
           {"hip_x_offset_m", p_.hip_x_offset_m},
-          {"arm_swing_rad", p_.arm_swing_rad}};
+          {"arm_swing_rad", p_.arm_swing_rad},
+          {"knee_lead_s", p_.knee_lead_s}};
 }
 
 void SineWalk::plan_next_step() {
@@ -158,6 +164,7 @@ JointCommand SineWalk::step(const SensorFrame& frame) {
   feet.left_m = {left_x + x0, 0.5 * p_.foot_separation_m - sway, -p_.torso_height_m + left_z};
   feet.right_m = {right_x + x0, -0.5 * p_.foot_separation_m - sway, -p_.torso_height_m + right_z};
   legs_from_feet(nao_kinematics(), feet, p_.torso_pitch_rad, 0.0, q);
+  knee_lead_.apply(q, blend_.done(blend_t));
   command.position_rad = blend_.done(blend_t) ? q : blend_.apply(frame, q, blend_t);
   return command;
 }

@@ -23,6 +23,7 @@ struct SineWalkParams {
   double hip_x_offset_m = 0.015;  // soles this far ahead of the torso origin
   double arm_swing_rad = 0.15;
   double start_blend_s = 1.0;
+  double knee_lead_s = 0.02;  // the knee commands lead the gait by this much (KneeLead)
 };
 
 class SineWalk : public WalkEngine {
@@ -51,6 +52,7 @@ class SineWalk : public WalkEngine {
   double cycle_s_;
   double step_s_;
   StartBlend blend_;
+  KneeLead knee_lead_;
   double time_s_ = 0.0;       // since the first command
   double gait_time_s_ = 0.0;  // τ: 0 when the first step's lift schedule starts
   int step_index_ = 0;

@@ -32,9 +32,13 @@ ZmpWalkParams ZmpWalk::params_from(const nlohmann::json& o, double speed_mps) {
   p.arm_swing_gain = param(o, "arm_swing_gain", p.arm_swing_gain, known);
   p.start_s = param(o, "start_s", p.start_s, known);
   p.stride_compensation_m = param(o, "stride_compensation_m", p.stride_compensation_m, known);
+  p.knee_lead_s = param(o, "knee_lead_s", p.knee_lead_s, known);
   refuse_unknown(o, known, "zmp");
   if (!(p.stride_compensation_m >= 0 && p.stride_compensation_m <= 0.05)) {
     throw InputError("zmp walk: stride_compensation_m must lie in [0, 0.05] m");
+  }
+  if (!(p.knee_lead_s >= 0 && p.knee_lead_s <= 0.1)) {
+    throw InputError("zmp walk: knee_lead_s must lie in [0, 0.1] s");
   }
   p.step_length_m = speed_mps * p.step_duration_s + p.stride_compensation_m;
   if (!(speed_mps > 0) || p.step_length_m > 0.09) {
@@ -66,7 +70,8 @@ ZmpWalk::ZmpWalk(const ZmpWalkParams& params, double speed_mps, double cycle_s)
       plan_(std::make_unique<StraightWalkPlan>(plan_params(kOpenEndedSteps))),
       preview_x_(cycle_s, params.com_height_m, params.preview_horizon_s),
       preview_y_(std::make_shared<const PreviewGains>(preview_x_.gains())),
-      blend_(0.8 * params.start_s) {
+      blend_(0.8 * params.start_s),
+      knee_lead_(params.knee_lead_s, cycle_s) {
   window_x_.resize(preview_x_.window_size());
   window_y_.resize(preview_x_.window_size());
 }
@@ -91,7 +96,8 @@ nlohmann::json ZmpWalk::parameters() const {
           {"hip_roll_gyro_gain", p_.hip_roll_gyro_gain},
           {"ankle_pitch_angle_gain", p_.ankle_pitch_angle_gain},
           {"ankle_roll_angle_gain", p_.ankle_roll_angle_gain},
-          {"arm_swing_gain", p_.arm_swing_gain}};
+          {"arm_swing_gain", p_.arm_swing_gain},
+          {"knee_lead_s", p_.knee_lead_s}};
 }
 
 void ZmpWalk::request_stop() {
@@ -148,6 +154,9 @@ JointCommand ZmpWalk::step(const SensorFrame& frame) {
                    smoothstep(feet_world.swing_progress) * frame.torso_angle_rad[0], level);
     write_leg_angles(read_leg_angles(level, swing), swing, q);
   }
+
+  // The knees lead their planned trajectory (knee_lead_s), against their servos' lag.
+  knee_lead_.apply(q, blend_.done(t));
 
   // Gyro damping: turn the ankles and hips against the torso's rotation.
   if (blend_.done(t)) {

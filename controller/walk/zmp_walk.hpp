@@ -17,11 +17,9 @@ namespace gaitcoach {
 struct ZmpWalkParams {
   double step_duration_s = 0.5;
   double step_length_m = 0.0;  // from the speed: speed x step duration + stride compensation
-  // The simulated Nao covers about 3.5 cm less than each planned step (the swing foot lands
-  // short behind its servos' lag, the feet slip a little in double support): 0.035 lengthens
-  // every step so that the walk makes the requested speed. Off by default, because the open-loop
-  // replay of the cycle captured from that faster walk falls within half a metre even in a
-  // perfect world (docs/walk-engines.md), and phase 1 needs a cycle that walks open loop.
+  // Lengthens every planned step by this much beyond speed x step duration, for a robot that
+  // covers less than its planned steps. Off by default: with the knee lead below, the simulated
+  // Nao makes about 85 % of the requested speed (docs/walk-engines.md).
   double stride_compensation_m = 0.0;
   double double_support_ratio = 0.2;
   double foot_separation_m = 0.10;
@@ -39,6 +37,11 @@ struct ZmpWalkParams {
   double ankle_roll_angle_gain = 0.0;
   double arm_swing_gain = 1.5;  // rad of shoulder pitch per metre of foot lead
   double start_s = 1.0;         // standing (and blending into the walk posture) before stepping
+  // The knee commands lead the planned trajectory by this much (KneeLead). Without it, the swing
+  // knee is 0.11-0.13 rad behind its command as its foot lands in the simulation: the foot lands
+  // late and on its toe, the torso pitches forward over it, the trailing foot lifts and is set
+  // down again a few centimetres back, and each 5 cm step covers about 3.
+  double knee_lead_s = 0.03;
 };
 
 class ZmpWalk : public WalkEngine {
@@ -69,6 +72,7 @@ class ZmpWalk : public WalkEngine {
   bool stopped_ = false;
   std::optional<double> phase_;
   std::vector<double> window_x_, window_y_;
+  KneeLead knee_lead_;
 };
 
 }  // namespace gaitcoach

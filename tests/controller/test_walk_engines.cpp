@@ -38,6 +38,9 @@ TEST_P(EngineWalks, OneMetreWithoutFallingLikeAWalk) {
   EXPECT_LT(o.median_foot_slip_mm, 5.0);
   EXPECT_LT(o.torso_height_range_m, 0.03);
   EXPECT_LT(std::abs(o.lateral_drift_m), 0.25);
+  // At the speed asked for (0.1 m/s), within a fifth: the knee lead is what gets them there.
+  EXPECT_GE(o.mean_speed_mps, 0.08) << GetParam();
+  EXPECT_LE(o.mean_speed_mps, 0.12) << GetParam();
 }
 
 TEST_P(EngineWalks, StopsAndStands) {
@@ -73,6 +76,14 @@ TEST(WalkEngine, RefusesUnknownEnginesParametersAndSpeeds) {
   EXPECT_THROW(make_walk_engine(o), InputError);
   o.engine = "sine";
   EXPECT_THROW(make_walk_engine(o), InputError);
+  o.speed_mps = 0.1;
+  for (const char* engine : {"zmp", "sine"}) {
+    o.engine = engine;
+    o.overrides = {{"knee_lead_s", -0.01}};
+    EXPECT_THROW(make_walk_engine(o), InputError) << engine;
+    o.overrides = {{"knee_lead_s", 0.02}};
+    EXPECT_NO_THROW(make_walk_engine(o)) << engine;
+  }
 }
 
 TEST(TrialCsv, RoundTripsExactly) {
