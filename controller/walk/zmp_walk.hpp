@@ -19,7 +19,7 @@ struct ZmpWalkParams {
   double step_length_m = 0.0;  // from the speed: speed x step duration + stride compensation
   // Lengthens every planned step by this much beyond speed x step duration, for a robot that
   // covers less than its planned steps. Off by default: with the knee lead below, the simulated
-  // Nao makes about 85 % of the requested speed (docs/walk-engines.md).
+  // Nao makes about 90 % of the requested speed (docs/walk-engines.md).
   double stride_compensation_m = 0.0;
   double double_support_ratio = 0.2;
   double foot_separation_m = 0.10;
