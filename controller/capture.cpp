@@ -176,10 +176,10 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
         all_phase ? phase_boundaries(t) : periodicity_boundaries(t, period_rows);
     // Phase boundaries begin with the first wrap, which ends the first cycle from standing;
     // the periodicity method already starts one period in.
-    const std::size_t skip = all_phase
-                                 ? static_cast<std::size_t>(std::max(0, options.skip_cycles - 1))
-                                 : static_cast<std::size_t>(std::max(0, options.skip_cycles - 1));
-    for (std::size_t b = skip; b + 1 < bounds.size(); ++b) {
+    // Both therefore leave out one cycle fewer than skip_cycles here.
+    const std::size_t skip = static_cast<std::size_t>(std::max(0, options.skip_cycles - 1));
+    const std::size_t skip_last = static_cast<std::size_t>(std::max(0, options.skip_last_cycles));
+    for (std::size_t b = skip; b + 1 + skip_last < bounds.size(); ++b) {
       segments.push_back({i, bounds[b], bounds[b + 1]});
       lengths.push_back(bounds[b + 1] - bounds[b]);
     }
@@ -284,6 +284,8 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   result.cycle.info = {{"method", result.method},
                        {"cycles_averaged", result.cycles_averaged},
                        {"cycles_found", segments.size()},
+                       {"skip_cycles", options.skip_cycles},
+                       {"skip_last_cycles", options.skip_last_cycles},
                        {"period_s", result.period_s},
                        {"source_trials", names}};
   return result;

@@ -18,12 +18,15 @@ namespace gaitcoach {
 //    stretch between two wraps of the phase.
 //  - Without it, the period comes from the autocorrelation of the 12 Joints' commands, and each
 //    cycle ends where the commands come back closest to the configuration it started at.
-// The first `skip_cycles` cycles of a trial (the start from standing) and any cycle that the
-// stop cuts short are left out. Each cycle is resampled to T timesteps by linear interpolation
-// over its own duration; T is the median cycle length in control periods unless given.
+// The first `skip_cycles` cycles of a trial (the start from standing), its last
+// `skip_last_cycles` complete ones (the engine was asked to stop in it: the ZMP walk's preview
+// control already slows for the end) and any cycle far from the median length are left out. Each
+// cycle is resampled to T timesteps by linear interpolation over its own duration; T is the median
+// cycle length in control periods unless given.
 struct CaptureOptions {
   int T = 0;  // 0: the median cycle length
   int skip_cycles = 1;
+  int skip_last_cycles = 1;
   bool use_phase = true;  // false forces the periodicity method
   // > 1: also the model of the readings smoothed by a running mean over this many control
   // cycles (rows of the recording), as Algorithm 1 smooths S; the cycle directory's

@@ -16,6 +16,7 @@ int run_capture(const Args& args) {
   CaptureOptions options;
   options.T = static_cast<int>(args.integer("T", 0, 10000));
   options.skip_cycles = static_cast<int>(args.integer("skip-cycles", 0, 100));
+  options.skip_last_cycles = static_cast<int>(args.integer("skip-last-cycles", 0, 100));
   options.use_phase = args.choice("method", {"phase", "periodicity"}) == "phase";
   options.smoothing_window = static_cast<int>(args.integer("smoothing", 0, 100000));
   std::vector<RecordedTrial> trials;
@@ -55,15 +56,18 @@ Command capture_command() {
       "timesteps and averages them: wc_j(t) for the 12 Joints, the other joints at their mean,\n"
       "and mu_s(t), sigma_s(t) for every sensor. Writes walk_cycle.csv, sensor_model.csv and\n"
       "cycle.json into CYCLE_DIR.";
-  c.flags = {{"trials", "DIR", "a recording made by `gaitcoach walk`", "", true},
-             {"out", "CYCLE_DIR", "the cycle directory to write", ""},
-             {"T", "N", "timesteps per cycle (0: the median cycle length)", "0"},
-             {"skip-cycles", "N", "cycles left out at the start of each trial", "1"},
-             {"method", "NAME", "phase (the engine's, when recorded) or periodicity", "phase"},
-             {"smoothing", "N",
-              "also model the readings' running mean over N control cycles, for the gate of a "
-              "policy whose demonstrations were smoothed so (0: none)",
-              "0"}};
+  c.flags = {
+      {"trials", "DIR", "a recording made by `gaitcoach walk`", "", true},
+      {"out", "CYCLE_DIR", "the cycle directory to write", ""},
+      {"T", "N", "timesteps per cycle (0: the median cycle length)", "0"},
+      {"skip-cycles", "N", "cycles left out at the start of each trial", "1"},
+      {"skip-last-cycles", "N",
+       "complete cycles left out at the end of each trial (the stop was asked for in it)", "1"},
+      {"method", "NAME", "phase (the engine's, when recorded) or periodicity", "phase"},
+      {"smoothing", "N",
+       "also model the readings' running mean over N control cycles, for the gate of a "
+       "policy whose demonstrations were smoothed so (0: none)",
+       "0"}};
   c.run = run_capture;
   return c;
 }

@@ -64,6 +64,27 @@ TEST(Capture, RecoversPeriodAndMeanByPhase) {
   }
 }
 
+TEST(Capture, LeavesOutTheCycleInWhichTheWalkWasAskedToStop) {
+  // 20 cycles of 50 rows; the last complete one (rows 900-949, the tail after it is no whole
+  // cycle) is the stop: the hip roll is 0.2 rad off there, at the usual length.
+  RecordedTrial trial = synthetic_trial(50, 1000, true, 1, 0.0);
+  const auto& cols = trial.table.columns;
+  const auto hip = static_cast<std::size_t>(
+      std::find(cols.begin(), cols.end(), command_column(LHipRoll)) - cols.begin());
+  for (int i = 900; i < 950; ++i) trial.table.rows[i][hip] += 0.2;
+  const CaptureResult r = capture_cycle({trial}, {});
+  CaptureOptions keep_last;
+  keep_last.skip_last_cycles = 0;
+  const CaptureResult all = capture_cycle({trial}, keep_last);
+  EXPECT_EQ(all.cycles_averaged, r.cycles_averaged + 1);
+  for (int t = 0; t < 50; ++t) {
+    const double expected = 0.3 * std::sin(kTwoPi * t / 50.0 + 0.6);  // k = 2 of the 12
+    EXPECT_NEAR(r.cycle.cycle.at(t)[LHipRoll], expected, 1e-9) << t;
+    EXPECT_NEAR(all.cycle.cycle.at(t)[LHipRoll], expected + 0.2 / all.cycles_averaged, 1e-9) << t;
+  }
+  EXPECT_EQ(r.cycle.info["skip_last_cycles"], 1);
+}
+
 TEST(Capture, RecoversPeriodByPeriodicityWithoutPhase) {
   std::vector<RecordedTrial> trials{synthetic_trial(37.5, 900, false, 3, 0.0)};
   const CaptureResult r = capture_cycle(trials, {});
