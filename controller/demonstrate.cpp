@@ -5,33 +5,11 @@
 #include <string>
 
 #include "controller/foot_correction.hpp"
+#include "controller/sensor_channels.hpp"
+#include "controller/sensor_smoother.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
-
-AccelerometerSmoother::AccelerometerSmoother(int window) : window_(window) {
-  if (window < 1) {
-    throw InputError("smoothing window must be at least one control cycle, got " +
-                     std::to_string(window));
-  }
-}
-
-std::array<double, 2> AccelerometerSmoother::add(const std::array<double, 2>& acc_mps2) {
-  recent_.push_back(acc_mps2);
-  if (static_cast<int>(recent_.size()) > window_) recent_.pop_front();
-  // Summed afresh each cycle (the window is short), so that no rounding piles up in a session.
-  std::array<double, 2> sum{};
-  for (const auto& a : recent_) {
-    sum[0] += a[0];
-    sum[1] += a[1];
-  }
-  const double n = static_cast<double>(recent_.size());
-  return {sum[0] / n, sum[1] / n};
-}
-
-void AccelerometerSmoother::reset() {
-  recent_.clear();
-}
 
 int DemonstrationRecording::falls() const {
   int n = 0;
@@ -60,7 +38,7 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, Teacher&
                           double remaining_s, DemonstrationRun run, DemonstrationSet& out,
                           bool& session_over) {
   CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
-  AccelerometerSmoother smoother(spec.smoothing_window);
+  SensorSmoother smoother(spec.smoothing_window);
   teacher.reset(run.seed);
   const std::size_t first_point = out.points.size();
   const Observation start = robot.observe();
@@ -89,8 +67,9 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, Teacher&
     }
     if (frame.status != FrameStatus::kOk) break;
 
-    const std::array<double, 2> smoothed =
-        smoother.add({frame.accelerometer_mps2[0], frame.accelerometer_mps2[1]});
+    // S as Algorithm 1 smooths it when the policy runs: the same smoother, the same numbers.
+    const auto& mean = smoother.add(sensor_channels(frame));
+    const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player.next(frame);
     const FootCorrection correction = teacher.correct(seen, time_s);
     if (player.position() >= 0) {

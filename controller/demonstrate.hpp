@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <filesystem>
 #include <functional>
 #include <vector>
@@ -14,21 +13,6 @@
 #include "teacher_bot/teacher.hpp"
 
 namespace gaitcoach {
-
-// A running mean of {AccX, AccY} over the last `window` control cycles: the papers' smoother
-// of the sensor readings (fewer readings while the window fills).
-class AccelerometerSmoother {
- public:
-  // Throws InputError for a window below 1.
-  explicit AccelerometerSmoother(int window);
-  std::array<double, 2> add(const std::array<double, 2>& acc_mps2);
-  void reset();
-  int window() const { return window_; }
-
- private:
-  int window_;
-  std::deque<std::array<double, 2>> recent_;
-};
 
 // Phase 3's demonstration sessions (RoboCup paper, section 2.5; two sessions of about 18
 // minutes there).

@@ -45,8 +45,9 @@ struct Stage {
 
   std::filesystem::path path(const std::string& relative) const { return options.out / relative; }
 
-  // Records one engine's walks and captures its cycle.
-  CycleDirectory record_and_capture(const std::string& engine) {
+  // Records one engine's walks and captures its cycle (with the model of its readings' running
+  // mean over `smoothing_window` control cycles, when that is above 1).
+  CycleDirectory record_and_capture(const std::string& engine, int smoothing_window = 0) {
     WalkTrialSpec spec;
     spec.engine.engine = engine;
     spec.engine.speed_mps = options.speed_mps;
@@ -65,7 +66,9 @@ struct Stage {
     nlohmann::json loaded_summary;
     std::vector<std::string> skipped;
     const auto trials = load_completed_trials(walk_dir, loaded_summary, skipped);
-    CaptureResult captured = capture_cycle(trials, CaptureOptions{});
+    CaptureOptions capture;
+    capture.smoothing_window = smoothing_window;
+    CaptureResult captured = capture_cycle(trials, capture);
     captured.cycle.info["engine"] = engine;
     captured.cycle.info["parameters"] = loaded_summary["parameters"];
     captured.cycle.info["trials_used"] = trials.size();
@@ -151,7 +154,9 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
 
   // Phase 1: both engines' walks, both cycles, open-loop playback.
   const CycleDirectory zmp = stage.record_and_capture("zmp");
-  const CycleDirectory sine = stage.record_and_capture("sine");
+  // The transfer's gate compares S, smoothed over one ZMP walk cycle (below), with the sine
+  // walk's readings smoothed the same way: captured with the sine cycle.
+  const CycleDirectory sine = stage.record_and_capture("sine", zmp.cycle.T());
   const std::string zmp_dir = (options.out / "cycles/zmp").string();
   const std::string sine_dir = (options.out / "cycles/sine").string();
   stage.evaluate_policy("open-loop", zmp, "zmp-open-loop", "zmp", zmp_dir, "");
@@ -237,17 +242,9 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "");
 
   // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle (at
-  // the same fraction of the period, gated on the sine cycle's own sensor model: make_policy).
-  // The gate needs the sine walk's readings smoothed as S is: watched on the advice's seeds.
-  CycleDirectory sine_gated = sine;
-  if (smoothing_window > SensorSmoother::kDefaultWindow) {
-    const WatchedExecution watched = watch_execution(sine.cycle, factory, advise_spec);
-    sine_gated.smoothed = SmoothedSensorModel{
-        smoothing_window, fit_sensor_model(watched.trials, sine.cycle.T(), 2.0, smoothing_window)};
-    save_cycle_directory(sine_dir, sine_gated);
-  }
-  stage.evaluate_policy("closed-loop", sine_gated, "sine-closed-loop", "sine", sine_dir, "zmp",
-                        learned);
+  // the same fraction of the period, gated on the sine cycle's own sensor model, or on its model
+  // of smoothed readings when S is smoothed over more than the default: make_policy).
+  stage.evaluate_policy("closed-loop", sine, "sine-closed-loop", "sine", sine_dir, "zmp", learned);
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

@@ -252,7 +252,6 @@ TEST(Demonstrate, RefusesAnEmptyCycleOrABadSpec) {
   EXPECT_THROW(
       record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), bad),
       InputError);
-  EXPECT_THROW(AccelerometerSmoother(0), InputError);
 }
 
 // `gaitcoach demonstrate` as a user runs it, on the simulated Nao, for a few seconds.
