@@ -1,0 +1,62 @@
+// Speed of the two walk engines on the Bullet Nao: one iteration is one 20 ms control cycle of
+// walking (read the sensors, the engine's step, write the command) at 0.1 m/s with the default
+// uncertainty. Counters: simulated seconds per wall second (the real-time factor) and the
+// engine's own share, in microseconds per control cycle. Run through scripts/run-benchmarks.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <string>
+
+#include "controller/walk/walk_engine.hpp"
+#include "robot/model.hpp"
+#include "sim/sim_robot.hpp"
+
+namespace gaitcoach {
+namespace {
+
+void run_walking(benchmark::State& state, const std::string& engine_name) {
+  SimConfig config;
+  config.seed = 1;
+  SimRobot robot(builtin_nao_model(), config);
+  WalkEngineOptions options;
+  options.engine = engine_name;
+  options.speed_mps = 0.1;
+  options.cycle_s = robot.cycle_s();
+  const auto engine = make_walk_engine(options);
+  // Past the start from standing: the benchmark times steady walking.
+  for (int k = 0; k < 150; ++k) robot.write(engine->step(robot.read()));
+  const double time_before_s = robot.ground_truth().time_s;
+  std::chrono::nanoseconds in_engine{0};
+  long cycles = 0;
+  for (auto _ : state) {
+    const SensorFrame frame = robot.read();
+    const auto t0 = std::chrono::steady_clock::now();
+    const JointCommand command = engine->step(frame);
+    in_engine += std::chrono::steady_clock::now() - t0;
+    robot.write(command);
+    ++cycles;
+  }
+  const GroundTruth truth = robot.ground_truth();
+  if (truth.fallen) {
+    state.SkipWithError("the robot fell: the numbers would not be walking speed");
+    return;
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(truth.time_s - time_before_s, benchmark::Counter::kIsRate);
+  state.counters["engine_us_per_cycle"] =
+      1e-3 * static_cast<double>(in_engine.count()) / static_cast<double>(std::max(1L, cycles));
+}
+
+void BM_WalkControlCycle_Zmp(benchmark::State& state) {
+  run_walking(state, "zmp");
+}
+void BM_WalkControlCycle_Sine(benchmark::State& state) {
+  run_walking(state, "sine");
+}
+BENCHMARK(BM_WalkControlCycle_Zmp)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkControlCycle_Sine)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace gaitcoach
+
+BENCHMARK_MAIN();
