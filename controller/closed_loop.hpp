@@ -60,6 +60,7 @@ class ClosedLoopController : public CycleController {
   const FootCorrection& last_correction() const { return last_correction_; }
   const std::array<double, kSensorChannelCount>& smoothed() const { return smoother_.mean(); }
   long corrections_applied() const { return corrections_applied_; }
+  std::optional<long> corrected_cycles() const override { return corrections_applied_; }
 
  private:
   std::array<double, kSensorChannelCount> readSensors(const SensorFrame& frame) const;

@@ -85,6 +85,8 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
     if (done) break;
     ++cycle;
   }
+  out.result.control_cycles = cycle;
+  out.result.corrected_cycles = controller.corrected_cycles();
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "robot/robot_interface.hpp"
@@ -16,6 +17,9 @@ class CycleController {
   virtual JointCommand step(const SensorFrame& frame) = 0;
   // The walk-cycle position t of the last command, or -1 while coming from standing.
   virtual int cycle_position() const = 0;
+  // How many of its control cycles so far sent a corrected command (the gate fired, or an
+  // ungated correction was not zero); nullopt for a controller that never corrects.
+  virtual std::optional<long> corrected_cycles() const { return std::nullopt; }
 };
 
 // A policy in the papers' sense, as the evaluation harness runs it: open-loop playback, advised

@@ -68,21 +68,26 @@ class SensorJointController : public CycleController {
     // C_j = calculateCorrection(S_t, j) every correction_interval timesteps, 0 otherwise;
     // NextAction_j <- Cycle_j^timestep + C_j
     if (timestep % options_.correction_interval == 0) {
+      bool corrected = false;
       for (const SensorJointCoupling* c : {&model_.hip_roll, &model_.hip_pitch}) {
         const double C = c->correction_rad(S[static_cast<std::size_t>(c->sensor)]);
         for (Joint j : c->joints) next_action[j] += C;
+        corrected = corrected || C != 0.0;
       }
       next_action = clamp_to_limits(next_action);
+      if (corrected) ++corrected_cycles_;
     }
     return full_stiffness(next_action);
   }
   int cycle_position() const override { return player_.position(); }
+  std::optional<long> corrected_cycles() const override { return corrected_cycles_; }
 
  private:
   CyclePlayer player_;
   const SensorJointModel& model_;
   SensorJointOptions options_;
   SensorSmoother smoother_;
+  long corrected_cycles_ = 0;
 };
 
 class HandTunedController : public CycleController {
@@ -99,16 +104,23 @@ class HandTunedController : public CycleController {
     JointArray<double> q = player_.next(frame);
     if (!playing(player_, options_.correct_during_ramp)) return full_stiffness(q);
     const JointArray<double> C = hand_tuned_corrections(gains_, {S[kAngleX], S[kAngleY]});
-    for (std::size_t j = 0; j < q.size(); ++j) q[j] += C[j];
+    bool corrected = false;
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      q[j] += C[j];
+      corrected = corrected || C[j] != 0.0;
+    }
+    if (corrected) ++corrected_cycles_;
     return full_stiffness(clamp_to_limits(q));
   }
   int cycle_position() const override { return player_.position(); }
+  std::optional<long> corrected_cycles() const override { return corrected_cycles_; }
 
  private:
   CyclePlayer player_;
   const HandTunedGains& gains_;
   HandTunedOptions options_;
   SensorSmoother smoother_;
+  long corrected_cycles_ = 0;
 };
 
 nlohmann::json linear_json(const LinearCorrection& c) {

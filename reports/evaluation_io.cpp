@@ -21,11 +21,14 @@ nlohmann::ordered_json evaluation_to_json(const Evaluation& e, const nlohmann::j
   j["uncertainty"] = e.uncertainty;
   j["trials"] = nlohmann::ordered_json::array();
   for (const auto& t : e.trials) {
-    j["trials"].push_back({{"seed", t.seed},
-                           {"distance_cm", t.distance_cm},
-                           {"fell", t.fell},
-                           {"time_s", t.time_s},
-                           {"fall_direction", to_string(t.fall_direction)}});
+    nlohmann::ordered_json trial{{"seed", t.seed},
+                                 {"distance_cm", t.distance_cm},
+                                 {"fell", t.fell},
+                                 {"time_s", t.time_s},
+                                 {"fall_direction", to_string(t.fall_direction)}};
+    if (t.control_cycles > 0) trial["control_cycles"] = t.control_cycles;
+    if (t.corrected_cycles) trial["corrected_cycles"] = *t.corrected_cycles;
+    j["trials"].push_back(trial);
   }
   if (!e.trials.empty()) {
     const DistanceSummary s = summarize(e);
@@ -84,6 +87,14 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
     r.fell = field<bool>(t, "fell", where);
     r.time_s = field<double>(t, "time_s", where);
     r.fall_direction = fall_direction_from_string(field<std::string>(t, "fall_direction", where));
+    // Absent from older files and for policies that never correct.
+    if (t.contains("control_cycles")) r.control_cycles = field<long>(t, "control_cycles", where);
+    if (t.contains("corrected_cycles")) {
+      r.corrected_cycles = field<long>(t, "corrected_cycles", where);
+      if (*r.corrected_cycles < 0 || *r.corrected_cycles > r.control_cycles) {
+        throw InputError(where + ": corrected_cycles must lie between 0 and control_cycles");
+      }
+    }
     e.trials.push_back(r);
   }
   return e;

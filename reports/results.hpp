@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,10 @@ struct TrialResult {
   bool fell = false;
   double time_s = 0.0;
   FallDirection fall_direction = FallDirection::kNone;
+  // Control cycles the policy ran, and how many of them it sent a corrected command in; the
+  // latter is absent for a policy that never corrects (open loop).
+  long control_cycles = 0;
+  std::optional<long> corrected_cycles;
 };
 
 struct Evaluation {

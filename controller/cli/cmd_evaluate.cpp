@@ -90,6 +90,16 @@ int run_evaluate(const Args& args) {
             << " cm (q1 " << s.q1_cm << ", q3 " << s.q3_cm << ", min " << s.min_cm << ", max "
             << s.max_cm << "), " << s.finished << "/" << s.trials << " finished the "
             << spec.course_m << " m course; run " << run_id << " in " << db.string() << "\n";
+  long cycles = 0, corrected = 0;
+  bool corrects = false;
+  for (const auto& t : run.evaluation.trials) {
+    cycles += t.control_cycles;
+    if (t.corrected_cycles) corrects = true, corrected += *t.corrected_cycles;
+  }
+  if (corrects && cycles > 0) {
+    std::cout << "corrected commands in " << corrected << " of " << cycles << " control cycles ("
+              << 100.0 * static_cast<double>(corrected) / static_cast<double>(cycles) << " %)\n";
+  }
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include "controller/evaluation.hpp"
 #include "controller/playback.hpp"
 #include "controller/trial_record.hpp"
+#include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"
 #include "tests/support/test_support.hpp"
@@ -266,6 +267,46 @@ TEST(Evaluation, IdenticalWithOneAndTwoThreads) {
     EXPECT_EQ(one.evaluation.trials[i].time_s, two.evaluation.trials[i].time_s);
     EXPECT_EQ(one.evaluation.trials[i].fell, two.evaluation.trials[i].fell);
     EXPECT_EQ(one.trials[i].record.rows, two.trials[i].record.rows);
+  }
+}
+
+TEST(Evaluation, CountsTheControlCyclesAndNoCorrectionsForOpenLoop) {
+  const CycleDirectory c = small_cycle();
+  OpenLoopPolicy policy(c.cycle);
+  const RobotModel& model = builtin_nao_model();
+  RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
+    SimConfig config;
+    config.seed = seed;
+    return std::make_unique<SimRobot>(model, config);
+  };
+  EvaluationSpec spec;
+  spec.trials = 1;
+  spec.course_m = 0.5;
+  spec.max_time_s = 2.0;
+  spec.record = "full";
+  const EvaluationRun run = evaluate(policy, factory, spec);
+  const TrialResult& t = run.evaluation.trials.at(0);
+  // One recorded row per control cycle the policy ran.
+  EXPECT_EQ(t.control_cycles, static_cast<long>(run.trials.at(0).record.rows.size()));
+  EXPECT_GT(t.control_cycles, 50);
+  EXPECT_FALSE(t.corrected_cycles.has_value());
+
+  // evaluation.json keeps both, and refuses a count that cannot be.
+  Evaluation e = run.evaluation;
+  e.trials[0].corrected_cycles = 7;
+  nlohmann::json j = evaluation_to_json(e, {});
+  const Evaluation back = evaluation_from_json(j, "e.json");
+  EXPECT_EQ(back.trials.at(0).control_cycles, t.control_cycles);
+  EXPECT_EQ(back.trials.at(0).corrected_cycles, std::optional<long>(7));
+  EXPECT_FALSE(evaluation_from_json(evaluation_to_json(run.evaluation, {}), "e.json")
+                   .trials.at(0)
+                   .corrected_cycles.has_value());
+  j["trials"][0]["corrected_cycles"] = t.control_cycles + 1;
+  try {
+    evaluation_from_json(j, "e.json");
+    FAIL() << "a count above the control cycles was accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("e.json: trial 0"), std::string::npos) << err.what();
   }
 }
 

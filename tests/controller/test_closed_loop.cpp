@@ -177,6 +177,7 @@ TEST(ClosedLoop, AppliesExactlyTheGatedCorrections) {
   EXPECT_GT(fired, 5);
   EXPECT_EQ(static_cast<int>(stub->calls.size()), fired) << "correction() only when gated";
   EXPECT_EQ(controller->corrections_applied(), fired);
+  EXPECT_EQ(controller->corrected_cycles(), std::optional<long>(fired));
 }
 
 TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {

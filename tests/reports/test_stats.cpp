@@ -261,12 +261,16 @@ TEST(Verdict, EvaluationsAreComparedByDistanceAndFalls) {
                              .distance_cm = 1130.0,
                              .fell = false,
                              .time_s = 120.0,
-                             .fall_direction = FallDirection::kNone});
+                             .fall_direction = FallDirection::kNone,
+                             .control_cycles = 0,
+                             .corrected_cycles = std::nullopt});
     after.trials.push_back({.seed = std::uint64_t(i),
                             .distance_cm = 100.0 + i,
                             .fell = true,
                             .time_s = 10.0,
-                            .fall_direction = FallDirection::kForward});
+                            .fall_direction = FallDirection::kForward,
+                            .control_cycles = 0,
+                            .corrected_cycles = std::nullopt});
   }
   const auto c = compare_stability(before, after);
   EXPECT_EQ(c.distance_change, Change::kWorse);
