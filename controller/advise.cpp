@@ -144,20 +144,24 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T, d
     const std::size_t t_col = r.column("t");
     const double end_s = trial.result.fell ? trial.result.time_s - before_fall_s
                                            : std::numeric_limits<double>::infinity();
-    // From the first return to t = 0 on: the cycle's first pass is the entry from standing.
-    bool started = false;
+    // The stable walk only, as a closed loop compares with it (CorrectionStart): from the end of
+    // the player's ramp (its ramp_cycles-th return to t = 0, the swing then full) on, once the
+    // smoothing window holds only readings from then.
+    const int ramp_passes =
+        std::max(1, static_cast<int>(std::ceil(CyclePlayer::Options{}.ramp_cycles - 1e-9)));
+    int passes = 0;
     int previous = -1;
+    long full_rows = 0;
     // Smoothed over every row, as the controller smooths from its first cycle.
     const CsvTable smoothed = smoothed_sensor_rows(r, smoothing_window);
     for (std::size_t i = 0; i < r.rows.size(); ++i) {
       const auto& row = r.rows[i];
       if (row[time_col] > end_s) break;
       const int t = static_cast<int>(std::lround(row[t_col]));
-      started = started || (previous >= 0 && t >= 0 && t < previous);
+      if (previous >= 0 && t >= 0 && t < previous) ++passes;
       previous = t;
-      if (!started || t < 0 || t >= T || i + 1 < static_cast<std::size_t>(smoothing_window)) {
-        continue;
-      }
+      if (passes < ramp_passes || t < 0 || t >= T) continue;
+      if (++full_rows < smoothing_window) continue;
       const auto k = static_cast<std::size_t>(t);
       for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
         const double v = smoothed.rows[i][c];

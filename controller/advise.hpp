@@ -61,10 +61,12 @@ AdviseResult advise_cycle(const WalkCycle& cycle, const NaoKinematics& kinematic
 nlohmann::ordered_json to_json(const AdviseResult& result, const AdviseSpec& spec);
 
 // μ_s(t), σ_s(t) of a cycle from the records of its playback: the readings at each cycle
-// position t, from every trial's first full cycle on (the entry from standing left out) and up to
-// `before_fall_s` before a fall (the readings of a walk losing its balance are not the stable
-// walk's). With smoothing_window > 1 the model is of the readings smoothed as Algorithm 1 smooths
-// them: each trial's running mean over that many control cycles, from the first full window on.
+// position t, from the end of the player's ramp on (the entry from standing and the growing
+// swing left out) and up to `before_fall_s` before a fall (the readings of a walk losing its
+// balance are not the stable walk's). With smoothing_window > 1 the model is of the readings
+// smoothed as Algorithm 1 smooths them, each trial's running mean over that many control
+// cycles, from when the window holds only readings after the ramp: where a closed loop starts
+// to correct (CorrectionStart).
 // Throws InputError when some position t has fewer than two readings.
 SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T,
                              double before_fall_s = 2.0, int smoothing_window = 1);

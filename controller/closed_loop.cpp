@@ -42,7 +42,8 @@ ClosedLoopController::ClosedLoopController(const WalkCycle& cycle, const Anomaly
       correction_(std::move(correction)),
       kinematics_(kinematics),
       options_(options),
-      smoother_(options.smoothing_window) {}
+      smoother_(options.smoothing_window),
+      start_(options.smoothing_window, options.correct_during_ramp) {}
 
 std::array<double, kSensorChannelCount> ClosedLoopController::readSensors(
     const SensorFrame& frame) const {
@@ -79,8 +80,7 @@ JointCommand ClosedLoopController::step(const SensorFrame& frame) {
   // wc(t), at the robot's control rate; t is where the player is in the cycle.
   const JointArray<double> wc_t = player_.next(frame);
   const int t = player_.position();
-  const bool playing = t >= 0 && (options_.correct_during_ramp || player_.amplitude() >= 1.0);
-  if (!playing) return full_stiffness(wc_t);
+  if (!start_.update(player_)) return full_stiffness(wc_t);
 
   // Pos_left, Pos_right <- forwardKine(wc(t))
   FeetPositions pos = forwardKine(kinematics_, wc_t);

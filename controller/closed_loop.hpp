@@ -34,9 +34,8 @@ struct ClosedLoopOptions {
   std::vector<SensorChannel> gated_channels{kAccX, kAccY};
   double sigma_floor = AnomalyGate::kDefaultSigmaFloor;
   int smoothing_window = SensorSmoother::kDefaultWindow;  // control cycles
-  // Corrections start once the player plays the full cycle: while it blends in from standing
-  // and while the swing grows (CyclePlayer's ramp) the sensors are far from mu(t) by design,
-  // and the gate would fire on the start itself.
+  // Corrections start once the player plays the full cycle and S holds only readings from then
+  // on (CorrectionStart); true: from the first cycle position.
   bool correct_during_ramp = false;
   CyclePlayer::Options player;
 };
@@ -74,6 +73,7 @@ class ClosedLoopController : public CycleController {
   const NaoKinematics& kinematics_;
   ClosedLoopOptions options_;
   SensorSmoother smoother_;
+  CorrectionStart start_;
   bool gate_fired_ = false;
   FootCorrection last_correction_;
   long corrections_applied_ = 0;

@@ -40,6 +40,14 @@ JointArray<double> CyclePlayer::next(const SensorFrame& frame) {
   return q;
 }
 
+bool CorrectionStart::update(const CyclePlayer& player) {
+  if (player.position() < 0) return false;
+  if (during_ramp_) return true;
+  if (player.amplitude() < 1.0) return false;
+  ++full_cycles_;
+  return full_cycles_ >= window_;
+}
+
 JointCommand full_stiffness(const JointArray<double>& positions) {
   JointCommand c;
   c.position_rad = positions;

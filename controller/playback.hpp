@@ -44,6 +44,25 @@ class CyclePlayer {
   double amplitude_ = 0.0;
 };
 
+// When a closed loop may correct: once the player plays the full cycle (no longer blending in
+// from standing, the swing grown to full) and the sensor smoother's window of
+// `smoothing_window` control cycles holds only readings from then on. Before that S is far from
+// the stable walk's model by design (a running mean over one walk cycle still carries the start
+// for a second), and a gate would fire on the start itself. With `during_ramp`, from the
+// first cycle position on.
+class CorrectionStart {
+ public:
+  CorrectionStart(int smoothing_window, bool during_ramp)
+      : window_(smoothing_window), during_ramp_(during_ramp) {}
+  // Call once per control cycle, after the player's next().
+  bool update(const CyclePlayer& player);
+
+ private:
+  int window_;
+  bool during_ramp_;
+  long full_cycles_ = 0;  // control cycles played at full amplitude
+};
+
 // The papers' open-loop walk: the cycle played back in a loop.
 class OpenLoopPolicy : public WalkPolicy {
  public:

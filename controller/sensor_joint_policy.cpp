@@ -44,10 +44,6 @@ JointArray<double> clamp_to_limits(JointArray<double> q) {
   return q;
 }
 
-bool playing(const CyclePlayer& player, bool during_ramp) {
-  return player.position() >= 0 && (during_ramp || player.amplitude() >= 1.0);
-}
-
 class SensorJointController : public CycleController {
  public:
   SensorJointController(const WalkCycle& cycle, const SensorJointModel& model,
@@ -55,7 +51,8 @@ class SensorJointController : public CycleController {
       : player_(cycle, cycle_s, options.player),
         model_(model),
         options_(options),
-        smoother_(options.smoothing_window) {}
+        smoother_(options.smoothing_window),
+        start_(options.smoothing_window, options.correct_during_ramp) {}
 
   // AAMAS Algorithm 1, one pass of its loop.
   JointCommand step(const SensorFrame& frame) override {
@@ -64,7 +61,7 @@ class SensorJointController : public CycleController {
     // Cycle_j^timestep
     JointArray<double> next_action = player_.next(frame);
     const int timestep = player_.position();
-    if (!playing(player_, options_.correct_during_ramp)) return full_stiffness(next_action);
+    if (!start_.update(player_)) return full_stiffness(next_action);
     // C_j = calculateCorrection(S_t, j) every correction_interval timesteps, 0 otherwise;
     // NextAction_j <- Cycle_j^timestep + C_j
     if (timestep % options_.correction_interval == 0) {
@@ -87,6 +84,7 @@ class SensorJointController : public CycleController {
   const SensorJointModel& model_;
   SensorJointOptions options_;
   SensorSmoother smoother_;
+  CorrectionStart start_;
   long corrected_cycles_ = 0;
 };
 
@@ -97,12 +95,13 @@ class HandTunedController : public CycleController {
       : player_(cycle, cycle_s, options.player),
         gains_(gains),
         options_(options),
-        smoother_(options.smoothing_window) {}
+        smoother_(options.smoothing_window),
+        start_(options.smoothing_window, options.correct_during_ramp) {}
 
   JointCommand step(const SensorFrame& frame) override {
     const auto& S = smoother_.add(sensor_channels(frame));
     JointArray<double> q = player_.next(frame);
-    if (!playing(player_, options_.correct_during_ramp)) return full_stiffness(q);
+    if (!start_.update(player_)) return full_stiffness(q);
     const JointArray<double> C = hand_tuned_corrections(gains_, {S[kAngleX], S[kAngleY]});
     bool corrected = false;
     for (std::size_t j = 0; j < q.size(); ++j) {
@@ -120,6 +119,7 @@ class HandTunedController : public CycleController {
   const HandTunedGains& gains_;
   HandTunedOptions options_;
   SensorSmoother smoother_;
+  CorrectionStart start_;
   long corrected_cycles_ = 0;
 };
 

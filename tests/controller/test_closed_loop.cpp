@@ -188,6 +188,7 @@ TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {
   const ClosedLoopPolicy policy(wc, model, stub, test_options(3));
   auto controller = policy.start_closed_loop(wc.timestep_s);
   std::vector<std::array<double, 2>> readings;
+  int playing = 0;
   for (int k = 0; k < 30; ++k) {
     std::array<double, kSensorChannelCount> channels{};
     channels[kAccX] = 5.0 + std::sin(0.7 * k);
@@ -195,6 +196,11 @@ TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {
     readings.push_back({channels[kAccX], channels[kAccY]});
     controller->step(frame_with(channels, 0.02 * k));
     if (controller->cycle_position() < 0) continue;
+    // The first two cycles of the full cycle: S still holds a reading from the blend.
+    if (++playing < 3) {
+      EXPECT_TRUE(stub->calls.empty()) << k;
+      continue;
+    }
     ASSERT_FALSE(stub->calls.empty());
     const auto& call = stub->calls.back();
     EXPECT_EQ(call.t, controller->cycle_position());
@@ -220,6 +226,32 @@ TEST(ClosedLoop, NothingIsCorrectedWhileComingFromStanding) {
   EXPECT_TRUE(stub->calls.empty());
   for (int k = 24; k < 36; ++k) controller->step(frame_with(far, 0.02 * k));
   EXPECT_GE(stub->calls.size(), 10u);
+}
+
+TEST(ClosedLoop, NothingIsCorrectedUntilTheRunningMeanHoldsOnlyTheFullCycle) {
+  const int T = 10;
+  const WalkCycle wc = synthetic_walk_cycle(T);
+  const SensorModel model = synthetic_sensor_model(T, 0.01);
+  const auto stub = std::make_shared<StubCorrection>();
+  ClosedLoopOptions o = test_options(8);  // 5 cycles of blending, no ramp, S over 8
+  const ClosedLoopPolicy policy(wc, model, stub, o);
+  auto controller = policy.start_closed_loop(wc.timestep_s);
+  std::array<double, kSensorChannelCount> far{};
+  far[kAccX] = 50.0;
+  // Blending (5) and the first 7 cycles at full swing: S still holds a blending reading.
+  for (int k = 0; k < 12; ++k) controller->step(frame_with(far, 0.02 * k));
+  EXPECT_TRUE(stub->calls.empty());
+  EXPECT_EQ(controller->corrected_cycles(), std::optional<long>(0));
+  controller->step(frame_with(far, 0.02 * 12));
+  EXPECT_EQ(stub->calls.size(), 1u);
+
+  // correct_during_ramp: from the first cycle position on.
+  o.correct_during_ramp = true;
+  const auto eager_stub = std::make_shared<StubCorrection>();
+  const ClosedLoopPolicy eager(wc, model, eager_stub, o);
+  auto eager_controller = eager.start_closed_loop(wc.timestep_s);
+  for (int k = 0; k < 6; ++k) eager_controller->step(frame_with(far, 0.02 * k));
+  EXPECT_EQ(eager_stub->calls.size(), 1u);
 }
 
 TEST(ClosedLoop, RunsAtAnotherControlRate) {

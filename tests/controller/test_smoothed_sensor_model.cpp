@@ -43,8 +43,12 @@ TEST(SmoothedSensorModel, IsTheModelOfTheRunningMeanTheControllerSees) {
   }
   const SensorModel raw = fit_sensor_model(trials, kT, 0.0);
   const SensorModel smoothed = fit_sensor_model(trials, kT, 0.0, 2);
-  // Five full cycles a trial (the first is the entry): offsets -1, 0, 1 five times each.
-  const double sigma = std::sqrt(10.0 / 14.0);
+  // Four full cycles a trial (the first two passes are the entry and the player's ramp):
+  // offsets -1, 0, 1 four times each at every t.
+  const double sigma = std::sqrt(8.0 / 11.0);
+  // Smoothed over two rows, the first row after the ramp is left out too (its window still
+  // holds a ramp reading): three at t = 0.
+  const double sigma_t0 = std::sqrt(6.0 / 8.0);
   for (int t = 0; t < kT; ++t) {
     const auto k = static_cast<std::size_t>(t);
     // Unsmoothed: the swing itself at each position.
@@ -52,7 +56,7 @@ TEST(SmoothedSensorModel, IsTheModelOfTheRunningMeanTheControllerSees) {
     EXPECT_NEAR(raw.sigma[k][kAccX], sigma, 1e-12);
     // Over two control cycles the swing averages out; what is left is the trials' offset.
     EXPECT_NEAR(smoothed.mean[k][kAccX], 2.0, 1e-12);
-    EXPECT_NEAR(smoothed.sigma[k][kAccX], sigma, 1e-12);
+    EXPECT_NEAR(smoothed.sigma[k][kAccX], t == 0 ? sigma_t0 : sigma, 1e-12);
   }
   // The same numbers a SensorSmoother gives over one trial's readings.
   SensorSmoother smoother(2);
