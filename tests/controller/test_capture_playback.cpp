@@ -244,15 +244,19 @@ TEST(Playback, KeepsTheCycleTimingAtTwelveMilliseconds) {
   for (std::size_t j = 0; j < q.size(); ++j) EXPECT_NEAR(q[j], first[j], 1e-9);
 }
 
+// Our Nao on carpet, one per seed.
+RobotFactory sim_factory() {
+  return [](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
+    SimConfig config;
+    config.seed = seed;
+    return std::make_unique<SimRobot>(builtin_nao_model(), config);
+  };
+}
+
 TEST(Evaluation, IdenticalWithOneAndTwoThreads) {
   const CycleDirectory c = small_cycle();
   OpenLoopPolicy policy(c.cycle);
-  const RobotModel& model = builtin_nao_model();
-  RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
-    SimConfig config;
-    config.seed = seed;
-    return std::make_unique<SimRobot>(model, config);
-  };
+  const RobotFactory factory = sim_factory();
   EvaluationSpec spec;
   spec.trials = 3;
   spec.course_m = 0.5;
@@ -273,12 +277,7 @@ TEST(Evaluation, IdenticalWithOneAndTwoThreads) {
 TEST(Evaluation, CountsTheControlCyclesAndNoCorrectionsForOpenLoop) {
   const CycleDirectory c = small_cycle();
   OpenLoopPolicy policy(c.cycle);
-  const RobotModel& model = builtin_nao_model();
-  RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
-    SimConfig config;
-    config.seed = seed;
-    return std::make_unique<SimRobot>(model, config);
-  };
+  const RobotFactory factory = sim_factory();
   EvaluationSpec spec;
   spec.trials = 1;
   spec.course_m = 0.5;

@@ -211,47 +211,45 @@ TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {
   }
 }
 
+// A closed loop on a T = 10 cycle fed AccX far off its model, so that its gate fires whenever
+// it may: how many times it has asked for a correction after each control cycle.
+struct FarOffLoop {
+  explicit FarOffLoop(const ClosedLoopOptions& options)
+      : policy(wc, model, stub, options), controller(policy.start_closed_loop(wc.timestep_s)) {}
+  // Runs the control cycles up to (not including) `end`; the correction calls so far.
+  std::size_t run_to(int end) {
+    std::array<double, kSensorChannelCount> far{};
+    far[kAccX] = 50.0;
+    for (; k < end; ++k) controller->step(frame_with(far, 0.02 * k));
+    return stub->calls.size();
+  }
+  WalkCycle wc = synthetic_walk_cycle(10);
+  SensorModel model = synthetic_sensor_model(10, 0.01);
+  std::shared_ptr<StubCorrection> stub = std::make_shared<StubCorrection>();
+  ClosedLoopPolicy policy;
+  std::unique_ptr<ClosedLoopController> controller;
+  int k = 0;
+};
+
 TEST(ClosedLoop, NothingIsCorrectedWhileComingFromStanding) {
-  const int T = 10;
-  const WalkCycle wc = synthetic_walk_cycle(T);
-  const SensorModel model = synthetic_sensor_model(T, 0.01);
-  const auto stub = std::make_shared<StubCorrection>();
   ClosedLoopOptions o = test_options(1);
   o.player.ramp_cycles = 2.0;  // 20 cycles of growing swing after the 5 of blending
-  const ClosedLoopPolicy policy(wc, model, stub, o);
-  auto controller = policy.start_closed_loop(wc.timestep_s);
-  std::array<double, kSensorChannelCount> far{};
-  far[kAccX] = 50.0;
-  for (int k = 0; k < 24; ++k) controller->step(frame_with(far, 0.02 * k));
-  EXPECT_TRUE(stub->calls.empty());
-  for (int k = 24; k < 36; ++k) controller->step(frame_with(far, 0.02 * k));
-  EXPECT_GE(stub->calls.size(), 10u);
+  FarOffLoop loop(o);
+  EXPECT_EQ(loop.run_to(24), 0u);
+  EXPECT_GE(loop.run_to(36), 10u);
 }
 
 TEST(ClosedLoop, NothingIsCorrectedUntilTheRunningMeanHoldsOnlyTheFullCycle) {
-  const int T = 10;
-  const WalkCycle wc = synthetic_walk_cycle(T);
-  const SensorModel model = synthetic_sensor_model(T, 0.01);
-  const auto stub = std::make_shared<StubCorrection>();
   ClosedLoopOptions o = test_options(8);  // 5 cycles of blending, no ramp, S over 8
-  const ClosedLoopPolicy policy(wc, model, stub, o);
-  auto controller = policy.start_closed_loop(wc.timestep_s);
-  std::array<double, kSensorChannelCount> far{};
-  far[kAccX] = 50.0;
+  FarOffLoop loop(o);
   // Blending (5) and the first 7 cycles at full swing: S still holds a blending reading.
-  for (int k = 0; k < 12; ++k) controller->step(frame_with(far, 0.02 * k));
-  EXPECT_TRUE(stub->calls.empty());
-  EXPECT_EQ(controller->corrected_cycles(), std::optional<long>(0));
-  controller->step(frame_with(far, 0.02 * 12));
-  EXPECT_EQ(stub->calls.size(), 1u);
-
+  EXPECT_EQ(loop.run_to(12), 0u);
+  EXPECT_EQ(loop.controller->corrected_cycles(), std::optional<long>(0));
+  EXPECT_EQ(loop.run_to(13), 1u);
   // correct_during_ramp: from the first cycle position on.
   o.correct_during_ramp = true;
-  const auto eager_stub = std::make_shared<StubCorrection>();
-  const ClosedLoopPolicy eager(wc, model, eager_stub, o);
-  auto eager_controller = eager.start_closed_loop(wc.timestep_s);
-  for (int k = 0; k < 6; ++k) eager_controller->step(frame_with(far, 0.02 * k));
-  EXPECT_EQ(eager_stub->calls.size(), 1u);
+  FarOffLoop eager(o);
+  EXPECT_EQ(eager.run_to(6), 1u);
 }
 
 TEST(ClosedLoop, RunsAtAnotherControlRate) {
