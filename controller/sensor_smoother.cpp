@@ -43,14 +43,16 @@ CsvTable smoothed_sensor_rows(const CsvTable& recording, int window) {
   return out;
 }
 
-int smoothing_window_field(const nlohmann::json& info, const std::string& file) {
-  if (!info.contains("smoothing_window")) return SensorSmoother::kDefaultWindow;
-  const auto& w = info["smoothing_window"];
+int smoothing_window_value(const nlohmann::json& w, const std::string& what) {
   if (!w.is_number_integer() || w.get<long>() < 1 || w.get<long>() > 100000) {
-    throw InputError(file + ": smoothing_window must be a positive integer (control cycles), got " +
-                     w.dump());
+    throw InputError(what + " must be a positive integer (control cycles), got " + w.dump());
   }
   return w.get<int>();
+}
+
+int smoothing_window_field(const nlohmann::json& info, const std::string& file) {
+  if (!info.contains("smoothing_window")) return SensorSmoother::kDefaultWindow;
+  return smoothing_window_value(info["smoothing_window"], file + ": smoothing_window");
 }
 
 }  // namespace gaitcoach

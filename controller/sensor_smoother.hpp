@@ -39,6 +39,10 @@ class SensorSmoother {
 // channel column or a window below 1.
 CsvTable smoothed_sensor_rows(const CsvTable& recording, int window);
 
+// A smoothing window as a JSON file records it: a positive integer of control cycles. Throws
+// InputError starting with `what` (the file and the key) for anything else.
+int smoothing_window_value(const nlohmann::json& window, const std::string& what);
+
 // The window a demo.json or policy.json records as "smoothing_window": kDefaultWindow when the
 // file (an older one) has none. Throws InputError naming `file` for one that is not a positive
 // integer.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "controller/sensor_smoother.hpp"
 #include "reports/atomic_write.hpp"
 #include "reports/csv.hpp"
 #include "robot/error.hpp"
@@ -150,13 +151,13 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
   c.sensors = read_sensor_model(dir / "sensor_model.csv", T);
   if (c.info.contains("smoothed_sensor_model")) {
     const auto& m = c.info["smoothed_sensor_model"];
-    if (!m.is_object() || !m.contains("window") || !m["window"].is_number_integer() ||
-        m["window"].get<long>() < 1 || m["window"].get<long>() > 100000) {
-      throw InputError(info_path.string() +
-                       ": smoothed_sensor_model needs a positive integer window, got " + m.dump());
+    if (!m.is_object() || !m.contains("window")) {
+      throw InputError(info_path.string() + ": smoothed_sensor_model needs a window, got " +
+                       m.dump());
     }
-    c.smoothed =
-        SmoothedSensorModel{m["window"].get<int>(), read_sensor_model(dir / kSmoothedFile, T)};
+    c.smoothed = SmoothedSensorModel{
+        smoothing_window_value(m["window"], info_path.string() + ": smoothed_sensor_model.window"),
+        read_sensor_model(dir / kSmoothedFile, T)};
   }
   return c;
 }
