@@ -217,7 +217,20 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   demo_spec.seed = options.seed + 3000;
   demo_spec.course_m = options.course_m;
   demo_spec.smoothing_window = smoothing_window;
-  BotTeacher teacher({}, demo_spec.seed);
+  // The teacher corrects the walk it watched in phase 2: it knows how it looks going well.
+  BotTeacherOptions teacher_options;
+  if (const auto tilt = know_walk(teacher_options, advice.final.seen)) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "demos/zmp: the teacher's lean reference, from the advised walk it watched: "
+                  "roll %.4f rad, pitch %.4f rad over %.0f s",
+                  tilt->roll_rad, tilt->pitch_rad, tilt->seconds);
+    log(line);
+  } else {
+    log("demos/zmp: the advised walk never walked well when watched; the teacher takes its lean "
+        "reference from each run's first seconds");
+  }
+  BotTeacher teacher(teacher_options, demo_spec.seed);
   const DemonstrationRecording recording =
       record_demonstrations(advised.cycle, factory, teacher, kinematics, demo_spec);
   const auto demo_dir = options.out / "demos/zmp";

@@ -52,6 +52,10 @@ const NamedOption kOptions[] = {
      [](BotTeacherOptions& o) -> double& { return o.lean_reference_start_s; }},
     {"lean_reference_end_s",
      [](BotTeacherOptions& o) -> double& { return o.lean_reference_end_s; }},
+    {"lean_reference_roll_rad",
+     [](BotTeacherOptions& o) -> double& { return o.lean_reference_roll_rad; }},
+    {"lean_reference_pitch_rad",
+     [](BotTeacherOptions& o) -> double& { return o.lean_reference_pitch_rad; }},
     {"gamma_mm_per_rad", [](BotTeacherOptions& o) -> double& { return o.gamma_mm_per_rad; }},
     {"reaction_delay_s", [](BotTeacherOptions& o) -> double& { return o.hands.reaction_delay_s; }},
     {"hand_noise_rad", [](BotTeacherOptions& o) -> double& { return o.hands.noise_rad; }},
@@ -92,6 +96,9 @@ BotTeacher::BotTeacher(BotTeacherOptions options, std::uint64_t seed)
   if (!(std::isfinite(options.lean_reference_end_s) &&
         options.lean_reference_end_s > options.lean_reference_start_s)) {
     throw InputError("bot teacher: lean_reference_end_s must come after lean_reference_start_s");
+  }
+  if (std::isinf(options.lean_reference_roll_rad) || std::isinf(options.lean_reference_pitch_rad)) {
+    throw InputError("bot teacher: the lean references must be finite (or NaN: not known)");
   }
   if (!(std::isfinite(options.usual_tilt_s) && options.usual_tilt_s > 0)) {
     throw InputError("bot teacher: usual_tilt_s must be a positive number of seconds");
@@ -148,12 +155,24 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
     ++reference_samples_;
   }
   double lean_y_mm = 0.0, lean_x_mm = 0.0;
-  if (time_s >= options_.lean_reference_end_s && reference_samples_ > 0) {
-    const double n = static_cast<double>(reference_samples_);
+  // A teacher that watched the walk before knows its lean and trims once the robot is off the
+  // start; otherwise it trims once it has taken the reference from this run.
+  const bool knows_walk = !std::isnan(options_.lean_reference_roll_rad) &&
+                          !std::isnan(options_.lean_reference_pitch_rad);
+  const bool trims = knows_walk ? time_s >= options_.lean_reference_start_s
+                                : time_s >= options_.lean_reference_end_s && reference_samples_ > 0;
+  if (trims) {
+    const double n = static_cast<double>(std::max(reference_samples_, 1));
+    const double roll_ref = std::isnan(options_.lean_reference_roll_rad)
+                                ? reference_sum_[0] / n
+                                : options_.lean_reference_roll_rad;
+    const double pitch_ref = std::isnan(options_.lean_reference_pitch_rad)
+                                 ? reference_sum_[1] / n
+                                 : options_.lean_reference_pitch_rad;
     lean_y_mm = -options_.lean_roll_gain_mm_per_rad *
-                beyond_deadband(lean_[0] - reference_sum_[0] / n, options_.lean_roll_deadband_rad);
+                beyond_deadband(lean_[0] - roll_ref, options_.lean_roll_deadband_rad);
     lean_x_mm = options_.lean_pitch_gain_mm_per_rad *
-                beyond_deadband(lean_[1] - reference_sum_[1] / n, options_.lean_pitch_deadband_rad);
+                beyond_deadband(lean_[1] - pitch_ref, options_.lean_pitch_deadband_rad);
   }
 
   const double roll_ahead_rad = perceived_[0] + options_.lookahead_s * perceived_[2];
@@ -195,6 +214,15 @@ void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name,
   std::string known;
   for (const NamedOption& o : kOptions) known += std::string(known.empty() ? "" : ", ") + o.name;
   throw InputError("bot teacher: no option '" + name + "' (the options: " + known + ")");
+}
+
+std::optional<WalkingTilt> know_walk(BotTeacherOptions& options, const SeenExecution& watched) {
+  const std::optional<WalkingTilt> tilt = watched.walking_tilt();
+  if (tilt) {
+    options.lean_reference_roll_rad = tilt->roll_rad;
+    options.lean_reference_pitch_rad = tilt->pitch_rad;
+  }
+  return tilt;
 }
 
 std::vector<std::string> bot_teacher_option_names() {

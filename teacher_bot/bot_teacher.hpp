@@ -2,10 +2,12 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "teacher_bot/seen_trial.hpp"
 #include "teacher_bot/teacher.hpp"
 #include "teacher_bot/wiimote.hpp"
 
@@ -50,11 +52,16 @@ struct BotTeacherOptions {
   // The slow part of the rule, "keep it upright": a person sees the robot start to lean and
   // trims both feet under the lean over the next steps, which a reaction delay does not spoil.
   // The lean is the tilt averaged over about lean_s (a walk cycle or so, which averages the
-  // sway of the steps out), judged against what the robot looked like in its first good
-  // seconds: the mean tilt from lean_reference_start_s to lean_reference_end_s of the run.
-  // Beyond the deadband, the feet go lean_gain_mm_per_rad per radian toward the lean (the same
-  // directions as above; a negative gain reverses them). 0 switches the trim off. The trim is
-  // what keeps the simulated Nao walking (docs/teacher.md has the measurements).
+  // sway of the steps out), judged against how the walk looks when it goes well: the tilt the
+  // teacher saw while watching the walk before (lean_reference_roll_rad, _pitch_rad; know_walk
+  // sets them) or, when it has not watched it, the mean tilt from lean_reference_start_s to
+  // lean_reference_end_s of each run. The trim starts at lean_reference_start_s when the walk
+  // is known, at lean_reference_end_s when it is not. On the simulated
+  // Nao the first seconds are a poor reference: the ZMP walk's mean pitch often moves from
+  // about +0.01 to -0.06 rad after them. Beyond the deadband, the feet go lean_gain_mm_per_rad per
+  // radian toward the lean (the same directions as above; a negative gain reverses them). 0
+  // switches the trim off. The trim is what keeps the simulated Nao walking (docs/teacher.md has
+  // the measurements).
   double lean_roll_gain_mm_per_rad = 500.0;
   double lean_pitch_gain_mm_per_rad = 500.0;
   double lean_s = 1.0;
@@ -62,6 +69,10 @@ struct BotTeacherOptions {
   double lean_pitch_deadband_rad = 0.0;
   double lean_reference_start_s = 2.0;
   double lean_reference_end_s = 6.0;
+  // The walk's mean tilt as the teacher watched it, in radians; NaN: from each run's first
+  // seconds.
+  double lean_reference_roll_rad = std::numeric_limits<double>::quiet_NaN();
+  double lean_reference_pitch_rad = std::numeric_limits<double>::quiet_NaN();
   double gamma_mm_per_rad = kPaperGamma_mm_per_rad;
   HandOptions hands;
 };
@@ -69,6 +80,11 @@ struct BotTeacherOptions {
 // Sets the option `name` (the names parameters() reports) to `value`; throws InputError naming
 // the option for an unknown name. The values are checked when a BotTeacher is made.
 void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name, double value);
+// The teacher's lean reference from what it watched of the walk (phase 2's executions, or a
+// watch before the demonstration): the torso's mean tilt while the walk went well. Returns the
+// tilt it set, or nullopt, leaving the options as they were, when no trial walked well for any
+// time.
+std::optional<WalkingTilt> know_walk(BotTeacherOptions& options, const SeenExecution& watched);
 // The names set_bot_teacher_option knows, in the order parameters() reports them.
 std::vector<std::string> bot_teacher_option_names();
 

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "robot/error.hpp"
 
 namespace gaitcoach {
 namespace {
+
+constexpr double kTiltBin_s = 0.25;
 
 // The torso's up axis seen in the robot's heading frame: where it went down.
 SeenFall seen_fall(const Observation& o) {
@@ -47,12 +50,27 @@ double SeenExecution::median_distance_m() const {
   return n % 2 == 1 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
 }
 
+std::optional<WalkingTilt> SeenExecution::walking_tilt() const {
+  WalkingTilt tilt;
+  for (const auto& t : trials) {
+    tilt.roll_rad += t.walking_roll_rad * t.walking_s;
+    tilt.pitch_rad += t.walking_pitch_rad * t.walking_s;
+    tilt.seconds += t.walking_s;
+  }
+  if (!(tilt.seconds > 0)) return std::nullopt;
+  tilt.roll_rad /= tilt.seconds;
+  tilt.pitch_rad /= tilt.seconds;
+  return tilt;
+}
+
 TrialWatcher::TrialWatcher() : TrialWatcher(Options{}) {}
 
 TrialWatcher::TrialWatcher(Options options) : options_(options) {
-  if (!(options.trend_s > 0) || !(options.catch_touch_s >= 0) || !(options.drag_speed_mps > 0)) {
+  if (!(options.trend_s > 0) || !(options.catch_touch_s >= 0) || !(options.drag_speed_mps > 0) ||
+      !(options.settle_s >= 0) || !(options.before_fall_s >= 0)) {
     throw InputError(
-        "trial watcher: trend_s and drag_speed_mps must be positive, catch_touch_s non-negative");
+        "trial watcher: trend_s and drag_speed_mps must be positive, catch_touch_s, settle_s and "
+        "before_fall_s non-negative");
   }
 }
 
@@ -102,6 +120,13 @@ void TrialWatcher::see(const Observation& seen) {
   sum_sq_y_m2_ += dy * dy;
   sum_sq_pitch_rad2_ += dp * dp;
   ++samples_;
+  const double since_start_s = seen.time_s - first_->time_s;
+  const auto bin = static_cast<std::size_t>(std::max(0.0, since_start_s) / kTiltBin_s);
+  if (tilt_bins_.size() <= bin) tilt_bins_.resize(bin + 1);
+  tilt_bins_[bin].roll_sum += seen.torso_roll_rad;
+  tilt_bins_[bin].pitch_sum += seen.torso_pitch_rad;
+  tilt_bins_[bin].seconds += dt_s;
+  ++tilt_bins_[bin].samples;
   see_foot(left_, seen.left_contact, seen.left_sole_m, seen.time_s, dt_s);
   see_foot(right_, seen.right_contact, seen.right_sole_m, seen.time_s, dt_s);
 }
@@ -112,6 +137,26 @@ SeenTrial TrialWatcher::summary() const {
     // The amplitude of a sine with this RMS.
     t.lateral_sway_m = std::sqrt(2.0 * sum_sq_y_m2_ / static_cast<double>(samples_));
     t.pitch_sway_rad = std::sqrt(2.0 * sum_sq_pitch_rad2_ / static_cast<double>(samples_));
+  }
+  // Whole quarter seconds from settle_s on, up to before_fall_s before the fall.
+  const double end_s = trial_.fell && first_
+                           ? last_time_s_ - first_->time_s - options_.before_fall_s
+                           : std::numeric_limits<double>::infinity();
+  double roll = 0.0, pitch = 0.0;
+  long samples = 0;
+  for (std::size_t i = 0; i < tilt_bins_.size(); ++i) {
+    const double from_s = static_cast<double>(i) * kTiltBin_s;
+    if (from_s < options_.settle_s || from_s + kTiltBin_s > end_s) continue;
+    roll += tilt_bins_[i].roll_sum;
+    pitch += tilt_bins_[i].pitch_sum;
+    samples += tilt_bins_[i].samples;
+    t.walking_s += tilt_bins_[i].seconds;
+  }
+  if (samples > 0 && t.walking_s > 0) {
+    t.walking_roll_rad = roll / static_cast<double>(samples);
+    t.walking_pitch_rad = pitch / static_cast<double>(samples);
+  } else {
+    t.walking_s = 0.0;
   }
   return t;
 }

@@ -25,6 +25,19 @@ struct SeenTrial {
   // Times a foot caught the floor: a swing foot that touched down only for an instant, or a
   // foot that dragged along the floor.
   int stumbles = 0;
+  // How the walk looked while it went well: the torso's mean roll and pitch over walking_s
+  // seconds, from the end of the start (Options::settle_s) to before_fall_s before a fall (or
+  // to the end). 0 when walking_s is 0.
+  double walking_s = 0.0;
+  double walking_roll_rad = 0.0;
+  double walking_pitch_rad = 0.0;
+};
+
+// The torso's mean tilt over the walking seconds of several trials.
+struct WalkingTilt {
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double seconds = 0.0;
 };
 
 // A few seeded executions of the same cycle.
@@ -32,6 +45,9 @@ struct SeenExecution {
   std::vector<SeenTrial> trials;
   // Throws InputError when there are no trials.
   double median_distance_m() const;
+  // What the walk looks like going well, every trial weighted by its walking seconds; nullopt
+  // when no trial walked well for any time.
+  std::optional<WalkingTilt> walking_tilt() const;
 };
 
 // The teacher's eyes over one trial: handed the observation of every control cycle, it keeps the
@@ -46,6 +62,10 @@ class TrialWatcher {
     double catch_touch_s = 0.06;
     // A foot on the floor moving faster than this is dragging.
     double drag_speed_mps = 0.15;
+    // The walking posture leaves out the start from standing, this long, and the seconds
+    // before a fall, when the walk is already going wrong.
+    double settle_s = 2.0;
+    double before_fall_s = 2.0;
   };
   TrialWatcher();
   explicit TrialWatcher(Options options);
@@ -71,6 +91,14 @@ class TrialWatcher {
   double sum_sq_y_m2_ = 0.0;
   double sum_sq_pitch_rad2_ = 0.0;
   long samples_ = 0;
+  // The tilt summed over quarter seconds since the first observation, for the walking posture.
+  struct TiltBin {
+    double roll_sum = 0.0;
+    double pitch_sum = 0.0;
+    double seconds = 0.0;
+    long samples = 0;
+  };
+  std::vector<TiltBin> tilt_bins_;
   FootState left_;
   FootState right_;
   SeenTrial trial_;

@@ -1,13 +1,16 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "controller/advise.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/demonstrate.hpp"
 #include "controller/demonstration.hpp"
+#include "controller/parallel.hpp"
 #include "robot/error.hpp"
 #include "robot/kinematics.hpp"
 #include "sim/sim_robot.hpp"
@@ -15,6 +18,9 @@
 
 namespace gaitcoach::cli {
 namespace {
+
+// The watch before the sessions runs on seeds S + this onward, which no session run reaches.
+constexpr std::uint64_t kWatchSeedOffset = 1000000;
 
 int run_demonstrate(const Args& args) {
   const std::filesystem::path cycle_path = args.str("cycle");
@@ -44,21 +50,48 @@ int run_demonstrate(const Args& args) {
   teacher_options.roll_deadband_rad = teacher_options.pitch_deadband_rad =
       args.number("teacher-deadband");
   teacher_options.lookahead_s = args.number("teacher-lookahead");
-  for (const auto& [name, value] : args.named_numbers("teacher-param")) {
-    set_bot_teacher_option(teacher_options, name, value);
-  }
+  const int watch = static_cast<int>(args.integer("watch", 0, 1000));
+  const int threads = static_cast<int>(args.integer("threads", 1, 256));
+
+  const auto apply_teacher_params = [&] {
+    for (const auto& [name, value] : args.named_numbers("teacher-param")) {
+      set_bot_teacher_option(teacher_options, name, value);
+    }
+  };
+  apply_teacher_params();
+  BotTeacher{teacher_options};  // refuses bad options before any simulation
 
   const CycleDirectory cycle = load_cycle_directory(cycle_path);
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
   spec.seed = config.seed;
   const NaoKinematics kinematics(model);
-  BotTeacher teacher(teacher_options, spec.seed);
   const RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
     SimConfig c = config;
     c.seed = seed;
     return std::make_unique<SimRobot>(model, c);
   };
+  // The teacher first watches the walk uncorrected, as the person did in phase 2, to know how it
+  // looks going well; on seeds the sessions do not use.
+  if (watch > 0) {
+    AdviseSpec watch_spec;
+    watch_spec.trials = watch;
+    watch_spec.seed = spec.seed + kWatchSeedOffset;
+    watch_spec.course_m = spec.course_m;
+    watch_spec.threads = threads;
+    watch_spec.max_time_s = std::min(watch_spec.max_time_s, 60.0 * spec.minutes);
+    const WatchedExecution watched = watch_execution(cycle.cycle, factory, watch_spec);
+    if (const auto tilt = know_walk(teacher_options, watched.seen)) {
+      std::cout << "watched " << watch << " run(s): the walk's mean tilt, roll " << tilt->roll_rad
+                << " rad, pitch " << tilt->pitch_rad << " rad over " << tilt->seconds << " s\n";
+    } else {
+      std::cout << "watched " << watch << " run(s): none walked well for any time; the teacher "
+                << "takes its lean reference from each run's first seconds\n";
+    }
+  }
+  // Set options win over what the watch gave.
+  apply_teacher_params();
+  BotTeacher teacher(teacher_options, spec.seed);
 
   const bool tty = isatty(STDERR_FILENO);
   const DemonstrationRecording recording = record_demonstrations(
@@ -89,14 +122,16 @@ Command demonstrate_command() {
   Command c;
   c.name = "demonstrate";
   c.summary = "record the teacher's real-time corrections on a walk cycle (phase 3)";
-  c.usage = "--cycle DIR --teacher bot --minutes M --seed S --out DEMO_DIR [--sessions N]";
+  c.usage =
+      "--cycle DIR --teacher bot --minutes M --seed S --out DEMO_DIR [--sessions N] [--watch N]";
   c.description =
-      "Plays the cycle on the simulated Nao while the synthetic teacher watches it and tilts a\n"
-      "simulated Wiimote and Nunchuk (gamma mm of foot displacement per radian; a reaction\n"
-      "delay, imprecise hands, limited range and rate). Every control cycle the correction is\n"
-      "applied to the feet through FK/IK and recorded with the smoothed accelerometer as\n"
-      "<t, S, C>. A fall, or the end of the field, ends a run; the session goes on with a fresh\n"
-      "robot on the next seed until its simulated minutes are used. Writes\n"
+      "The synthetic teacher first watches --watch runs of the cycle uncorrected, to know how\n"
+      "the walk looks going well. Then the cycle plays on the simulated Nao while the teacher\n"
+      "watches it and tilts a simulated Wiimote and Nunchuk (gamma mm of foot displacement per\n"
+      "radian; a reaction delay, imprecise hands, limited range and rate). Every control cycle\n"
+      "the correction is applied to the feet through FK/IK and recorded with the smoothed\n"
+      "accelerometer as <t, S, C>. A fall, or the end of the field, ends a run; the session goes\n"
+      "on with a fresh robot on the next seed until its simulated minutes are used. Writes\n"
       "DEMO_DIR/demonstrations.csv and DEMO_DIR/demo.json.";
   c.flags = {{"cycle", "DIR", "cycle directory to play (from capture, or advised)", ""},
              {"teacher", "NAME", "who corrects: bot (the synthetic teacher)", "bot"},
@@ -114,6 +149,12 @@ Command demonstrate_command() {
              {"teacher-param", "NAME=VALUE",
               "set any option of the teacher by the name demo.json logs (after the flags above)",
               "", true},
+             {"watch", "N",
+              "runs the teacher first watches uncorrected (seeds S+1000000.., each at most a "
+              "session long), to know the walk's lean; 0: it judges the lean against each run's "
+              "first seconds",
+              "5"},
+             {"threads", "N", "watched runs played in parallel", std::to_string(default_threads())},
              {"out", "DIR", "demonstration directory to write", ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

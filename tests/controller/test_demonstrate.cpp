@@ -268,7 +268,7 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
 
   const auto r = testing::run_gaitcoach(
       "demonstrate --cycle " + (dir / "cycle").string() +
-      " --minutes 0.05 --sessions 1 --seed 3 --teacher-param lean_s=2.5 --out " +
+      " --minutes 0.05 --sessions 1 --seed 3 --watch 1 --teacher-param lean_s=2.5 --out " +
       (dir / "demo").string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("points"));
@@ -280,6 +280,10 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
   EXPECT_EQ(demo.info["teacher"], "bot");
   EXPECT_EQ(demo.info["teacher_parameters"]["gamma_mm_per_rad"], 50.0);
   EXPECT_EQ(demo.info["teacher_parameters"]["lean_s"], 2.5);
+  // It watched one run first: it knows the walk's lean.
+  EXPECT_THAT(r.out, ::testing::HasSubstr("watched 1 run(s)"));
+  EXPECT_TRUE(demo.info["teacher_parameters"]["lean_reference_pitch_rad"].is_number())
+      << demo.info["teacher_parameters"].dump();
   EXPECT_EQ(demo.info["points"], demo.demonstrations.size());
   EXPECT_TRUE(demo.info.contains("run_log"));
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -221,6 +222,57 @@ TEST(BotTeacher, ALeanTheRobotHadFromTheStartIsNotTrimmed) {
   }
 }
 
+TEST(BotTeacher, ATeacherWhoWatchedTheWalkJudgesTheLeanAgainstIt) {
+  // It watched the walk lean back 0.05 rad while going well. A run that starts upright and
+  // then settles into that lean is trimmed at the start (upright is 0.05 rad forward of it),
+  // not once it walks as it did; a run with the lean from its first seconds gets nothing.
+  BotTeacherOptions o = trimming_teacher();
+  SeenExecution watched;
+  SeenTrial walked;
+  walked.walking_s = 60.0;
+  walked.walking_pitch_rad = -0.05;
+  watched.trials = {walked};
+  const auto tilt = know_walk(o, watched);
+  ASSERT_TRUE(tilt.has_value());
+  EXPECT_DOUBLE_EQ(o.lean_reference_pitch_rad, -0.05);
+  EXPECT_DOUBLE_EQ(o.lean_reference_roll_rad, 0.0);
+
+  BotTeacher teacher(o, 1);
+  const double settle_s = o.lean_reference_end_s + 5.0 * o.lean_s;
+  double upright_x_mm = 0.0;
+  for (int k = 0; k * kDt_s < settle_s + 6.0 * o.lean_s; ++k) {
+    const double t = k * kDt_s;
+    const FootCorrection c = teacher.correct(tilted(t, 0.0, t < settle_s ? 0.0 : -0.05), t);
+    // Knowing the walk, it need not take a reference first: it trims once off the start.
+    if (t < o.lean_reference_start_s) {
+      EXPECT_TRUE(c.is_zero()) << t;
+    }
+    if (std::abs(t - (o.lean_reference_end_s - 0.5)) < 1e-9) {
+      EXPECT_NEAR(c.left_x_mm, o.lean_pitch_gain_mm_per_rad * 0.05, 0.5) << t;
+    }
+    if (t < settle_s) upright_x_mm = c.left_x_mm;
+    if (t >= settle_s + 5.0 * o.lean_s) {
+      EXPECT_NEAR(c.left_x_mm, 0.0, 0.5) << t;
+    }
+  }
+  EXPECT_NEAR(upright_x_mm, o.lean_pitch_gain_mm_per_rad * 0.05, 0.5);
+
+  // Without the watch, the same run's first seconds (upright) are the reference: the settled
+  // lean back is trimmed.
+  BotTeacher unwatched(trimming_teacher(), 1);
+  FootCorrection last;
+  for (int k = 0; k * kDt_s < settle_s + 6.0 * o.lean_s; ++k) {
+    const double t = k * kDt_s;
+    last = unwatched.correct(tilted(t, 0.0, t < settle_s ? 0.0 : -0.05), t);
+  }
+  EXPECT_NEAR(last.left_x_mm, -o.lean_pitch_gain_mm_per_rad * 0.05, 0.5);
+
+  // A watch in which the walk never went well leaves the options alone.
+  BotTeacherOptions untouched = trimming_teacher();
+  EXPECT_FALSE(know_walk(untouched, SeenExecution{{SeenTrial{}}}).has_value());
+  EXPECT_TRUE(std::isnan(untouched.lean_reference_pitch_rad));
+}
+
 TEST(BotTeacher, TrimsNothingBeforeItHasSeenTheRobotWalkWell) {
   const BotTeacherOptions o = trimming_teacher();
   BotTeacher teacher(o, 1);
@@ -237,6 +289,10 @@ TEST(BotTeacher, OptionsAreSetByTheirLoggedNames) {
   set_bot_teacher_option(o, "hand_noise_rad", 0.0);
   EXPECT_EQ(o.lean_pitch_gain_mm_per_rad, -120.0);
   EXPECT_EQ(o.hands.noise_rad, 0.0);
+  // The lean references are NaN until known; known ones, to compare below.
+  EXPECT_TRUE(std::isnan(o.lean_reference_pitch_rad));
+  set_bot_teacher_option(o, "lean_reference_pitch_rad", -0.05);
+  set_bot_teacher_option(o, "lean_reference_roll_rad", 0.01);
   // Every name parameters() logs can be set, and only that option changes.
   const auto logged = BotTeacher(o, 1).parameters();
   ASSERT_EQ(logged.size(), bot_teacher_option_names().size());
@@ -306,6 +362,9 @@ TEST(BotTeacher, DescribesItselfAndRefusesBadOptions) {
   EXPECT_THROW(BotTeacher{bad}, InputError);
   bad = {};
   bad.lean_roll_deadband_rad = -0.01;
+  EXPECT_THROW(BotTeacher{bad}, InputError);
+  bad = {};
+  bad.lean_reference_pitch_rad = std::numeric_limits<double>::infinity();
   EXPECT_THROW(BotTeacher{bad}, InputError);
 }
 

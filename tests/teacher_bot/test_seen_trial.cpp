@@ -84,6 +84,56 @@ TEST(TrialWatcher, SeesWhichWayTheRobotWentDown) {
   }
 }
 
+TEST(TrialWatcher, RemembersHowTheWalkLookedWhileItWentWell) {
+  // 2 s of the start bent forward, 8 s walking leaning back 0.05 rad and rolled 0.01 rad, then
+  // 1.5 s tipping over backwards and down: only the 8 s, less their last half second (within
+  // 2 s of the fall), make the walking posture.
+  TrialWatcher watcher;
+  const int walk_end = 500, fall_at = 575;
+  for (int k = 0; k <= fall_at; ++k) {
+    Observation o = walking(k * kDt_s, 0.01);
+    o.torso_pitch_rad = k < 100 ? 0.1 : (k < walk_end ? -0.05 : -0.05 - 0.003 * (k - walk_end));
+    o.torso_roll_rad = k < 100 ? 0.0 : 0.01;
+    o.fallen = k == fall_at;
+    watcher.see(o);
+  }
+  const SeenTrial t = watcher.summary();
+  EXPECT_TRUE(t.fell);
+  EXPECT_NEAR(t.walking_s, 7.5, 0.26);
+  EXPECT_NEAR(t.walking_pitch_rad, -0.05, 1e-9);
+  EXPECT_NEAR(t.walking_roll_rad, 0.01, 1e-9);
+
+  // A trial that fell before it had settled walked well for no time.
+  TrialWatcher early;
+  for (int k = 0; k <= 150; ++k) {
+    Observation o = walking(k * kDt_s, 0.01);
+    o.fallen = k == 150;
+    early.see(o);
+  }
+  EXPECT_EQ(early.summary().walking_s, 0.0);
+}
+
+TEST(SeenExecution, TheWalkingTiltWeighsEachTrialByItsWalkingTime) {
+  SeenExecution e;
+  EXPECT_FALSE(e.walking_tilt().has_value());
+  SeenTrial a, b, none;
+  a.walking_s = 30.0;
+  a.walking_pitch_rad = -0.06;
+  a.walking_roll_rad = 0.01;
+  b.walking_s = 10.0;
+  b.walking_pitch_rad = 0.02;
+  b.walking_roll_rad = -0.01;
+  none.walking_pitch_rad = 1.0;  // walked well for no time: does not count
+  e.trials = {none};
+  EXPECT_FALSE(e.walking_tilt().has_value());
+  e.trials = {a, b, none};
+  const auto tilt = e.walking_tilt();
+  ASSERT_TRUE(tilt.has_value());
+  EXPECT_NEAR(tilt->pitch_rad, -0.04, 1e-12);
+  EXPECT_NEAR(tilt->roll_rad, 0.005, 1e-12);
+  EXPECT_NEAR(tilt->seconds, 40.0, 1e-12);
+}
+
 TEST(SeenExecution, MedianDistance) {
   SeenExecution e;
   EXPECT_THROW(e.median_distance_m(), InputError);
