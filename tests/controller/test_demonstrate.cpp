@@ -15,28 +15,17 @@
 #include "robot/model.hpp"
 #include "teacher_bot/bot_teacher.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/tiny_cycle.hpp"
 
 namespace gaitcoach {
 namespace {
 
 constexpr double kCycle_s = 0.02;
 
-JointArray<double> bent_legs(double knee_rad) {
-  JointArray<double> q{};
-  q[LHipPitch] = q[RHipPitch] = -knee_rad / 2;
-  q[LKneePitch] = q[RKneePitch] = knee_rad;
-  q[LAnklePitch] = q[RAnklePitch] = -knee_rad / 2;
-  q[LShoulderPitch] = q[RShoulderPitch] = 1.4;
-  return q;
-}
-
-// Four timesteps at the robot's own period, so that playback gives wc(t) itself.
 WalkCycle tiny_cycle() {
-  WalkCycle c;
-  c.timestep_s = kCycle_s;
-  for (double knee : {0.6, 0.7, 0.8, 0.7}) c.commands.push_back(bent_legs(knee));
-  return c;
+  return testing::tiny_cycle(kCycle_s);
 }
+using testing::bent_legs;
 
 DemonstrateSpec spec_for(double minutes) {
   DemonstrateSpec s;

@@ -10,6 +10,7 @@
 #include "robot/error.hpp"
 #include "robot/model.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/tiny_cycle.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -17,20 +18,8 @@ namespace {
 constexpr double kCycle_s = 0.02;
 constexpr double kFall_s = 6.0;
 
-JointArray<double> bent_legs(double knee_rad) {
-  JointArray<double> q{};
-  q[LHipPitch] = q[RHipPitch] = -knee_rad / 2;
-  q[LKneePitch] = q[RKneePitch] = knee_rad;
-  q[LAnklePitch] = q[RAnklePitch] = -knee_rad / 2;
-  q[LShoulderPitch] = q[RShoulderPitch] = 1.4;
-  return q;
-}
-
 WalkCycle tiny_cycle() {
-  WalkCycle c;
-  c.timestep_s = kCycle_s;
-  for (double knee : {0.6, 0.7, 0.8, 0.7}) c.commands.push_back(bent_legs(knee));
-  return c;
+  return testing::tiny_cycle(kCycle_s);
 }
 
 // Walks forward at 0.1 m/s. On an odd seed it falls at kFall_s unless, between 2.5 s and 1.5 s
