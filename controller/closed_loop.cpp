@@ -1,5 +1,6 @@
 #include "controller/closed_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "controller/walk/gait_common.hpp"
@@ -43,7 +44,8 @@ ClosedLoopController::ClosedLoopController(const WalkCycle& cycle, const Anomaly
       kinematics_(kinematics),
       options_(options),
       smoother_(options.smoothing_window),
-      start_(options.smoothing_window, options.correct_during_ramp) {}
+      start_(options.smoothing_window, options.correct_during_ramp),
+      cycle_s_(cycle_s) {}
 
 std::array<double, kSensorChannelCount> ClosedLoopController::readSensors(
     const SensorFrame& frame) const {
@@ -93,6 +95,16 @@ JointCommand ClosedLoopController::step(const SensorFrame& frame) {
     C = correction(t, S);
   }
 
+  if (options_.max_correction_rate_mm_per_s > 0) {
+    // Not in Algorithm 1: the applied correction moves toward C at a bounded rate.
+    const double step_mm = options_.max_correction_rate_mm_per_s * cycle_s_;
+    const auto wanted = C.as_array();
+    for (std::size_t i = 0; i < applied_.size(); ++i) {
+      applied_[i] += std::clamp(wanted[i] - applied_[i], -step_mm, step_mm);
+    }
+    C = FootCorrection::from_array(applied_);
+  }
+
   // Pos_left <- Pos_left + C_left; Pos_right <- Pos_right + C_right
   add_correction(pos, C);
 
@@ -129,6 +141,10 @@ ClosedLoopPolicy::ClosedLoopPolicy(WalkCycle cycle, SensorModel sensors,
     throw InputError(name_ + ": the sensor model has T = " + std::to_string(sensors_.T()) +
                      " but the walk cycle has T = " + std::to_string(cycle_.T()));
   }
+  if (!(std::isfinite(options_.max_correction_rate_mm_per_s) &&
+        options_.max_correction_rate_mm_per_s >= 0)) {
+    throw InputError(name_ + ": the correction rate limit must be a non-negative number of mm/s");
+  }
   if (options_.smoothing_window < 1) {
     throw InputError(name_ + ": the smoothing window must be at least 1 control cycle");
   }
@@ -157,6 +173,9 @@ nlohmann::json ClosedLoopPolicy::describe() const {
   j["sigma_floor"] = options_.sigma_floor;
   j["smoothing_window"] = options_.smoothing_window;
   j["correct_during_ramp"] = options_.correct_during_ramp;
+  if (options_.max_correction_rate_mm_per_s > 0) {
+    j["max_correction_rate_mm_per_s"] = options_.max_correction_rate_mm_per_s;
+  }
   return j;
 }
 

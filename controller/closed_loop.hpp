@@ -37,6 +37,10 @@ struct ClosedLoopOptions {
   // Corrections start once the player plays the full cycle and S holds only readings from then
   // on (CorrectionStart); true: from the first cycle position.
   bool correct_during_ramp = false;
+  // 0: Algorithm 1 as written, the gated correction applied as it is, so it jumps in when the
+  // gate opens and out when it closes. > 0: the applied correction follows the gated one at most
+  // this fast (mm/s, each foot axis), as the teacher's handles did while demonstrating.
+  double max_correction_rate_mm_per_s = 0.0;
   CyclePlayer::Options player;
 };
 
@@ -54,7 +58,7 @@ class ClosedLoopController : public CycleController {
   JointCommand step(const SensorFrame& frame) override;
   int cycle_position() const override { return player_.position(); }
 
-  // What the last step did, for recordings and tests.
+  // What the last step did, for recordings and tests (last_correction: what was applied).
   bool gate_fired() const { return gate_fired_; }
   const FootCorrection& last_correction() const { return last_correction_; }
   const std::array<double, kSensorChannelCount>& smoothed() const { return smoother_.mean(); }
@@ -77,6 +81,8 @@ class ClosedLoopController : public CycleController {
   bool gate_fired_ = false;
   FootCorrection last_correction_;
   long corrections_applied_ = 0;
+  double cycle_s_;
+  std::array<double, 4> applied_{};  // the rate-limited correction, when there is a limit
 };
 
 // The closed-loop playback walk with a correction function (the learned LwrPolicy, or any

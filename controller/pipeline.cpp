@@ -250,6 +250,10 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   const std::string learned = policy_dir.string();
   stage.evaluate_policy("closed-loop", advised, "zmp-closed-loop", "zmp", advised_dir, "zmp",
                         learned);
+  // Not in the papers: the same policy with its correction changing no faster than the
+  // teacher's handles could change it while demonstrating.
+  stage.evaluate_policy("closed-loop-limited", advised, "zmp-closed-loop-limited", "zmp",
+                        advised_dir, "zmp", learned);
   stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint", "zmp", advised_dir, "zmp",
                         learned);
   stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "");

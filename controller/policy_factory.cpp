@@ -11,8 +11,8 @@
 namespace gaitcoach {
 
 const std::vector<std::string>& policy_names() {
-  static const std::vector<std::string> names{"open-loop", "advised", "closed-loop", "sensor-joint",
-                                              "hand-tuned"};
+  static const std::vector<std::string> names{"open-loop",    "advised",    "closed-loop",
+                                              "sensor-joint", "hand-tuned", "closed-loop-limited"};
   return names;
 }
 
@@ -33,7 +33,8 @@ const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window)
 
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
                                         const std::optional<std::filesystem::path>& policy_dir) {
-  const bool learned = name == "closed-loop" || name == "sensor-joint";
+  const bool learned =
+      name == "closed-loop" || name == "closed-loop-limited" || name == "sensor-joint";
   if (learned && !policy_dir) {
     throw InputError("--policy " + name + " needs --policy-dir POLICY_DIR (from gaitcoach train)");
   }
@@ -42,7 +43,7 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     // The advised walk is open-loop playback of a cycle the advice operators have changed.
     return std::make_unique<OpenLoopPolicy>(cycle.cycle, name);
   }
-  if (name == "closed-loop") {
+  if (name == "closed-loop" || name == "closed-loop-limited") {
     // Algorithm 1: the LWR correction policy, gated on the cycle's own sensor model.
     auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
     std::shared_ptr<const CorrectionFunction> correction = lwr;
@@ -53,8 +54,13 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     }
     ClosedLoopOptions options;
     options.smoothing_window = policy_smoothing_window(*policy_dir);
+    if (name == "closed-loop-limited") {
+      // Not the papers': the correction changes no faster than the demonstrating teacher's
+      // handles could change it (their fastest turn times gamma).
+      options.max_correction_rate_mm_per_s = kClosedLoopLimitedRate_mm_per_s;
+    }
     return std::make_unique<ClosedLoopPolicy>(
-        cycle.cycle, gate_model(cycle, options.smoothing_window), correction, options);
+        cycle.cycle, gate_model(cycle, options.smoothing_window), correction, options, name);
   }
   if (name == "sensor-joint") {
     SensorJointOptions options;

@@ -19,6 +19,10 @@ const std::vector<std::string>& policy_names();
 // SensorSmoother::kDefaultWindow the cycle's own. Throws InputError when the cycle has neither.
 const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window);
 
+// closed-loop-limited: Algorithm 1 with its correction changing at most this fast, the
+// synthetic teacher's handles' fastest turn (HandOptions::max_rate_radps) times gamma.
+inline constexpr double kClosedLoopLimitedRate_mm_per_s = 200.0;
+
 // Builds a policy by name over a cycle directory. Policies that were learned (closed-loop,
 // sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a cycle
 // of another length (another engine's) is asked at the same fraction of the period

@@ -117,9 +117,12 @@ Command evaluate_command() {
       "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
       "appends the run to the results history (an SQLite database).";
   c.flags = {{"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
-             {"policy", "NAME", "open-loop, advised, closed-loop, sensor-joint or hand-tuned",
+             {"policy", "NAME",
+              "open-loop, advised, closed-loop, sensor-joint, hand-tuned or closed-loop-limited "
+              "(Algorithm 1 with its correction changing at most 200 mm/s)",
               "open-loop"},
-             {"policy-dir", "DIR", "the learned policy (closed-loop, sensor-joint)", ""},
+             {"policy-dir", "DIR",
+              "the learned policy (closed-loop, closed-loop-limited, sensor-joint)", ""},
              {"trials", "N", "number of seeded trials", "10"},
              {"course", "M", "course length in metres", "11.3"},
              {"threads", "N", "trials run in parallel", std::to_string(default_threads())},

@@ -1,4 +1,5 @@
 #include <unistd.h>
+#include <algorithm>
 
 #include <iostream>
 
@@ -28,10 +29,17 @@ int run_pipeline_command(const Args& args) {
   const auto summary = run_pipeline(o, sim_factory(model, config), [](const std::string& line) {
     std::cerr << "pipeline: " << line << "\n";
   });
-  std::cout << "policy            engine  trials  median_cm  min_cm  max_cm  finished\n";
+  // The policy column as wide as the longest label.
+  int width = 6;
   for (const auto& p : summary["policies"]) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%-17s %-7s %6d %10.1f %7.1f %7.1f %9d\n",
+    width = std::max(width, static_cast<int>(p["label"].get<std::string>().size()));
+  }
+  char line[512];
+  std::snprintf(line, sizeof line, "%-*s engine  trials  median_cm  min_cm  max_cm  finished\n",
+                width, "policy");
+  std::cout << line;
+  for (const auto& p : summary["policies"]) {
+    std::snprintf(line, sizeof line, "%-*s %-7s %6d %10.1f %7.1f %7.1f %9d\n", width,
                   p["label"].get<std::string>().c_str(), p["engine"].get<std::string>().c_str(),
                   p["trials"].get<int>(), p["median_cm"].get<double>(), p["min_cm"].get<double>(),
                   p["max_cm"].get<double>(), p["finished"].get<int>());

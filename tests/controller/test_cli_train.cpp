@@ -6,6 +6,7 @@
 #include "controller/lwr_policy.hpp"
 #include "controller/policy_factory.hpp"
 #include "controller/sensor_joint_policy.hpp"
+#include "teacher_bot/wiimote.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -72,6 +73,13 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   EXPECT_EQ(info["smoothing_window"], 7);
   const auto closed_loop = make_policy("closed-loop", cycle, base / "policy");
   EXPECT_EQ(closed_loop->describe()["smoothing_window"], 7);
+  EXPECT_FALSE(closed_loop->describe().contains("max_correction_rate_mm_per_s"));
+  // The same policy with its correction limited to the teacher's handles' fastest change.
+  const auto limited = make_policy("closed-loop-limited", cycle, base / "policy");
+  EXPECT_EQ(limited->name(), "closed-loop-limited");
+  EXPECT_EQ(limited->describe()["smoothing_window"], 7);
+  EXPECT_EQ(limited->describe()["max_correction_rate_mm_per_s"],
+            HandOptions{}.max_rate_radps * kPaperGamma_mm_per_rad);
   // The sensor-joint model beside it learns from every point.
   const SensorJointModel sj = load_sensor_joint_model(base / "policy" / "sensor_joint.json");
   EXPECT_EQ(sj.points, 80u);

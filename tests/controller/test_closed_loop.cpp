@@ -180,6 +180,54 @@ TEST(ClosedLoop, AppliesExactlyTheGatedCorrections) {
   EXPECT_EQ(controller->corrected_cycles(), std::optional<long>(fired));
 }
 
+TEST(ClosedLoop, ARateLimitMakesTheGatedCorrectionComeAndGoGradually) {
+  const int T = 24;
+  const WalkCycle wc = synthetic_walk_cycle(T);
+  const SensorModel model = synthetic_sensor_model(T, 0.5);
+  const auto stub = std::make_shared<StubCorrection>();
+  ClosedLoopOptions options = test_options(1);
+  options.max_correction_rate_mm_per_s = 50.0;  // 1 mm per 20 ms control cycle
+  const ClosedLoopPolicy policy(wc, model, stub, options, "closed-loop-limited");
+  EXPECT_EQ(policy.name(), "closed-loop-limited");
+  EXPECT_EQ(policy.describe()["max_correction_rate_mm_per_s"], 50.0);
+  auto controller = policy.start_closed_loop(wc.timestep_s);
+  const int blend_steps = 5;
+  // The gate open for 10 cycles (AccY 4 sigma off), then closed.
+  std::array<double, 4> previous{};
+  for (int k = 0; k < blend_steps + 2 * T; ++k) {
+    const int t = k < blend_steps ? -1 : (k - blend_steps) % T;
+    auto channels = model.mean[static_cast<std::size_t>(std::max(t, 0))];
+    const bool open = k >= blend_steps && k < blend_steps + 10;
+    if (open) channels[kAccY] += 2.0;
+    const JointCommand command = controller->step(frame_with(channels, 0.02 * k));
+    if (t < 0) continue;
+    EXPECT_EQ(controller->gate_fired(), open) << k;
+    const auto applied = controller->last_correction().as_array();
+    const auto wanted =
+        open ? StubCorrection::expected(t, {channels[kAccX], channels[kAccY]}).as_array()
+             : std::array<double, 4>{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      // Toward what the gate asks for, by at most 1 mm a cycle.
+      EXPECT_LE(std::abs(applied[i] - previous[i]), 1.0 + 1e-12) << k << " " << i;
+      if (std::abs(wanted[i] - previous[i]) <= 1.0) {
+        EXPECT_NEAR(applied[i], wanted[i], 1e-12) << k << " " << i;
+      } else {
+        EXPECT_NEAR(std::abs(applied[i] - previous[i]), 1.0, 1e-12) << k << " " << i;
+      }
+    }
+    const JointArray<double> expected =
+        apply_foot_correction(nao_kinematics(), wc.at(t), FootCorrection::from_array(applied));
+    for (std::size_t j = 0; j < expected.size(); ++j) {
+      EXPECT_NEAR(command.position_rad[j], expected[j], 1e-12) << k;
+    }
+    previous = applied;
+  }
+  // Long after the gate closed, nothing is left.
+  EXPECT_TRUE(controller->last_correction().is_zero());
+  options.max_correction_rate_mm_per_s = -1.0;
+  EXPECT_THROW(ClosedLoopPolicy(wc, model, stub, options), InputError);
+}
+
 TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {
   const int T = 12;
   const WalkCycle wc = synthetic_walk_cycle(T);

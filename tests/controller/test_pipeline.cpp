@@ -40,9 +40,9 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
                                         "evaluation.json"))
         << p["label"];
   }
-  const std::set<std::string> expected{"zmp-open-loop",   "sine-open-loop",   "zmp-advised",
-                                       "zmp-closed-loop", "zmp-sensor-joint", "zmp-hand-tuned",
-                                       "sine-closed-loop"};
+  const std::set<std::string> expected{
+      "zmp-open-loop",           "sine-open-loop",   "zmp-advised",    "zmp-closed-loop",
+      "zmp-closed-loop-limited", "zmp-sensor-joint", "zmp-hand-tuned", "sine-closed-loop"};
   EXPECT_EQ(labels, expected);
   for (const auto& p : summary["policies"]) {
     if (p["label"] == "sine-closed-loop") {
