@@ -55,8 +55,8 @@ struct RescueTrial {
 std::vector<RescueTrial> probe_rescues(const WalkCycle& cycle, const NaoKinematics& kinematics,
                                        const RobotFactory& factory, const RescueSpec& spec);
 
-// rescue.json: the spec, every trial with its tries, and per lead and shift how many of the
-// falls it saved.
+// rescue.json: the spec, every trial with its tries, and per lead and shift (lead-major, in the
+// spec's order) how many of the falls it saved.
 nlohmann::ordered_json to_json(const std::vector<RescueTrial>& trials, const RescueSpec& spec);
 
 }  // namespace gaitcoach

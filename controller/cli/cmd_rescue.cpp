@@ -96,14 +96,12 @@ int run_rescue(const Args& args) {
   std::printf("%-18s", "shift");
   for (double lead : spec.leads_s) std::printf(" %7.2f s", lead);
   std::printf("\n");
-  for (const auto& s : spec.shifts) {
-    std::printf("%-18s", s.name.c_str());
-    for (double lead : spec.leads_s) {
-      int n = 0;
-      for (const auto& t : trials) {
-        for (const auto& r : t.tries) n += r.lead_s == lead && r.shift == s.name && r.saved;
-      }
-      std::printf(" %4d/%-4d", n, falls);
+  // rescue.json's counts, lead by lead for each shift.
+  const auto& saved = j["saved"];
+  for (std::size_t s = 0; s < spec.shifts.size(); ++s) {
+    std::printf("%-18s", spec.shifts[s].name.c_str());
+    for (std::size_t l = 0; l < spec.leads_s.size(); ++l) {
+      std::printf(" %4d/%-4d", saved[l * spec.shifts.size() + s]["saved"].get<int>(), falls);
     }
     std::printf("\n");
   }
