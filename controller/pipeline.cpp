@@ -219,7 +219,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   demo_spec.smoothing_window = smoothing_window;
   // The teacher corrects the walk it watched in phase 2: it knows how it looks going well.
   BotTeacherOptions teacher_options;
-  if (const auto tilt = know_walk(teacher_options, advice.final.seen)) {
+  const auto tilt = know_walk(teacher_options, advice.final.seen);
+  if (tilt) {
     char line[160];
     std::snprintf(line, sizeof line,
                   "demos/zmp: the teacher's lean reference, from the advised walk it watched: "
@@ -234,9 +235,13 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   const DemonstrationRecording recording =
       record_demonstrations(advised.cycle, factory, teacher, kinematics, demo_spec);
   const auto demo_dir = options.out / "demos/zmp";
-  const DemoDirectory demo =
+  DemoDirectory demo =
       demo_directory(recording, teacher, demo_spec, advised.cycle.timestep_s, advised.cycle.T(),
                      relative_cycle_dir(demo_dir, options.out / "cycles/zmp-advised"));
+  demo.info["teacher_watch"] = {{"source", "advice/advice.json: the advised cycle's last watch"},
+                                {"runs", advice.final.seen.trials.size()},
+                                {"first_seed", advise_spec.seed},
+                                {"walking_s", tilt ? tilt->seconds : 0.0}};
   save_demo_directory(demo_dir, demo);
   log("demos/zmp: " + std::to_string(recording.runs.size()) + " runs, " +
       std::to_string(recording.falls()) + " falls, " +

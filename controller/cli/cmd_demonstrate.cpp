@@ -73,6 +73,7 @@ int run_demonstrate(const Args& args) {
   };
   // The teacher first watches the walk uncorrected, as the person did in phase 2, to know how it
   // looks going well; on seeds the sessions do not use.
+  nlohmann::json watch_log = nullptr;
   if (watch > 0) {
     AdviseSpec watch_spec;
     watch_spec.trials = watch;
@@ -81,7 +82,12 @@ int run_demonstrate(const Args& args) {
     watch_spec.threads = threads;
     watch_spec.max_time_s = std::min(watch_spec.max_time_s, 60.0 * spec.minutes);
     const WatchedExecution watched = watch_execution(cycle.cycle, factory, watch_spec);
-    if (const auto tilt = know_walk(teacher_options, watched.seen)) {
+    const auto tilt = know_walk(teacher_options, watched.seen);
+    watch_log = {{"runs", watch},
+                 {"first_seed", watch_spec.seed},
+                 {"max_seconds", watch_spec.max_time_s},
+                 {"walking_s", tilt ? tilt->seconds : 0.0}};
+    if (tilt) {
       std::cout << "watched " << watch << " run(s): the walk's mean tilt, roll " << tilt->roll_rad
                 << " rad, pitch " << tilt->pitch_rad << " rad over " << tilt->seconds << " s\n";
     } else {
@@ -104,9 +110,11 @@ int run_demonstrate(const Args& args) {
       });
   if (tty) std::cerr << "\n";
 
-  const DemoDirectory demo =
-      demo_directory(recording, teacher, spec, config.control_dt_s, cycle.cycle.T(),
-                     relative_cycle_dir(out_dir, cycle_path));
+  DemoDirectory demo = demo_directory(recording, teacher, spec, config.control_dt_s,
+                                      cycle.cycle.T(), relative_cycle_dir(out_dir, cycle_path));
+  // What the teacher watched before the sessions (null: nothing; its lean reference is then
+  // taken from each run's first seconds).
+  demo.info["teacher_watch"] = watch_log;
   save_demo_directory(out_dir, demo);
 
   std::cout << spec.sessions << " session(s) of " << spec.minutes

@@ -271,6 +271,9 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
   EXPECT_EQ(demo.info["teacher_parameters"]["lean_s"], 2.5);
   // It watched one run first: it knows the walk's lean.
   EXPECT_THAT(r.out, ::testing::HasSubstr("watched 1 run(s)"));
+  EXPECT_EQ(demo.info["teacher_watch"]["runs"], 1);
+  EXPECT_EQ(demo.info["teacher_watch"]["first_seed"], 3 + 1000000);
+  EXPECT_GT(demo.info["teacher_watch"]["walking_s"].get<double>(), 0.0);
   EXPECT_TRUE(demo.info["teacher_parameters"]["lean_reference_pitch_rad"].is_number())
       << demo.info["teacher_parameters"].dump();
   EXPECT_EQ(demo.info["points"], demo.demonstrations.size());

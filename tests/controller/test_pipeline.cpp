@@ -75,6 +75,16 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
 
   // Phase 3: demonstrations recorded and a policy trained on them.
   EXPECT_TRUE(std::filesystem::exists(dir / "run/demos/zmp/demonstrations.csv"));
+  // The teacher corrected knowing the walk it had watched in phase 2, when it walked well there.
+  std::ifstream demo_in(dir / "run/demos/zmp/demo.json");
+  ASSERT_TRUE(demo_in);
+  const auto demo = nlohmann::json::parse(demo_in);
+  EXPECT_EQ(demo["teacher_watch"]["runs"], advice["trials_per_round"])
+      << demo["teacher_watch"].dump();
+  EXPECT_EQ(demo["teacher_watch"]["first_seed"], advice["seed"]);
+  EXPECT_EQ(demo["teacher_parameters"]["lean_reference_pitch_rad"].is_number(),
+            demo["teacher_watch"]["walking_s"].get<double>() > 0)
+      << demo["teacher_parameters"].dump();
   std::ifstream policy_in(dir / "run/policies/zmp/policy.json");
   ASSERT_TRUE(policy_in);
   const auto policy = nlohmann::json::parse(policy_in);
