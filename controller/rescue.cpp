@@ -7,6 +7,7 @@
 #include "controller/foot_correction.hpp"
 #include "controller/parallel.hpp"
 #include "controller/playback.hpp"
+#include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {
@@ -68,10 +69,6 @@ TrialResult run_shifted(const WalkCycle& cycle, const NaoKinematics& kinematics,
   const auto robot = factory(seed);
   ShiftedPlayback controller(cycle, robot->cycle_s(), kinematics, shift, start_s, ramp_s, hold_s);
   return run_evaluation_trial(controller, *robot, spec, seed).result;
-}
-
-nlohmann::ordered_json trial_json(const TrialResult& r) {
-  return {{"seed", r.seed}, {"distance_cm", r.distance_cm}, {"fell", r.fell}, {"time_s", r.time_s}};
 }
 
 }  // namespace
@@ -174,11 +171,11 @@ nlohmann::ordered_json to_json(const std::vector<RescueTrial>& trials, const Res
   int falls = 0;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const auto& t : trials) {
-    nlohmann::ordered_json e = trial_json(t.plain);
+    nlohmann::ordered_json e = trial_to_json(t.plain);
     nlohmann::ordered_json tries = nlohmann::ordered_json::array();
     for (const auto& r : t.tries) {
       nlohmann::ordered_json x = {{"lead_s", r.lead_s}, {"shift", r.shift}, {"saved", r.saved}};
-      x["replay"] = trial_json(r.result);
+      x["replay"] = trial_to_json(r.result);
       tries.push_back(x);
     }
     e["tries"] = tries;
@@ -187,13 +184,16 @@ nlohmann::ordered_json to_json(const std::vector<RescueTrial>& trials, const Res
   }
   j["falls"] = falls;
   nlohmann::ordered_json saved = nlohmann::ordered_json::array();
-  for (double lead : spec.leads_s) {
-    for (const auto& s : spec.shifts) {
+  // Every fall's tries are lead by lead, shift by shift (probe_rescues' order).
+  const std::size_t per_lead = spec.shifts.size();
+  for (std::size_t l = 0; l < spec.leads_s.size(); ++l) {
+    for (std::size_t s = 0; s < per_lead; ++s) {
       int n = 0;
-      for (const auto& t : trials) {
-        for (const auto& r : t.tries) n += r.lead_s == lead && r.shift == s.name && r.saved;
-      }
-      saved.push_back({{"lead_s", lead}, {"shift", s.name}, {"saved", n}, {"of", falls}});
+      for (const auto& t : trials) n += !t.tries.empty() && t.tries.at(l * per_lead + s).saved;
+      saved.push_back({{"lead_s", spec.leads_s[l]},
+                       {"shift", spec.shifts[s].name},
+                       {"saved", n},
+                       {"of", falls}});
     }
   }
   j["saved"] = saved;

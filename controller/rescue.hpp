@@ -47,7 +47,7 @@ struct RescueTry {
 
 struct RescueTrial {
   TrialResult plain;             // the open-loop trial
-  std::vector<RescueTry> tries;  // leads × shifts when it fell, else none
+  std::vector<RescueTry> tries;  // leads × shifts, lead by lead, when it fell; else none
 };
 
 // Throws InputError for an empty cycle, no leads or shifts, a negative lead, ramp or hold, or a

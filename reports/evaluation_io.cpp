@@ -9,6 +9,17 @@
 
 namespace gaitcoach {
 
+nlohmann::ordered_json trial_to_json(const TrialResult& t) {
+  nlohmann::ordered_json trial{{"seed", t.seed},
+                               {"distance_cm", t.distance_cm},
+                               {"fell", t.fell},
+                               {"time_s", t.time_s},
+                               {"fall_direction", to_string(t.fall_direction)}};
+  if (t.control_cycles > 0) trial["control_cycles"] = t.control_cycles;
+  if (t.corrected_cycles) trial["corrected_cycles"] = *t.corrected_cycles;
+  return trial;
+}
+
 nlohmann::ordered_json evaluation_to_json(const Evaluation& e, const nlohmann::json& extra) {
   nlohmann::ordered_json j;
   j["policy"] = e.policy;
@@ -20,16 +31,7 @@ nlohmann::ordered_json evaluation_to_json(const Evaluation& e, const nlohmann::j
   j["seed"] = e.seed;
   j["uncertainty"] = e.uncertainty;
   j["trials"] = nlohmann::ordered_json::array();
-  for (const auto& t : e.trials) {
-    nlohmann::ordered_json trial{{"seed", t.seed},
-                                 {"distance_cm", t.distance_cm},
-                                 {"fell", t.fell},
-                                 {"time_s", t.time_s},
-                                 {"fall_direction", to_string(t.fall_direction)}};
-    if (t.control_cycles > 0) trial["control_cycles"] = t.control_cycles;
-    if (t.corrected_cycles) trial["corrected_cycles"] = *t.corrected_cycles;
-    j["trials"].push_back(trial);
-  }
+  for (const auto& t : e.trials) j["trials"].push_back(trial_to_json(t));
   if (!e.trials.empty()) {
     const DistanceSummary s = summarize(e);
     j["median_cm"] = s.median_cm;

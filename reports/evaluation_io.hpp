@@ -10,6 +10,9 @@ namespace gaitcoach {
 // evaluation.json: {"policy", "engine", "trained_on", "cycle", "course_cm", "seed",
 // "uncertainty", "trials": [{"seed", "distance_cm", "fell", "time_s", "fall_direction"}...],
 // "median_cm", "q1_cm", "q3_cm", "min_cm", "max_cm", "finished"} plus whatever `extra` holds.
+// One trial as evaluation.json holds it: {"seed", "distance_cm", "fell", "time_s",
+// "fall_direction"}, with "control_cycles" and "corrected_cycles" when known.
+nlohmann::ordered_json trial_to_json(const TrialResult& trial);
 nlohmann::ordered_json evaluation_to_json(const Evaluation& evaluation,
                                           const nlohmann::json& extra = nlohmann::json::object());
 // Throws InputError naming the source and the field for a missing or mistyped field or a
