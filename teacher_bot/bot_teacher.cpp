@@ -162,17 +162,17 @@ FootCorrection BotTeacher::correct(const Observation& seen, double time_s) {
   const bool trims = knows_walk ? time_s >= options_.lean_reference_start_s
                                 : time_s >= options_.lean_reference_end_s && reference_samples_ > 0;
   if (trims) {
-    const double n = static_cast<double>(std::max(reference_samples_, 1));
-    const double roll_ref = std::isnan(options_.lean_reference_roll_rad)
-                                ? reference_sum_[0] / n
-                                : options_.lean_reference_roll_rad;
-    const double pitch_ref = std::isnan(options_.lean_reference_pitch_rad)
-                                 ? reference_sum_[1] / n
-                                 : options_.lean_reference_pitch_rad;
+    // An axis the watch left unknown takes this run's reference (there are samples: a teacher
+    // that does not know both axes trims only once it has them).
+    std::array<double, 2> reference{options_.lean_reference_roll_rad,
+                                    options_.lean_reference_pitch_rad};
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+      if (std::isnan(reference[i])) reference[i] = reference_sum_[i] / reference_samples_;
+    }
     lean_y_mm = -options_.lean_roll_gain_mm_per_rad *
-                beyond_deadband(lean_[0] - roll_ref, options_.lean_roll_deadband_rad);
+                beyond_deadband(lean_[0] - reference[0], options_.lean_roll_deadband_rad);
     lean_x_mm = options_.lean_pitch_gain_mm_per_rad *
-                beyond_deadband(lean_[1] - pitch_ref, options_.lean_pitch_deadband_rad);
+                beyond_deadband(lean_[1] - reference[1], options_.lean_pitch_deadband_rad);
   }
 
   const double roll_ahead_rad = perceived_[0] + options_.lookahead_s * perceived_[2];
