@@ -96,7 +96,8 @@ std::filesystem::path resolved_cycle_dir(const std::filesystem::path& demo_dir,
 //      D(k') <= (1 - min_recovery) D(k): the readings came back toward mu(t),
 //   4. the run does not fall within no_fall_s of point k.
 // A point whose run ends (or whose session stops) before its horizon cannot be judged and is
-// dropped.
+// dropped. mu and sigma are of the stable walk's readings smoothed as S was (gate_model): a model
+// of the raw readings would measure each point's cycle position more than its deviation.
 struct SelectionOptions {
   double horizon_cycles = 0.25;
   double min_recovery = 0.25;

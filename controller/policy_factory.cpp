@@ -16,12 +16,13 @@ const std::vector<std::string>& policy_names() {
   return names;
 }
 
-const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window) {
+const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
+                              const std::string& who_smooths) {
   if (cycle.smoothed && cycle.smoothed->window == smoothing_window) return cycle.smoothed->model;
   // A few control cycles of smoothing barely change the readings: the cycle's own model serves.
   if (smoothing_window <= SensorSmoother::kDefaultWindow) return cycle.sensors;
   throw InputError(
-      "the policy smooths S over " + std::to_string(smoothing_window) +
+      who_smooths + " S over " + std::to_string(smoothing_window) +
       " control cycles, but the cycle directory has no sensor model of readings smoothed so " +
       (cycle.smoothed
            ? "(its smoothed model is over " + std::to_string(cycle.smoothed->window) + ")"

@@ -16,8 +16,10 @@ const std::vector<std::string>& policy_names();
 
 // The sensor model the anomaly gate of a policy smoothing S over `smoothing_window` control
 // cycles compares with: the cycle's smoothed model of that window, or for a window of up to
-// SensorSmoother::kDefaultWindow the cycle's own. Throws InputError when the cycle has neither.
-const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window);
+// SensorSmoother::kDefaultWindow the cycle's own. Throws InputError when the cycle has neither,
+// its message starting with `who_smooths` (e.g. "the demonstrations smooth").
+const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
+                              const std::string& who_smooths = "the policy smooths");
 
 // closed-loop-limited: Algorithm 1 with its correction changing at most this fast, the
 // synthetic teacher's handles' fastest turn (HandOptions::max_rate_radps) times gamma.

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "controller/lwr_policy.hpp"
+#include "controller/policy_factory.hpp"
 #include "controller/sensor_joint_policy.hpp"
 #include "robot/error.hpp"
 
@@ -25,8 +26,12 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
   }
   Selection chosen;
   if (spec.select) {
-    chosen = select_good_examples(demo.demonstrations, cycle.sensors, cycle.cycle.timestep_s,
-                                  spec.selection);
+    // The deviation of S from the stable walk is judged as the gate will judge it: against the
+    // stable walk's readings smoothed as S was.
+    const SensorModel& stable = gate_model(
+        cycle, smoothing_window, (demo_dir / "demo.json").string() + ": the demonstrations smooth");
+    chosen =
+        select_good_examples(demo.demonstrations, stable, cycle.cycle.timestep_s, spec.selection);
   } else {
     chosen.kept = demo.demonstrations;
     chosen.report.total = chosen.report.kept = demo.demonstrations.size();

@@ -16,7 +16,8 @@ namespace {
 // A cycle directory and a demonstration directory beside it: one run that recovers from
 // 4 sigma under the teacher's corrections, one that gets worse and falls.
 std::filesystem::path make_demos(const std::filesystem::path& base,
-                                 const nlohmann::json& smoothing_window = 7) {
+                                 const nlohmann::json& smoothing_window = 7,
+                                 bool smoothed_model = true) {
   std::filesystem::create_directories(base);
   const int T = 10;
   CycleDirectory cycle;
@@ -24,8 +25,10 @@ std::filesystem::path make_demos(const std::filesystem::path& base,
   cycle.sensors.mean.assign(T, {});
   cycle.sensors.sigma.assign(T, {});
   for (auto& s : cycle.sensors.sigma) s.fill(1.0);
-  // The stable walk's readings smoothed as the demonstrations' were, for the anomaly gate.
-  cycle.smoothed = SmoothedSensorModel{7, cycle.sensors};
+  // The stable walk's readings smoothed as the demonstrations' were, for the anomaly gate and
+  // the selection. The raw readings swing with the steps, which the smoothing averages out.
+  if (smoothed_model) cycle.smoothed = SmoothedSensorModel{7, cycle.sensors};
+  for (int t = 0; t < T; ++t) cycle.sensors.mean[t][kAccY] = t % 2 == 0 ? 3.0 : -3.0;
   save_cycle_directory(base / "cycle", cycle);
 
   DemoDirectory demo;
@@ -57,9 +60,12 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   // The same selection, computed here from the library, is what was trained on.
   const DemoDirectory demo = load_demo_directory(demos);
   const CycleDirectory cycle = load_cycle_directory(base / "cycle");
-  const Selection s = select_good_examples(demo.demonstrations, cycle.sensors, 0.02);
+  const Selection s = select_good_examples(demo.demonstrations, cycle.smoothed->model, 0.02);
   ASSERT_GT(s.report.kept, 0u);
   ASSERT_LT(s.report.kept, s.report.total);
+  // Judged against the raw readings' model, the points' deviations would be their steps'.
+  ASSERT_NE(select_good_examples(demo.demonstrations, cycle.sensors, 0.02).report.kept,
+            s.report.kept);
   EXPECT_NE(r.out.find("selected " + std::to_string(s.report.kept) + " of 80"), std::string::npos)
       << r.out;
   const LwrPolicy policy = load_policy_directory(base / "policy");
@@ -104,6 +110,16 @@ TEST(CliTrain, BadInputIsOneSentenceAndExitStatus2) {
   EXPECT_NE(r.err.find("demo.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("smoothing_window"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(base / "odd-policy"));
+  // Demonstrations smoothed over 7 cycles of a cycle with no model of readings so smoothed:
+  // nothing to judge their deviations against.
+  const auto unsmoothed = make_demos(base / "unsmoothed", 7, false);
+  r = testing::run_gaitcoach("train --demos '" + unsmoothed.string() + "' --out '" +
+                             (base / "unsmoothed-policy").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("demo.json: the demonstrations smooth S over 7"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--smoothing 7"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "unsmoothed-policy"));
   std::ofstream(demos / "demo.json") << R"({"points": 80})";
   r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
                              (base / "p").string() + "'");
