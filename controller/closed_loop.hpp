@@ -64,6 +64,8 @@ class ClosedLoopController : public CycleController {
   const std::array<double, kSensorChannelCount>& smoothed() const { return smoother_.mean(); }
   long corrections_applied() const { return corrections_applied_; }
   std::optional<long> corrected_cycles() const override { return corrections_applied_; }
+  std::optional<FootCorrection> foot_correction() const override { return last_correction_; }
+  std::optional<bool> gate_open() const override { return gate_fired_; }
 
  private:
   std::array<double, kSensorChannelCount> readSensors(const SensorFrame& frame) const;

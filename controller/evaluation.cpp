@@ -20,6 +20,12 @@ std::vector<std::string> record_columns(const std::string& mode) {
     for (Joint j : paper_joints()) c.push_back(command_column(j));
     for (Joint j : paper_joints()) c.push_back(position_column(j));
     for (const auto& name : sensor_channel_names()) c.push_back(name);
+    // What the policy did with the command (empty where a policy does not do it).
+    for (const char* name :
+         {"corrected", "gate_open", "correction_left_x_mm", "correction_left_y_mm",
+          "correction_right_x_mm", "correction_right_y_mm"}) {
+      c.push_back(name);
+    }
   }
   return c;
 }
@@ -50,6 +56,7 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
   const Observation start = robot.observe();
   const double course_cm = 100.0 * spec.course_m;
   long cycle = 0;
+  long corrected_before = 0;
   while (true) {
     const SensorFrame frame = robot.read();
     const Observation o = robot.observe();
@@ -79,6 +86,15 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
         for (Joint j : paper_joints()) row.push_back(done ? NAN : command.position_rad[j]);
         for (Joint j : paper_joints()) row.push_back(frame.joint_position_rad[j]);
         for (double v : sensor_channels(frame)) row.push_back(v);
+        const auto corrected = controller.corrected_cycles();
+        row.push_back(corrected ? static_cast<double>(*corrected > corrected_before) : NAN);
+        corrected_before = corrected.value_or(0);
+        const auto gate = controller.gate_open();
+        row.push_back(gate ? static_cast<double>(*gate) : NAN);
+        const auto C = controller.foot_correction();
+        for (double mm : C ? C->as_array() : std::array<double, 4>{NAN, NAN, NAN, NAN}) {
+          row.push_back(mm);
+        }
       }
       if (!done || spec.record == "path") out.record.rows.push_back(std::move(row));
     }

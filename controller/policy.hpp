@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "robot/foot_correction.hpp"
 #include "robot/robot_interface.hpp"
 
 namespace gaitcoach {
@@ -20,6 +21,12 @@ class CycleController {
   // How many of its control cycles so far sent a corrected command (the gate fired, or an
   // ungated correction was not zero); nullopt for a controller that never corrects.
   virtual std::optional<long> corrected_cycles() const { return std::nullopt; }
+  // The displacement of the feet the last command carried (mm, zero while it carried none), for
+  // recordings; nullopt for a controller that does not correct the feet.
+  virtual std::optional<FootCorrection> foot_correction() const { return std::nullopt; }
+  // Whether the last step's anomaly gate found a sensor outside its band; nullopt for a
+  // controller without a gate.
+  virtual std::optional<bool> gate_open() const { return std::nullopt; }
 };
 
 // A policy in the papers' sense, as the evaluation harness runs it: open-loop playback, advised

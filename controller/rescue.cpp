@@ -32,15 +32,15 @@ class ShiftedPlayback : public CycleController {
     if (player_.position() >= 0) {
       const double share = amount(frame.time_s);
       const auto a = shift_.as_array();
-      q = apply_foot_correction(
-          kinematics_, q,
-          FootCorrection::from_array({share * a[0], share * a[1], share * a[2], share * a[3]}));
+      given_ = FootCorrection::from_array({share * a[0], share * a[1], share * a[2], share * a[3]});
+      q = apply_foot_correction(kinematics_, q, given_);
       if (share > 0) ++corrected_;
     }
     return full_stiffness(q);
   }
   int cycle_position() const override { return player_.position(); }
   std::optional<long> corrected_cycles() const override { return corrected_; }
+  std::optional<FootCorrection> foot_correction() const override { return given_; }
 
  private:
   // How much of the shift is given at time_s: 0 before start_s, up to 1 over the ramp, 1 while
@@ -58,6 +58,7 @@ class ShiftedPlayback : public CycleController {
   CyclePlayer player_;
   const NaoKinematics& kinematics_;
   FootCorrection shift_;
+  FootCorrection given_;
   double start_s_, ramp_s_, hold_s_;
   long corrected_ = 0;
 };

@@ -127,7 +127,11 @@ Command evaluate_command() {
              {"course", "M", "course length in metres", "11.3"},
              {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
              {"max-seconds", "S", "simulated time limit of a trial", "600"},
-             {"record", "MODE", "per-trial recording: path, full or none", "path"},
+             {"record", "MODE",
+              "per-trial recording: path (the torso every 5th control cycle), full (every cycle: "
+              "commands, joints, sensors, and what the policy corrected: docs/recordings.md) or "
+              "none",
+              "path"},
              {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
              {"db", "PATH", "the results history", "gaitcoach.db"},
              {"scenario", "NAME", "label of the run in the history", "adhoc"},

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -271,6 +272,90 @@ TEST(Evaluation, IdenticalWithOneAndTwoThreads) {
     EXPECT_EQ(one.evaluation.trials[i].time_s, two.evaluation.trials[i].time_s);
     EXPECT_EQ(one.evaluation.trials[i].fell, two.evaluation.trials[i].fell);
     EXPECT_EQ(one.trials[i].record.rows, two.trials[i].record.rows);
+  }
+}
+
+// A controller that says what it did: every third cycle it moves the left foot forward by the
+// cycle's number (mm) with its gate open; it never corrects otherwise.
+class ScriptedCorrector : public CycleController {
+ public:
+  JointCommand step(const SensorFrame&) override {
+    ++k_;
+    const bool on = k_ % 3 == 0;
+    C_ = on ? FootCorrection{static_cast<double>(k_), 0, 0, 0} : FootCorrection{};
+    if (on) ++corrected_;
+    return full_stiffness(JointArray<double>{});
+  }
+  int cycle_position() const override { return k_ % 10; }
+  std::optional<long> corrected_cycles() const override { return corrected_; }
+  std::optional<FootCorrection> foot_correction() const override { return C_; }
+  std::optional<bool> gate_open() const override { return k_ % 3 == 0; }
+
+ private:
+  long k_ = 0, corrected_ = 0;
+  FootCorrection C_;
+};
+
+// Stands still for the spec's time limit.
+class StillRobot : public ObservedRobot {
+ public:
+  SensorFrame read() override {
+    SensorFrame f;
+    f.time_s = time_s_ = reads_++ * 0.02;
+    return f;
+  }
+  void write(const JointCommand&) override {}
+  double cycle_s() const override { return 0.02; }
+  Observation observe() const override {
+    Observation o;
+    o.time_s = time_s_;
+    return o;
+  }
+
+ private:
+  double time_s_ = 0.0;
+  int reads_ = 0;
+};
+
+TEST(Evaluation, AFullRecordingSaysWhatThePolicyCorrectedEveryCycle) {
+  EvaluationSpec spec;
+  spec.max_time_s = 1.0;
+  spec.record = "full";
+  ScriptedCorrector corrector;
+  StillRobot robot;
+  const EvaluatedTrial t = run_evaluation_trial(corrector, robot, spec, 1);
+  const auto& cols = t.record.columns;
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    EXPECT_NE(it, cols.end()) << name;
+    return static_cast<std::size_t>(it - cols.begin());
+  };
+  const std::size_t corrected = col("corrected"), gate = col("gate_open"),
+                    left_x = col("correction_left_x_mm"), right_y = col("correction_right_y_mm");
+  ASSERT_EQ(t.record.rows.size(), 50u);
+  double corrected_rows = 0;
+  for (std::size_t i = 0; i < t.record.rows.size(); ++i) {
+    const auto& row = t.record.rows[i];
+    const bool on = (i + 1) % 3 == 0;
+    EXPECT_EQ(row[corrected], on ? 1.0 : 0.0) << i;
+    EXPECT_EQ(row[gate], on ? 1.0 : 0.0) << i;
+    EXPECT_EQ(row[left_x], on ? static_cast<double>(i + 1) : 0.0) << i;
+    EXPECT_EQ(row[right_y], 0.0) << i;
+    corrected_rows += row[corrected];
+  }
+  EXPECT_EQ(t.result.corrected_cycles, std::optional<long>(static_cast<long>(corrected_rows)));
+
+  // A policy that corrects nothing leaves the columns empty rather than claiming zeros.
+  StillRobot still;
+  WalkCycle wc;
+  wc.timestep_s = 0.02;
+  wc.commands.assign(4, JointArray<double>{});
+  OpenLoopPolicy open(wc);
+  const auto controller = open.start(0.02);
+  const EvaluatedTrial o = run_evaluation_trial(*controller, still, spec, 1);
+  ASSERT_FALSE(o.record.rows.empty());
+  for (const std::string name : {"corrected", "gate_open", "correction_left_x_mm"}) {
+    EXPECT_TRUE(std::isnan(o.record.rows.back()[col(name)])) << name;
   }
 }
 
