@@ -33,9 +33,15 @@ const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
 }
 
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
-                                        const std::optional<std::filesystem::path>& policy_dir) {
+                                        const std::optional<std::filesystem::path>& policy_dir,
+                                        const PolicyOptions& tuning) {
   const bool learned =
       name == "closed-loop" || name == "closed-loop-limited" || name == "sensor-joint";
+  const bool gated = name == "closed-loop" || name == "closed-loop-limited";
+  if (tuning.gate_K && !gated) {
+    throw InputError("--gate-k: the policy " + name +
+                     " has no anomaly gate (closed-loop and closed-loop-limited have)");
+  }
   if (learned && !policy_dir) {
     throw InputError("--policy " + name + " needs --policy-dir POLICY_DIR (from gaitcoach train)");
   }
@@ -55,6 +61,7 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     }
     ClosedLoopOptions options;
     options.smoothing_window = policy_smoothing_window(*policy_dir);
+    if (tuning.gate_K) options.K = *tuning.gate_K;
     if (name == "closed-loop-limited") {
       // Not the papers': the correction changes no faster than the demonstrating teacher's
       // handles could change it (their fastest turn times gamma).

@@ -25,6 +25,13 @@ const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
 // synthetic teacher's handles' fastest turn (HandOptions::max_rate_radps) times gamma.
 inline constexpr double kClosedLoopLimitedRate_mm_per_s = 200.0;
 
+// What a caller may change of a policy beyond its name and directory.
+struct PolicyOptions {
+  // K of the closed-loop policies' anomaly gate, mu_s(t) +- K sigma_s(t); nullopt: the papers'
+  // K = 3. Refused for a policy without the gate.
+  std::optional<double> gate_K;
+};
+
 // Builds a policy by name over a cycle directory. Policies that were learned (closed-loop,
 // sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a cycle
 // of another length (another engine's) is asked at the same fraction of the period
@@ -32,6 +39,7 @@ inline constexpr double kClosedLoopLimitedRate_mm_per_s = 200.0;
 // demonstrations were, policy.json's smoothing_window). Throws InputError for an unknown name,
 // a missing or unexpected policy directory.
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
-                                        const std::optional<std::filesystem::path>& policy_dir);
+                                        const std::optional<std::filesystem::path>& policy_dir,
+                                        const PolicyOptions& options = {});
 
 }  // namespace gaitcoach

@@ -22,7 +22,9 @@ int run_evaluate(const Args& args) {
   const std::string policy_name = args.str("policy");
   std::optional<std::filesystem::path> policy_dir;
   if (const auto p = args.maybe("policy-dir")) policy_dir = *p;
-  const auto policy = make_policy(policy_name, cycle, policy_dir);
+  PolicyOptions tuning;
+  if (args.has("gate-k")) tuning.gate_K = args.positive("gate-k");
+  const auto policy = make_policy(policy_name, cycle, policy_dir, tuning);
 
   EvaluationSpec spec;
   spec.trials = static_cast<int>(args.integer("trials", 1, 100000));
@@ -54,6 +56,7 @@ int run_evaluate(const Args& args) {
   nlohmann::json extra = {{"gaitcoach", version()},
                           {"commit", git_commit()},
                           {"timed_out", 0},
+                          {"policy_options", policy->describe()},
                           {"control_dt_s", config.control_dt_s},
                           {"physics_dt_s", config.physics_dt_s}};
   int timed_out = 0;
@@ -80,6 +83,8 @@ int run_evaluate(const Args& args) {
                                 {"uncertainty", run.evaluation.uncertainty},
                                 {"physics_dt_s", config.physics_dt_s},
                                 {"control_dt_s", config.control_dt_s}};
+  // A configuration of before --gate-k keeps its hash.
+  if (tuning.gate_K) cfg["gate_k"] = *tuning.gate_K;
   info.config_hash = config_hash(cfg.dump());
   info.scenario = args.str("scenario");
   info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
@@ -132,6 +137,8 @@ Command evaluate_command() {
               "commands, joints, sensors, and what the policy corrected: docs/recordings.md) or "
               "none",
               "path"},
+             {"gate-k", "K",
+              "closed-loop policies: correct only when a sensor leaves mu(t) +- K sigma(t)", "3"},
              {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
              {"db", "PATH", "the results history", "gaitcoach.db"},
              {"scenario", "NAME", "label of the run in the history", "adhoc"},

@@ -6,6 +6,7 @@
 #include "controller/lwr_policy.hpp"
 #include "controller/policy_factory.hpp"
 #include "controller/sensor_joint_policy.hpp"
+#include "robot/error.hpp"
 #include "teacher_bot/wiimote.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
@@ -54,8 +55,8 @@ std::filesystem::path make_demos(const std::filesystem::path& base,
 TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   const auto base = testing::temp_dir("cli-train");
   const auto demos = make_demos(base);
-  const auto r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
-                                        (base / "policy").string() + "'");
+  auto r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
+                                  (base / "policy").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   // The same selection, computed here from the library, is what was trained on.
   const DemoDirectory demo = load_demo_directory(demos);
@@ -86,6 +87,26 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   EXPECT_EQ(limited->describe()["smoothing_window"], 7);
   EXPECT_EQ(limited->describe()["max_correction_rate_mm_per_s"],
             HandOptions{}.max_rate_radps * kPaperGamma_mm_per_rad);
+  // The gate's K can be chosen, for the closed-loop policies only.
+  EXPECT_EQ(closed_loop->describe()["K"], 3.0);
+  EXPECT_EQ(make_policy("closed-loop", cycle, base / "policy", {1.5})->describe()["K"], 1.5);
+  EXPECT_THROW(make_policy("sensor-joint", cycle, base / "policy", {1.5}), InputError);
+  const auto db = (base / "db").string();
+  r = testing::run_gaitcoach("evaluate --cycle '" + (base / "cycle").string() +
+                             "' --policy closed-loop --policy-dir '" + (base / "policy").string() +
+                             "' --gate-k 1.5 --trials 1 --max-seconds 0.5 --db '" + db +
+                             "' --out '" + (base / "eval").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json evaluation =
+      nlohmann::json::parse(std::ifstream(base / "eval" / "evaluation.json"));
+  EXPECT_EQ(evaluation["policy_options"]["K"], 1.5) << evaluation.dump();
+  EXPECT_EQ(evaluation["policy_options"]["smoothing_window"], 7);
+  r = testing::run_gaitcoach("evaluate --cycle '" + (base / "cycle").string() +
+                             "' --policy open-loop --gate-k 2 --db '" + db + "' --out '" +
+                             (base / "eval-open").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--gate-k"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "eval-open"));
   // The sensor-joint model beside it learns from every point.
   const SensorJointModel sj = load_sensor_joint_model(base / "policy" / "sensor_joint.json");
   EXPECT_EQ(sj.points, 80u);
