@@ -1,5 +1,6 @@
 #include "controller/lwr_policy.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -71,7 +72,12 @@ LwrPolicy::LwrPolicy(int T, std::vector<Demonstration> demonstrations)
     const Eigen::Vector2d z = whiten_ * Eigen::Vector2d(d.sensors[0], d.sensors[1]);
     b.zx.push_back(z(0));
     b.zy.push_back(z(1));
-    b.c.push_back(d.correction.as_array());
+    const auto c = d.correction.as_array();
+    for (std::size_t k = 0; k < 4; ++k) {
+      b.c_min[k] = b.c.empty() ? c[k] : std::min(b.c_min[k], c[k]);
+      b.c_max[k] = b.c.empty() ? c[k] : std::max(b.c_max[k], c[k]);
+    }
+    b.c.push_back(c);
   }
 }
 
@@ -79,30 +85,64 @@ std::size_t LwrPolicy::count_at(int t) const {
   return buckets_[static_cast<std::size_t>(((t % T_) + T_) % T_)].c.size();
 }
 
-FootCorrection LwrPolicy::correction(int t, const std::array<double, 2>& s) const {
+const LwrPolicy::Bucket* LwrPolicy::weigh(int t, const std::array<double, 2>& s,
+                                          std::vector<double>& d, double& zx, double& zy) const {
   const Bucket& b = buckets_[static_cast<std::size_t>(((t % T_) + T_) % T_)];
   const std::size_t n = b.c.size();
-  if (n == 0 || !std::isfinite(s[0]) || !std::isfinite(s[1])) return {};
-  const double zx = whiten_(0, 0) * s[0] + whiten_(0, 1) * s[1];
-  const double zy = whiten_(1, 0) * s[0] + whiten_(1, 1) * s[1];
-  thread_local std::vector<double> m;
-  m.resize(n);
+  if (n == 0 || !std::isfinite(s[0]) || !std::isfinite(s[1])) return nullptr;
+  zx = whiten_(0, 0) * s[0] + whiten_(0, 1) * s[1];
+  zy = whiten_(1, 0) * s[0] + whiten_(1, 1) * s[1];
+  d.resize(n);
   double m_min = INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = zx - b.zx[i];
     const double dy = zy - b.zy[i];
-    m[i] = std::sqrt(dx * dx + dy * dy);
-    m_min = std::min(m_min, m[i]);
+    d[i] = std::sqrt(dx * dx + dy * dy);
+    m_min = std::min(m_min, d[i]);
   }
+  for (std::size_t i = 0; i < n; ++i) d[i] = std::exp(m_min - d[i]);
+  return &b;
+}
+
+FootCorrection LwrPolicy::correction(int t, const std::array<double, 2>& s) const {
+  thread_local std::vector<double> d;
+  double zx = 0.0, zy = 0.0;
+  const Bucket* b = weigh(t, s, d, zx, zy);
+  if (!b) return {};
   double sum_d = 0.0;
   std::array<double, 4> sum_c{};
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = std::exp(m_min - m[i]);
-    sum_d += d;
-    for (std::size_t k = 0; k < 4; ++k) sum_c[k] += d * b.c[i][k];
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    sum_d += d[i];
+    for (std::size_t k = 0; k < 4; ++k) sum_c[k] += d[i] * b->c[i][k];
   }
   for (double& v : sum_c) v /= sum_d;
   return FootCorrection::from_array(sum_c);
+}
+
+FootCorrection LwrPolicy::linear_correction(int t, const std::array<double, 2>& s) const {
+  thread_local std::vector<double> d;
+  double zx = 0.0, zy = 0.0;
+  const Bucket* b = weigh(t, s, d, zx, zy);
+  if (!b) return {};
+  // Normal equations of the weighted fit in whitened readings relative to the query, u_i =
+  // (1, z_i - z): A = sum d_i u_i u_i^T, r_k = sum d_i u_i c_ik; the intercept is the estimate.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 4> r = Eigen::Matrix<double, 3, 4>::Zero();
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const Eigen::Vector3d u(1.0, b->zx[i] - zx, b->zy[i] - zy);
+    A.noalias() += d[i] * u * u.transpose();
+    for (int k = 0; k < 4; ++k) r.col(k) += d[i] * b->c[i][static_cast<std::size_t>(k)] * u;
+  }
+  const double ridge = kLinearRidge * A(0, 0);
+  A(1, 1) += ridge;
+  A(2, 2) += ridge;
+  const Eigen::Matrix<double, 3, 4> coef = A.ldlt().solve(r);
+  std::array<double, 4> c{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double v = coef(0, static_cast<int>(k));
+    c[k] = std::isfinite(v) ? std::clamp(v, b->c_min[k], b->c_max[k]) : 0.0;
+  }
+  return FootCorrection::from_array(c);
 }
 
 nlohmann::json LwrPolicy::describe() const {

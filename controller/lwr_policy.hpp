@@ -4,6 +4,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -40,6 +41,15 @@ class LwrPolicy : public CorrectionFunction {
   LwrPolicy(int T, std::vector<Demonstration> demonstrations);
 
   FootCorrection correction(int t, const std::array<double, 2>& smoothed) const override;
+  // Locally weighted linear regression with the same weights d_i: the correction at S of the
+  // line C ~ a + B (S_i - S) fitted to the demonstrations at t by weighted least squares
+  // (a slope penalty of kLinearRidge times the weights' sum keeps it defined when the readings
+  // do not spread), each axis held within the corrections demonstrated at t. The kernel average
+  // of correction() is pulled toward the corrections most often given at t, and more so the
+  // further S lies from most demonstrations; a local line is not, up to the largest correction
+  // the teacher gave there.
+  FootCorrection linear_correction(int t, const std::array<double, 2>& smoothed) const;
+  static constexpr double kLinearRidge = 1e-3;
 
   int T() const { return T_; }
   const std::vector<Demonstration>& demonstrations() const { return demonstrations_; }
@@ -53,7 +63,12 @@ class LwrPolicy : public CorrectionFunction {
   struct Bucket {
     std::vector<double> zx, zy;  // whitened readings
     std::vector<std::array<double, 4>> c;
+    std::array<double, 4> c_min{}, c_max{};  // each axis' range of corrections
   };
+  // The weights d_i of the demonstrations at t for the reading s (scaled by exp(min_j m_j)),
+  // and s whitened; nullptr for a position without demonstrations or a non-finite reading.
+  const Bucket* weigh(int t, const std::array<double, 2>& s, std::vector<double>& d, double& zx,
+                      double& zy) const;
   int T_;
   std::vector<Demonstration> demonstrations_;
   Eigen::Matrix2d covariance_;
@@ -61,6 +76,19 @@ class LwrPolicy : public CorrectionFunction {
   Eigen::Matrix2d whiten_;
   bool regularised_ = false;
   std::vector<Bucket> buckets_;
+};
+
+// LwrPolicy::linear_correction as a correction function, for Algorithm 1.
+class LinearLwrCorrection : public CorrectionFunction {
+ public:
+  explicit LinearLwrCorrection(std::shared_ptr<const LwrPolicy> lwr) : lwr_(std::move(lwr)) {}
+  FootCorrection correction(int t, const std::array<double, 2>& smoothed) const override {
+    return lwr_->linear_correction(t, smoothed);
+  }
+  int T() const { return lwr_->T(); }
+
+ private:
+  std::shared_ptr<const LwrPolicy> lwr_;
 };
 
 // A POLICY_DIR:

@@ -11,8 +11,9 @@
 namespace gaitcoach {
 
 const std::vector<std::string>& policy_names() {
-  static const std::vector<std::string> names{"open-loop",    "advised",    "closed-loop",
-                                              "sensor-joint", "hand-tuned", "closed-loop-limited"};
+  static const std::vector<std::string> names{
+      "open-loop",           "advised",           "closed-loop", "sensor-joint", "hand-tuned",
+      "closed-loop-limited", "closed-loop-linear"};
   return names;
 }
 
@@ -35,12 +36,16 @@ const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
                                         const std::optional<std::filesystem::path>& policy_dir,
                                         const PolicyOptions& tuning) {
-  const bool learned =
-      name == "closed-loop" || name == "closed-loop-limited" || name == "sensor-joint";
-  const bool gated = name == "closed-loop" || name == "closed-loop-limited";
+  const bool gated =
+      name == "closed-loop" || name == "closed-loop-limited" || name == "closed-loop-linear";
+  const bool learned = gated || name == "sensor-joint";
   if (tuning.gate_K && !gated) {
     throw InputError("--gate-k: the policy " + name +
-                     " has no anomaly gate (closed-loop and closed-loop-limited have)");
+                     " has no anomaly gate (the closed-loop policies have)");
+  }
+  if (tuning.max_correction_rate_mm_per_s && !gated) {
+    throw InputError("--correction-rate: the policy " + name +
+                     " does not correct the feet (the closed-loop policies do)");
   }
   if (learned && !policy_dir) {
     throw InputError("--policy " + name + " needs --policy-dir POLICY_DIR (from gaitcoach train)");
@@ -50,14 +55,17 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     // The advised walk is open-loop playback of a cycle the advice operators have changed.
     return std::make_unique<OpenLoopPolicy>(cycle.cycle, name);
   }
-  if (name == "closed-loop" || name == "closed-loop-limited") {
+  if (gated) {
     // Algorithm 1: the LWR correction policy, gated on the cycle's own sensor model.
     auto lwr = std::make_shared<const LwrPolicy>(load_policy_directory(*policy_dir));
     std::shared_ptr<const CorrectionFunction> correction = lwr;
+    // Not the papers': the same demonstrations, a local line in place of the kernel average.
+    if (name == "closed-loop-linear") correction = std::make_shared<const LinearLwrCorrection>(lwr);
     if (lwr->T() != cycle.cycle.T()) {
       // Trained on another cycle (the transfer experiment): asked at the same fraction of the
       // period.
-      correction = std::make_shared<const RescaledCorrection>(lwr, lwr->T(), cycle.cycle.T());
+      correction =
+          std::make_shared<const RescaledCorrection>(correction, lwr->T(), cycle.cycle.T());
     }
     ClosedLoopOptions options;
     options.smoothing_window = policy_smoothing_window(*policy_dir);
@@ -66,6 +74,9 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
       // Not the papers': the correction changes no faster than the demonstrating teacher's
       // handles could change it (their fastest turn times gamma).
       options.max_correction_rate_mm_per_s = kClosedLoopLimitedRate_mm_per_s;
+    }
+    if (tuning.max_correction_rate_mm_per_s) {
+      options.max_correction_rate_mm_per_s = *tuning.max_correction_rate_mm_per_s;
     }
     return std::make_unique<ClosedLoopPolicy>(
         cycle.cycle, gate_model(cycle, options.smoothing_window), correction, options, name);

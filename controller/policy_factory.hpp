@@ -30,6 +30,10 @@ struct PolicyOptions {
   // K of the closed-loop policies' anomaly gate, mu_s(t) +- K sigma_s(t); nullopt: the papers'
   // K = 3. Refused for a policy without the gate.
   std::optional<double> gate_K;
+  // The fastest the applied correction may change (mm/s per foot axis; ClosedLoopOptions::
+  // max_correction_rate_mm_per_s, 0: Algorithm 1's jumps); nullopt: the policy's own (200 for
+  // closed-loop-limited, none for the others). Refused for a policy without the gate.
+  std::optional<double> max_correction_rate_mm_per_s;
 };
 
 // Builds a policy by name over a cycle directory. Policies that were learned (closed-loop,

@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "controller/build_info.hpp"
@@ -24,6 +25,14 @@ int run_evaluate(const Args& args) {
   if (const auto p = args.maybe("policy-dir")) policy_dir = *p;
   PolicyOptions tuning;
   if (args.has("gate-k")) tuning.gate_K = args.positive("gate-k");
+  if (args.has("correction-rate")) {
+    const double rate = args.number("correction-rate");
+    if (!(rate >= 0) || !std::isfinite(rate)) {
+      throw InputError("--correction-rate must be 0 or more (mm/s), got " +
+                       args.str("correction-rate"));
+    }
+    tuning.max_correction_rate_mm_per_s = rate;
+  }
   const auto policy = make_policy(policy_name, cycle, policy_dir, tuning);
 
   EvaluationSpec spec;
@@ -85,6 +94,9 @@ int run_evaluate(const Args& args) {
                                 {"control_dt_s", config.control_dt_s}};
   // A configuration of before --gate-k keeps its hash.
   if (tuning.gate_K) cfg["gate_k"] = *tuning.gate_K;
+  if (tuning.max_correction_rate_mm_per_s) {
+    cfg["correction_rate_mm_per_s"] = *tuning.max_correction_rate_mm_per_s;
+  }
   info.config_hash = config_hash(cfg.dump());
   info.scenario = args.str("scenario");
   info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
@@ -121,29 +133,35 @@ Command evaluate_command() {
       "Each trial plays the cycle with the policy until the robot falls or its torso has covered\n"
       "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
       "appends the run to the results history (an SQLite database).";
-  c.flags = {{"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
-             {"policy", "NAME",
-              "open-loop, advised, closed-loop, sensor-joint, hand-tuned or closed-loop-limited "
-              "(Algorithm 1 with its correction changing at most 200 mm/s)",
-              "open-loop"},
-             {"policy-dir", "DIR",
-              "the learned policy (closed-loop, closed-loop-limited, sensor-joint)", ""},
-             {"trials", "N", "number of seeded trials", "10"},
-             {"course", "M", "course length in metres", "11.3"},
-             {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
-             {"max-seconds", "S", "simulated time limit of a trial", "600"},
-             {"record", "MODE",
-              "per-trial recording: path (the torso every 5th control cycle), full (every cycle: "
-              "commands, joints, sensors, and what the policy corrected: docs/recordings.md) or "
-              "none",
-              "path"},
-             {"gate-k", "K",
-              "closed-loop policies: correct only when a sensor leaves mu(t) +- K sigma(t)", "3"},
-             {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
-             {"db", "PATH", "the results history", "gaitcoach.db"},
-             {"scenario", "NAME", "label of the run in the history", "adhoc"},
-             {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},
-             {"out", "DIR", "output directory", ""}};
+  c.flags = {
+      {"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
+      {"policy", "NAME",
+       "open-loop, advised, closed-loop, sensor-joint, hand-tuned, closed-loop-limited "
+       "(Algorithm 1 with its correction changing at most 200 mm/s) or closed-loop-linear "
+       "(Algorithm 1 with locally weighted linear regression in place of the kernel "
+       "average)",
+       "open-loop"},
+      {"policy-dir", "DIR", "the learned policy (the closed-loop policies, sensor-joint)", ""},
+      {"trials", "N", "number of seeded trials", "10"},
+      {"course", "M", "course length in metres", "11.3"},
+      {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
+      {"max-seconds", "S", "simulated time limit of a trial", "600"},
+      {"record", "MODE",
+       "per-trial recording: path (the torso every 5th control cycle), full (every cycle: "
+       "commands, joints, sensors, and what the policy corrected: docs/recordings.md) or "
+       "none",
+       "path"},
+      {"gate-k", "K", "closed-loop policies: correct only when a sensor leaves mu(t) +- K sigma(t)",
+       "3"},
+      {"correction-rate", "MM_PER_S",
+       "closed-loop policies: the applied correction changes at most this fast per foot "
+       "axis (0: as Algorithm 1, all at once; closed-loop-limited: 200)",
+       ""},
+      {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
+      {"db", "PATH", "the results history", "gaitcoach.db"},
+      {"scenario", "NAME", "label of the run in the history", "adhoc"},
+      {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},
+      {"out", "DIR", "output directory", ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_evaluate;

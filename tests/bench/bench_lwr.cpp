@@ -43,6 +43,22 @@ void BM_LwrQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_LwrQuery)->Arg(2000)->Arg(20000)->Arg(53014)->Unit(benchmark::kMicrosecond);
 
+// The same query answered by a local line (closed-loop-linear): a 3x3 weighted least-squares
+// fit over the same weights.
+void BM_LwrLinearQuery(benchmark::State& state) {
+  const LwrPolicy policy(kT, demonstrations(static_cast<int>(state.range(0))));
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> acc(0.0, 1.0);
+  int t = 0;
+  for (auto _ : state) {
+    const FootCorrection c = policy.linear_correction(t, {acc(rng), acc(rng)});
+    benchmark::DoNotOptimize(c);
+    t = (t + 1) % kT;
+  }
+  state.counters["points"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_LwrLinearQuery)->Arg(20000)->Unit(benchmark::kMicrosecond);
+
 // Fitting the policy (covariance, whitening, buckets) on the same points.
 void BM_LwrFit(benchmark::State& state) {
   const auto d = demonstrations(static_cast<int>(state.range(0)));

@@ -89,18 +89,30 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
             HandOptions{}.max_rate_radps * kPaperGamma_mm_per_rad);
   // The gate's K can be chosen, for the closed-loop policies only.
   EXPECT_EQ(closed_loop->describe()["K"], 3.0);
-  EXPECT_EQ(make_policy("closed-loop", cycle, base / "policy", {1.5})->describe()["K"], 1.5);
-  EXPECT_THROW(make_policy("sensor-joint", cycle, base / "policy", {1.5}), InputError);
+  EXPECT_EQ(
+      make_policy("closed-loop", cycle, base / "policy", {1.5, std::nullopt})->describe()["K"],
+      1.5);
+  EXPECT_THROW(make_policy("sensor-joint", cycle, base / "policy", {1.5, std::nullopt}),
+               InputError);
   const auto db = (base / "db").string();
-  r = testing::run_gaitcoach("evaluate --cycle '" + (base / "cycle").string() +
-                             "' --policy closed-loop --policy-dir '" + (base / "policy").string() +
-                             "' --gate-k 1.5 --trials 1 --max-seconds 0.5 --db '" + db +
-                             "' --out '" + (base / "eval").string() + "'");
+  r = testing::run_gaitcoach(
+      "evaluate --cycle '" + (base / "cycle").string() + "' --policy closed-loop --policy-dir '" +
+      (base / "policy").string() +
+      "' --gate-k 1.5 --correction-rate 50 --trials 1 --max-seconds 0.5 --db '" + db + "' --out '" +
+      (base / "eval").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json evaluation =
       nlohmann::json::parse(std::ifstream(base / "eval" / "evaluation.json"));
   EXPECT_EQ(evaluation["policy_options"]["K"], 1.5) << evaluation.dump();
   EXPECT_EQ(evaluation["policy_options"]["smoothing_window"], 7);
+  EXPECT_EQ(evaluation["policy_options"]["max_correction_rate_mm_per_s"], 50.0);
+  r = testing::run_gaitcoach("evaluate --cycle '" + (base / "cycle").string() +
+                             "' --policy closed-loop-linear --policy-dir '" +
+                             (base / "policy").string() + "' --correction-rate -1 --db '" + db +
+                             "' --out '" + (base / "eval-bad-rate").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--correction-rate"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "eval-bad-rate"));
   r = testing::run_gaitcoach("evaluate --cycle '" + (base / "cycle").string() +
                              "' --policy open-loop --gate-k 2 --db '" + db + "' --out '" +
                              (base / "eval-open").string() + "'");

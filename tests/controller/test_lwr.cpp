@@ -133,6 +133,81 @@ TEST(LwrPolicy, IdenticalReadingsAreRegularisedAndAveraged) {
   EXPECT_TRUE(LwrPolicy(5, {}).correction(3, {1, 1}).is_zero());
 }
 
+// The teacher's corrections as a line in the readings plus noise: C_left_x = 20 - 25 AccX,
+// C_right_y = 4 AccY, at one cycle position, readings spread as demonstrations' are.
+std::vector<Demonstration> linear_demonstrations(std::mt19937_64& rng, int n, double noise_mm) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Demonstration> out;
+  for (int i = 0; i < n; ++i) {
+    Demonstration d;
+    d.sensors = {0.5 * normal(rng), 0.25 * normal(rng)};
+    d.correction = {20 - 25 * d.sensors[0] + noise_mm * normal(rng), 0, 0,
+                    4 * d.sensors[1] + noise_mm * normal(rng)};
+    out.push_back(d);
+  }
+  return out;
+}
+
+// Weighted least squares written out in the raw readings: minimise sum d_i (C_i - a - B (S_i -
+// S))^2 with the paper's weights; the estimate is a. (No slope penalty: the test's data spread.)
+double brute_force_linear(const std::vector<Demonstration>& demos, const std::array<double, 2>& s,
+                          int axis) {
+  const LwrPolicy reference(1, demos);
+  const Eigen::Matrix2d inv = reference.metric();
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  for (const auto& d : demos) {
+    const Eigen::Vector2d q(d.sensors[0] - s[0], d.sensors[1] - s[1]);
+    const double w = std::exp(-std::sqrt(q.dot(inv * q)));
+    const Eigen::Vector3d u(1.0, q(0), q(1));
+    A += w * u * u.transpose();
+    r += w * d.correction.as_array()[static_cast<std::size_t>(axis)] * u;
+  }
+  return A.inverse().row(0).dot(r);
+}
+
+TEST(LwrPolicy, TheLocalLineMatchesWeightedLeastSquares) {
+  std::mt19937_64 rng(11);
+  const auto demos = linear_demonstrations(rng, 300, 2.0);
+  const LwrPolicy policy(1, demos);
+  for (const std::array<double, 2> s :
+       {std::array<double, 2>{0.0, 0.0}, {0.4, -0.2}, {-0.6, 0.3}}) {
+    const FootCorrection c = policy.linear_correction(0, s);
+    EXPECT_NEAR(c.left_x_mm, brute_force_linear(demos, s, 0), 0.02) << s[0] << " " << s[1];
+    EXPECT_NEAR(c.right_y_mm, brute_force_linear(demos, s, 3), 0.02) << s[0] << " " << s[1];
+  }
+}
+
+TEST(LwrPolicy, TheLocalLineReachesTheTeachersCorrectionsWhereTheKernelAverageFallsShort) {
+  std::mt19937_64 rng(3);
+  const auto demos = linear_demonstrations(rng, 500, 0.0);
+  const LwrPolicy policy(1, demos);
+  double most = -INFINITY;
+  for (const auto& d : demos) most = std::max(most, d.correction.left_x_mm);
+  // At two standard deviations of AccX below the mean, the teacher gave 20 + 25 = 45 mm.
+  const std::array<double, 2> s{-1.0, 0.0};
+  const double average = policy.correction(0, s).left_x_mm;
+  const double line = policy.linear_correction(0, s).left_x_mm;
+  EXPECT_LT(average, 38.0) << "the kernel average is pulled toward the middle";
+  EXPECT_NEAR(line, 45.0, 0.5);
+  // Beyond every demonstration the line stops at the largest correction given.
+  EXPECT_EQ(policy.linear_correction(0, {-5.0, 0.0}).left_x_mm, most);
+  EXPECT_NEAR(policy.linear_correction(0, {0.2, 0.5}).right_y_mm, 2.0, 0.1);
+}
+
+TEST(LwrPolicy, TheLocalLineOfReadingsThatDoNotSpreadIsTheirAverage) {
+  std::vector<Demonstration> demos(3);
+  for (int i = 0; i < 3; ++i) {
+    demos[i].sensors = {0.5, 0.5};
+    demos[i].correction.left_x_mm = i;
+  }
+  const LwrPolicy policy(2, demos);
+  EXPECT_NEAR(policy.linear_correction(0, {0.5, 0.5}).left_x_mm, 1.0, 1e-9);
+  EXPECT_NEAR(policy.linear_correction(0, {3.0, -2.0}).left_x_mm, 1.0, 1e-5);
+  EXPECT_TRUE(policy.linear_correction(1, {0.5, 0.5}).is_zero()) << "no demonstrations at t = 1";
+  EXPECT_TRUE(policy.linear_correction(0, {NAN, 0.5}).is_zero());
+}
+
 TEST(LwrPolicy, RefusesDemonstrationsOutsideTheCycle) {
   std::vector<Demonstration> demos(1);
   demos[0].t = 5;
