@@ -34,13 +34,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(gaitcoach_warnings INTERFACE -Wno-restrict)
 endif()
 
-# Version and commit of the binary, for reports and the results history.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE GAITCOACH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GAITCOACH_GIT_COMMIT)
-  set(GAITCOACH_GIT_COMMIT "unknown")
-endif()
+# The commit of the binary, for reports and the results history: found at every build (not only
+# at configure time), so an incremental build after a commit names that commit.
+set(GAITCOACH_GIT_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/gaitcoach_git_commit.h)
+add_custom_target(gaitcoach_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUT=${GAITCOACH_GIT_COMMIT_HEADER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${GAITCOACH_GIT_COMMIT_HEADER}
+  COMMENT "gaitcoach: the commit being built"
+  VERBATIM)
 
 enable_testing()
 include(GoogleTest)

@@ -7,7 +7,9 @@ target_link_libraries(gaitcoach_controller
   PRIVATE yaml-cpp
   PRIVATE gaitcoach_warnings)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp PROPERTIES
-  COMPILE_DEFINITIONS "GAITCOACH_VERSION=\"${PROJECT_VERSION}\";GAITCOACH_GIT_COMMIT=\"${GAITCOACH_GIT_COMMIT}\"")
+  COMPILE_DEFINITIONS "GAITCOACH_VERSION=\"${PROJECT_VERSION}\""
+  INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(gaitcoach_controller gaitcoach_git_commit)
 
 # The command line is the one place where the simulation is wired in.
 file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

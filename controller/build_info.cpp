@@ -1,5 +1,7 @@
 #include "controller/build_info.hpp"
 
+#include "gaitcoach_git_commit.h"  // generated at build time (cmake/GitCommit.cmake)
+
 namespace gaitcoach {
 
 std::string version() {
