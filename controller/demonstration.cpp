@@ -91,6 +91,27 @@ double deviation(const Demonstration& d, const SensorModel& model, double sigma_
 
 }  // namespace
 
+double median_correction_speed_mm_per_s(const DemonstrationSet& set) {
+  std::vector<double> speeds;
+  for (std::size_t i = 0; i + 1 < set.points.size(); ++i) {
+    const Demonstration& a = set.points[i];
+    const Demonstration& b = set.points[i + 1];
+    const double dt = b.time_s - a.time_s;
+    if (a.session != b.session || a.run != b.run || !(dt > 0)) continue;
+    const auto ca = a.correction.as_array(), cb = b.correction.as_array();
+    for (std::size_t k = 0; k < ca.size(); ++k) {
+      if (cb[k] != ca[k]) speeds.push_back(std::abs(cb[k] - ca[k]) / dt);
+    }
+  }
+  if (speeds.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = speeds.size();
+  std::nth_element(speeds.begin(), speeds.begin() + n / 2, speeds.end());
+  const double upper = speeds[n / 2];
+  if (n % 2 == 1) return upper;
+  const double lower = *std::max_element(speeds.begin(), speeds.begin() + n / 2);
+  return 0.5 * (lower + upper);
+}
+
 void mark_fall(DemonstrationSet& set, int session, int run, double fall_time_s) {
   for (auto& d : set.points) {
     if (d.session == session && d.run == run)

@@ -42,6 +42,11 @@ struct DemonstrationSet {
   std::size_t size() const { return points.size(); }
 };
 
+// How fast the teacher's correction typically moved when it moved: the median over every pair of
+// consecutive points of the same run of |C_k(i+1) - C_k(i)| / (time_s(i+1) - time_s(i)), the
+// four axes pooled, leaving out the axes that did not move (mm/s). NaN when nothing moved.
+double median_correction_speed_mm_per_s(const DemonstrationSet& set);
+
 // Fills time_to_fall_s of every point of (session, run) from the time the run fell.
 void mark_fall(DemonstrationSet& set, int session, int run, double fall_time_s);
 

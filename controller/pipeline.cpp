@@ -256,7 +256,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   stage.evaluate_policy("closed-loop", advised, "zmp-closed-loop", "zmp", advised_dir, "zmp",
                         learned);
   // Not in the papers: the same policy with its correction changing no faster than the
-  // teacher's handles could change it while demonstrating.
+  // teacher's corrections typically moved while demonstrating.
   stage.evaluate_policy("closed-loop-limited", advised, "zmp-closed-loop-limited", "zmp",
                         advised_dir, "zmp", learned);
   stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint", "zmp", advised_dir, "zmp",

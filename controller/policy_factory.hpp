@@ -21,9 +21,10 @@ const std::vector<std::string>& policy_names();
 const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
                               const std::string& who_smooths = "the policy smooths");
 
-// closed-loop-limited: Algorithm 1 with its correction changing at most this fast, the
-// synthetic teacher's handles' fastest turn (HandOptions::max_rate_radps) times gamma.
-inline constexpr double kClosedLoopLimitedRate_mm_per_s = 200.0;
+// closed-loop-limited: Algorithm 1 with its correction changing at most as fast as the teacher's
+// corrections typically moved while demonstrating: policy.json's
+// median_correction_speed_mm_per_s (median_correction_speed_mm_per_s of the demonstrations,
+// written by `gaitcoach train`).
 
 // What a caller may change of a policy beyond its name and directory.
 struct PolicyOptions {

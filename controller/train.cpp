@@ -1,5 +1,6 @@
 #include "controller/train.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "controller/lwr_policy.hpp"
@@ -42,6 +43,10 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
 
   nlohmann::ordered_json extra;
   extra["smoothing_window"] = smoothing_window;
+  // How fast the teacher's corrections moved, for closed-loop-limited.
+  const double speed = median_correction_speed_mm_per_s(demo.demonstrations);
+  extra["median_correction_speed_mm_per_s"] =
+      std::isfinite(speed) ? nlohmann::json(speed) : nlohmann::json(nullptr);
   extra["cycle_dir"] = std::filesystem::absolute(cycle_dir).lexically_normal().string();
   extra["demos"] = std::filesystem::absolute(demo_dir).lexically_normal().string();
   extra["selection"] = spec.select ? to_json(spec.selection) : nlohmann::json("none (--keep-all)");

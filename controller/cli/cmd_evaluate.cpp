@@ -137,7 +137,8 @@ Command evaluate_command() {
       {"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
       {"policy", "NAME",
        "open-loop, advised, closed-loop, sensor-joint, hand-tuned, closed-loop-limited "
-       "(Algorithm 1 with its correction changing at most 200 mm/s) or closed-loop-linear "
+       "(Algorithm 1 with its correction changing at most as fast as the teacher's typically "
+       "did, policy.json's median_correction_speed_mm_per_s) or closed-loop-linear "
        "(Algorithm 1 with locally weighted linear regression in place of the kernel "
        "average)",
        "open-loop"},
@@ -155,7 +156,7 @@ Command evaluate_command() {
        "3"},
       {"correction-rate", "MM_PER_S",
        "closed-loop policies: the applied correction changes at most this fast per foot "
-       "axis (0: as Algorithm 1, all at once; closed-loop-limited: 200)",
+       "axis (0: as Algorithm 1, all at once; closed-loop-limited: the teacher's median speed)",
        ""},
       {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
       {"db", "PATH", "the results history", "gaitcoach.db"},

@@ -7,7 +7,6 @@
 #include "controller/policy_factory.hpp"
 #include "controller/sensor_joint_policy.hpp"
 #include "robot/error.hpp"
-#include "teacher_bot/wiimote.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -85,8 +84,10 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   const auto limited = make_policy("closed-loop-limited", cycle, base / "policy");
   EXPECT_EQ(limited->name(), "closed-loop-limited");
   EXPECT_EQ(limited->describe()["smoothing_window"], 7);
-  EXPECT_EQ(limited->describe()["max_correction_rate_mm_per_s"],
-            HandOptions{}.max_rate_radps * kPaperGamma_mm_per_rad);
+  const double speed = median_correction_speed_mm_per_s(demo.demonstrations);
+  ASSERT_GT(speed, 0.0);
+  EXPECT_EQ(info["median_correction_speed_mm_per_s"], speed);
+  EXPECT_EQ(limited->describe()["max_correction_rate_mm_per_s"], speed);
   // The gate's K can be chosen, for the closed-loop policies only.
   EXPECT_EQ(closed_loop->describe()["K"], 3.0);
   EXPECT_EQ(
@@ -153,6 +154,26 @@ TEST(CliTrain, BadInputIsOneSentenceAndExitStatus2) {
       << r.err;
   EXPECT_NE(r.err.find("--smoothing 7"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(base / "unsmoothed-policy"));
+  // A policy directory without the teacher's speed cannot give closed-loop-limited.
+  {
+    const auto p = base / "p-speed";
+    ASSERT_EQ(
+        testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" + p.string() + "'")
+            .status,
+        0);
+    nlohmann::json info = nlohmann::json::parse(std::ifstream(p / "policy.json"));
+    info.erase("median_correction_speed_mm_per_s");
+    std::ofstream(p / "policy.json") << info.dump();
+    const CycleDirectory cycle = load_cycle_directory(base / "cycle");
+    try {
+      make_policy("closed-loop-limited", cycle, p);
+      FAIL() << "closed-loop-limited without the speed was built";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("median_correction_speed_mm_per_s"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_NO_THROW(make_policy("closed-loop", cycle, p));
+  }
   std::ofstream(demos / "demo.json") << R"({"points": 80})";
   r = testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
                              (base / "p").string() + "'");

@@ -36,6 +36,33 @@ std::string error_of(const std::function<void()>& f) {
   return "accepted";
 }
 
+TEST(Demonstrations, TheTeachersMedianCorrectionSpeedIsOverConsecutivePointsOfARunThatMoved) {
+  DemonstrationSet set;
+  auto point = [&](int run, double time_s, double left_x, double right_y) {
+    Demonstration d;
+    d.run = run;
+    d.time_s = time_s;
+    d.correction = {left_x, 0, 0, right_y};
+    set.points.push_back(d);
+  };
+  // Run 0 moves left X by 1, 2, then 4 mm per 20 ms (50, 100, 200 mm/s) and right Y once by
+  // 0.6 mm (30 mm/s); the step from run 0's last point to run 1's first is no motion of the
+  // teacher.
+  point(0, 0.00, 0, 0);
+  point(0, 0.02, 1, 0);
+  point(0, 0.04, 3, 0.6);
+  point(0, 0.06, 7, 0.6);
+  point(1, 0.00, -20, 5);
+  point(1, 0.02, -20, 5);
+  EXPECT_NEAR(median_correction_speed_mm_per_s(set), 75.0, 1e-9);  // of 30, 50, 100, 200
+  set.points.pop_back();
+  set.points.pop_back();
+  point(1, 0.00, -20, 5);
+  point(1, 0.04, -19.6, 5);                                        // 10 mm/s
+  EXPECT_NEAR(median_correction_speed_mm_per_s(set), 50.0, 1e-9);  // of 10, 30, 50, 100, 200
+  EXPECT_TRUE(std::isnan(median_correction_speed_mm_per_s(DemonstrationSet{})));
+}
+
 TEST(Demonstrations, CsvRoundTripIsExact) {
   const auto dir = testing::temp_dir("demo-csv");
   const DemonstrationSet set = sample_set();
