@@ -267,6 +267,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   // the same fraction of the period, gated on the sine cycle's own sensor model, or on its model
   // of smoothed readings when S is smoothed over more than the default: make_policy).
   stage.evaluate_policy("closed-loop", sine, "sine-closed-loop", "sine", sine_dir, "zmp", learned);
+  stage.evaluate_policy("closed-loop-limited", sine, "sine-closed-loop-limited", "sine", sine_dir,
+                        "zmp", learned);
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

@@ -41,11 +41,12 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
         << p["label"];
   }
   const std::set<std::string> expected{
-      "zmp-open-loop",           "sine-open-loop",   "zmp-advised",    "zmp-closed-loop",
-      "zmp-closed-loop-limited", "zmp-sensor-joint", "zmp-hand-tuned", "sine-closed-loop"};
+      "zmp-open-loop",   "sine-open-loop",          "zmp-advised",
+      "zmp-closed-loop", "zmp-closed-loop-limited", "zmp-sensor-joint",
+      "zmp-hand-tuned",  "sine-closed-loop",        "sine-closed-loop-limited"};
   EXPECT_EQ(labels, expected);
   for (const auto& p : summary["policies"]) {
-    if (p["label"] == "sine-closed-loop") {
+    if (p["label"] == "sine-closed-loop" || p["label"] == "sine-closed-loop-limited") {
       EXPECT_EQ(p["trained_on"], "zmp");
     }
     if (p["label"] == "zmp-open-loop") {
