@@ -105,15 +105,26 @@ const LwrPolicy::Bucket* LwrPolicy::weigh(int t, const std::array<double, 2>& s,
 }
 
 FootCorrection LwrPolicy::correction(int t, const std::array<double, 2>& s) const {
-  thread_local std::vector<double> d;
-  double zx = 0.0, zy = 0.0;
-  const Bucket* b = weigh(t, s, d, zx, zy);
-  if (!b) return {};
+  const Bucket& b = buckets_[static_cast<std::size_t>(((t % T_) + T_) % T_)];
+  const std::size_t n = b.c.size();
+  if (n == 0 || !std::isfinite(s[0]) || !std::isfinite(s[1])) return {};
+  const double zx = whiten_(0, 0) * s[0] + whiten_(0, 1) * s[1];
+  const double zy = whiten_(1, 0) * s[0] + whiten_(1, 1) * s[1];
+  thread_local std::vector<double> m;
+  m.resize(n);
+  double m_min = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = zx - b.zx[i];
+    const double dy = zy - b.zy[i];
+    m[i] = std::sqrt(dx * dx + dy * dy);
+    m_min = std::min(m_min, m[i]);
+  }
   double sum_d = 0.0;
   std::array<double, 4> sum_c{};
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    sum_d += d[i];
-    for (std::size_t k = 0; k < 4; ++k) sum_c[k] += d[i] * b->c[i][k];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = std::exp(m_min - m[i]);
+    sum_d += d;
+    for (std::size_t k = 0; k < 4; ++k) sum_c[k] += d * b.c[i][k];
   }
   for (double& v : sum_c) v /= sum_d;
   return FootCorrection::from_array(sum_c);
