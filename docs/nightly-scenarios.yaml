@@ -41,6 +41,14 @@ cells:
     trials: 30
     course_m: 11.3
     seed: 1001
+  - name: zmp-closed-loop-limited
+    cycle: ../runs/pipeline/cycles/zmp-advised
+    policy: closed-loop-limited
+    policy_dir: ../runs/pipeline/policies/zmp
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001
   - name: zmp-sensor-joint
     cycle: ../runs/pipeline/cycles/zmp-advised
     policy: sensor-joint

@@ -193,7 +193,8 @@ TEST(Scenario, TheDefaultNightlyMatrixLoadsBesideThePipelinesOutputs) {
     fs::create_directories(root / d);
   }
   const Scenario s = load_scenario(file);
-  ASSERT_EQ(s.cells.size(), 5u);  // both engines open loop, advised, closed-loop, sensor-joint
+  // Both engines open loop, advised, closed-loop as written and limited, sensor-joint.
+  ASSERT_EQ(s.cells.size(), 6u);
   for (const auto& c : s.cells) {
     EXPECT_EQ(c.trials, 30) << c.name;
     EXPECT_DOUBLE_EQ(c.course_m, 11.3) << c.name;
