@@ -107,6 +107,11 @@ LwrPolicy load_policy_directory(const std::filesystem::path& dir);
 // policy.json's smoothing_window, SensorSmoother::kDefaultWindow when an older one has none.
 // Throws InputError naming the file for one that is not a positive integer.
 int policy_smoothing_window(const std::filesystem::path& dir);
+// How fast the teacher's corrections typically moved (policy.json's
+// median_correction_speed_mm_per_s, median_correction_speed_mm_per_s of the demonstrations), the
+// rate closed-loop-limited follows. Throws InputError naming the file when it is missing or not
+// positive.
+double policy_correction_speed_mm_per_s(const std::filesystem::path& dir);
 // policy.json as written, for callers that want the extra fields.
 nlohmann::json load_policy_info(const std::filesystem::path& dir);
 

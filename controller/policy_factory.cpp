@@ -73,15 +73,7 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     if (name == "closed-loop-limited") {
       // Not the papers': the correction changes no faster than the teacher's corrections
       // typically moved while demonstrating.
-      const nlohmann::json info = load_policy_info(*policy_dir);
-      const auto speed = info.find("median_correction_speed_mm_per_s");
-      if (speed == info.end() || !speed->is_number() || !(speed->get<double>() > 0)) {
-        throw InputError((*policy_dir / "policy.json").string() +
-                         ": no positive median_correction_speed_mm_per_s, which "
-                         "closed-loop-limited follows (train the policy again with gaitcoach "
-                         "train; the teacher's corrections must have moved)");
-      }
-      options.max_correction_rate_mm_per_s = speed->get<double>();
+      options.max_correction_rate_mm_per_s = policy_correction_speed_mm_per_s(*policy_dir);
     }
     if (tuning.max_correction_rate_mm_per_s) {
       options.max_correction_rate_mm_per_s = *tuning.max_correction_rate_mm_per_s;

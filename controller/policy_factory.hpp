@@ -21,25 +21,21 @@ const std::vector<std::string>& policy_names();
 const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
                               const std::string& who_smooths = "the policy smooths");
 
-// closed-loop-limited: Algorithm 1 with its correction changing at most as fast as the teacher's
-// corrections typically moved while demonstrating: policy.json's
-// median_correction_speed_mm_per_s (median_correction_speed_mm_per_s of the demonstrations,
-// written by `gaitcoach train`).
-
 // What a caller may change of a policy beyond its name and directory.
 struct PolicyOptions {
   // K of the closed-loop policies' anomaly gate, mu_s(t) +- K sigma_s(t); nullopt: the papers'
   // K = 3. Refused for a policy without the gate.
   std::optional<double> gate_K;
   // The fastest the applied correction may change (mm/s per foot axis; ClosedLoopOptions::
-  // max_correction_rate_mm_per_s, 0: Algorithm 1's jumps); nullopt: the policy's own (200 for
-  // closed-loop-limited, none for the others). Refused for a policy without the gate.
+  // max_correction_rate_mm_per_s, 0: Algorithm 1's jumps); nullopt: the policy's own (for
+  // closed-loop-limited the teacher's median speed, policy_correction_speed_mm_per_s; none for
+  // the others). Refused for a policy without the gate.
   std::optional<double> max_correction_rate_mm_per_s;
 };
 
-// Builds a policy by name over a cycle directory. Policies that were learned (closed-loop,
-// sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a cycle
-// of another length (another engine's) is asked at the same fraction of the period
+// Builds a policy by name over a cycle directory. Policies that were learned (the closed-loop
+// ones, sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a
+// cycle of another length (another engine's) is asked at the same fraction of the period
 // (RescaledCorrection), gated on this cycle's sensor model (gate_model: S smoothed as the
 // demonstrations were, policy.json's smoothing_window). Throws InputError for an unknown name,
 // a missing or unexpected policy directory.
