@@ -126,6 +126,11 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
   return recording;
 }
 
+nlohmann::json teacher_watch_info(std::size_t runs, std::uint64_t first_seed,
+                                  const std::optional<WalkingTilt>& tilt) {
+  return {{"runs", runs}, {"first_seed", first_seed}, {"walking_s", tilt ? tilt->seconds : 0.0}};
+}
+
 DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
                              const DemonstrateSpec& spec, double control_dt_s, int T,
                              const std::filesystem::path& cycle_dir) {

@@ -4,12 +4,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "controller/demonstration.hpp"
 #include "controller/playback.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/observation.hpp"
+#include "teacher_bot/seen_trial.hpp"
 #include "teacher_bot/teacher.hpp"
 
 namespace gaitcoach {
@@ -72,6 +74,11 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
 DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
                              const DemonstrateSpec& spec, double control_dt_s, int T,
                              const std::filesystem::path& cycle_dir);
+
+// demo.json's teacher_watch: what the teacher watched of the walk before correcting it (runs, the
+// first seed, and the walking seconds it took the walk's lean from: 0 when none walked well).
+nlohmann::json teacher_watch_info(std::size_t runs, std::uint64_t first_seed,
+                                  const std::optional<WalkingTilt>& tilt);
 
 // `cycle_dir` as seen from `demo_dir` (demo.json's cycle_dir is read relative to the
 // demonstration directory), or absolute when there is no relative path.

@@ -238,10 +238,9 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   DemoDirectory demo =
       demo_directory(recording, teacher, demo_spec, advised.cycle.timestep_s, advised.cycle.T(),
                      relative_cycle_dir(demo_dir, options.out / "cycles/zmp-advised"));
-  demo.info["teacher_watch"] = {{"source", "advice/advice.json: the advised cycle's last watch"},
-                                {"runs", advice.final.seen.trials.size()},
-                                {"first_seed", advise_spec.seed},
-                                {"walking_s", tilt ? tilt->seconds : 0.0}};
+  demo.info["teacher_watch"] =
+      teacher_watch_info(advice.final.seen.trials.size(), advise_spec.seed, tilt);
+  demo.info["teacher_watch"]["source"] = "advice/advice.json: the advised cycle's last watch";
   save_demo_directory(demo_dir, demo);
   log("demos/zmp: " + std::to_string(recording.runs.size()) + " runs, " +
       std::to_string(recording.falls()) + " falls, " +

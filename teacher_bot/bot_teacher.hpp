@@ -81,9 +81,9 @@ struct BotTeacherOptions {
 // the option for an unknown name. The values are checked when a BotTeacher is made.
 void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name, double value);
 // The teacher's lean reference from what it watched of the walk (phase 2's executions, or a
-// watch before the demonstration): the torso's mean tilt while the walk went well. Returns the
-// tilt it set, or nullopt, leaving the options as they were, when no trial walked well for any
-// time.
+// watch before the demonstration): the torso's mean tilt while the walk went well, for each axis
+// whose reference the options do not already hold (NaN). Returns the tilt it saw, or nullopt,
+// leaving the options as they were, when no trial walked well for any time.
 std::optional<WalkingTilt> know_walk(BotTeacherOptions& options, const SeenExecution& watched);
 // The names set_bot_teacher_option knows, in the order parameters() reports them.
 std::vector<std::string> bot_teacher_option_names();

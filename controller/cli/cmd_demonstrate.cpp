@@ -53,12 +53,9 @@ int run_demonstrate(const Args& args) {
   const int watch = static_cast<int>(args.integer("watch", 0, 1000));
   const int threads = static_cast<int>(args.integer("threads", 1, 256));
 
-  const auto apply_teacher_params = [&] {
-    for (const auto& [name, value] : args.named_numbers("teacher-param")) {
-      set_bot_teacher_option(teacher_options, name, value);
-    }
-  };
-  apply_teacher_params();
+  for (const auto& [name, value] : args.named_numbers("teacher-param")) {
+    set_bot_teacher_option(teacher_options, name, value);
+  }
   BotTeacher{teacher_options};  // refuses bad options before any simulation
 
   const CycleDirectory cycle = load_cycle_directory(cycle_path);
@@ -82,11 +79,10 @@ int run_demonstrate(const Args& args) {
     watch_spec.threads = threads;
     watch_spec.max_time_s = std::min(watch_spec.max_time_s, 60.0 * spec.minutes);
     const WatchedExecution watched = watch_execution(cycle.cycle, factory, watch_spec);
+    // A lean reference given with --teacher-param stays: know_walk fills only unknown ones.
     const auto tilt = know_walk(teacher_options, watched.seen);
-    watch_log = {{"runs", watch},
-                 {"first_seed", watch_spec.seed},
-                 {"max_seconds", watch_spec.max_time_s},
-                 {"walking_s", tilt ? tilt->seconds : 0.0}};
+    watch_log = teacher_watch_info(static_cast<std::size_t>(watch), watch_spec.seed, tilt);
+    watch_log["max_seconds"] = watch_spec.max_time_s;
     if (tilt) {
       std::cout << "watched " << watch << " run(s): the walk's mean tilt, roll " << tilt->roll_rad
                 << " rad, pitch " << tilt->pitch_rad << " rad over " << tilt->seconds << " s\n";
@@ -95,8 +91,6 @@ int run_demonstrate(const Args& args) {
                 << "takes its lean reference from each run's first seconds\n";
     }
   }
-  // Set options win over what the watch gave.
-  apply_teacher_params();
   BotTeacher teacher(teacher_options, spec.seed);
 
   const bool tty = isatty(STDERR_FILENO);
