@@ -14,6 +14,7 @@
 #include "controller/walk_cycle.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/figures.hpp"
+#include "reports/paired.hpp"
 #include "reports/report_page.hpp"
 #include "reports/run_figures.hpp"
 #include "reports/staging_dir.hpp"
@@ -703,6 +704,44 @@ std::optional<FallRecord> recorded_fall(const fs::path& run_dir,
   return std::nullopt;
 }
 
+// Each policy against the playback it changes: a corrective policy against the open-loop or
+// advised playback of the cycle it ran on, the advised walk against its engine's open-loop
+// cycle. A pair that cannot be compared is named in the page's notes.
+void paired_comparisons(ReportPage& page, const std::vector<RunPolicy>& policies) {
+  auto playback = [](const RunPolicy& p) { return p.name == "open-loop" || p.name == "advised"; };
+  auto same_cycle = [](const RunPolicy& a, const RunPolicy& b) {
+    return !a.evaluation.cycle.empty() && fs::path(a.evaluation.cycle).lexically_normal() ==
+                                              fs::path(b.evaluation.cycle).lexically_normal();
+  };
+  for (const auto& p : policies) {
+    const RunPolicy* baseline = nullptr;
+    for (const auto& q : policies) {
+      if (&q == &p || !playback(q)) continue;
+      const bool fits = p.name == "advised" ? q.name == "open-loop" && q.engine == p.engine
+                                            : !playback(p) && same_cycle(p, q);
+      if (fits) {
+        baseline = &q;
+        break;
+      }
+    }
+    if (!baseline) continue;
+    if (const auto why = pairing_mismatch({baseline->evaluation_json, p.evaluation_json},
+                                          {baseline->label, p.label})) {
+      page.notes.push_back("trial by trial: " + p.label + " against " + baseline->label +
+                           " left out: " + *why);
+      continue;
+    }
+    try {
+      page.comparisons.push_back(
+          {p.label, baseline->label,
+           compare_paired(baseline->evaluation.trials, p.evaluation.trials)});
+    } catch (const InputError& e) {
+      page.notes.push_back("trial by trial: " + p.label + " against " + baseline->label +
+                           " left out: " + e.what());
+    }
+  }
+}
+
 }  // namespace
 
 RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
@@ -734,6 +773,7 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
     page.policies.push_back(
         {p.label, p.name, p.engine, p.trained_on, summarize(p.evaluation), paper_result(p.name)});
   }
+  paired_comparisons(page, policies);
   auto config = [&](const std::string& k, const std::string& v) {
     page.configuration.emplace_back(k, v);
   };

@@ -116,17 +116,23 @@ void write_evaluation(const std::filesystem::path& dir, const Evaluation& e,
   write_file_atomic(dir / "evaluation.json", evaluation_to_json(e, extra).dump(2) + "\n");
 }
 
-Evaluation read_evaluation(const std::filesystem::path& dir) {
-  const auto path = std::filesystem::is_directory(dir) ? dir / "evaluation.json" : dir;
+std::filesystem::path evaluation_json_path(const std::filesystem::path& dir) {
+  return std::filesystem::is_directory(dir) ? dir / "evaluation.json" : dir;
+}
+
+nlohmann::json read_evaluation_json(const std::filesystem::path& dir) {
+  const auto path = evaluation_json_path(dir);
   std::ifstream in(path);
   if (!in) throw InputError(path.string() + ": missing (not an evaluation directory?)");
-  nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& ex) {
     throw InputError(path.string() + ": not valid JSON: " + ex.what());
   }
-  return evaluation_from_json(j, path.string());
+}
+
+Evaluation read_evaluation(const std::filesystem::path& dir) {
+  return evaluation_from_json(read_evaluation_json(dir), evaluation_json_path(dir).string());
 }
 
 }  // namespace gaitcoach

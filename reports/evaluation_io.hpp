@@ -24,5 +24,9 @@ void write_evaluation(const std::filesystem::path& dir, const Evaluation& evalua
                       const nlohmann::json& extra = nlohmann::json::object());
 // Reads DIR/evaluation.json (DIR may also be the file itself).
 Evaluation read_evaluation(const std::filesystem::path& dir);
+// DIR/evaluation.json (or DIR itself when it is a file) and its parsed document, whose fields
+// beyond the Evaluation's (the simulation's steps, the policy's options) callers may want.
+std::filesystem::path evaluation_json_path(const std::filesystem::path& dir);
+nlohmann::json read_evaluation_json(const std::filesystem::path& dir);
 
 }  // namespace gaitcoach

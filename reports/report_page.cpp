@@ -87,6 +87,37 @@ std::vector<std::string> sections_of(const ReportPage& page) {
   return sections;
 }
 
+std::string ratio(const std::optional<double>& r) {
+  if (!r) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", *r);
+  return buf;
+}
+
+// What the paired table's reader needs to weigh it: how lopsided n pairs must be before the
+// sign test calls them a difference at the 5 % level.
+std::string comparisons_note(const ReportPage& page) {
+  std::string note =
+      "Each policy against the playback it changes (the advised walk against the open-loop "
+      "cycle), trial by trial on the same seeds: a seed fixes the trial's world, so a pair is one "
+      "robot on one floor under the two policies. Further / shorter: by at least " +
+      cm(page.comparisons.front().result.tie_cm) +
+      " cm, one step of the walk; closer pairs are tied. p: the exact sign test over the untied "
+      "pairs and the exact McNemar test over the trials only one of the two finished, both "
+      "two-sided.";
+  const int n = page.comparisons.front().result.pairs;
+  for (int k = n; k >= 0; --k) {
+    if (sign_test(k, n).p_two_sided >= 0.05) {
+      note += k < n ? " If all " + std::to_string(n) + " pairs differ, p < 0.05 needs " +
+                          std::to_string(k + 1) + " of them on one side."
+                    : " With " + std::to_string(n) +
+                          " pairs the sign test cannot reach p < 0.05 whatever they show.";
+      break;
+    }
+  }
+  return note;
+}
+
 const char* kStyle = R"(body{font-family:-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;
 max-width:1120px;margin:24px auto;padding:0 16px;color:#222;line-height:1.45}
 h1{font-size:1.7em;margin-bottom:.2em}h2{margin-top:1.8em;border-bottom:1px solid #ddd;
@@ -157,6 +188,23 @@ std::string report_html(const ReportPage& page) {
          "distance. Quartiles by linear interpolation (type 7). The papers' results are from "
          "the real Nao on a 1130 cm field.</p>\n";
   }
+  if (!page.comparisons.empty()) {
+    h << "<h3 id=\"paired\">Trial by trial on the same seeds</h3>\n<table>\n<tr>"
+      << "<th class=\"l\">policy</th><th class=\"l\">against</th><th>pairs</th>"
+      << "<th>median (cm)</th><th>ratio</th><th>further</th><th>shorter</th><th>tied</th>"
+      << "<th>sign test p</th><th>finished</th><th>McNemar p</th></tr>\n";
+    for (const auto& c : page.comparisons) {
+      const PairedComparison& r = c.result;
+      h << "<tr><td class=\"l\">" << html_escape(c.candidate) << "</td><td class=\"l\">"
+        << html_escape(c.baseline) << "</td><td>" << r.pairs << "</td><td>"
+        << cm(r.median_baseline_cm) << " &rarr; " << cm(r.median_candidate_cm) << "</td><td>"
+        << ratio(r.median_ratio) << "</td><td>" << r.further << "</td><td>" << r.shorter
+        << "</td><td>" << r.tied << "</td><td>" << html_escape(format_p(r.distance.p_two_sided))
+        << "</td><td>" << r.finished_baseline << " &rarr; " << r.finished_candidate << "</td><td>"
+        << html_escape(format_p(r.finishing.p_two_sided)) << "</td></tr>\n";
+    }
+    h << "</table>\n<p class=\"meta\">" << html_escape(comparisons_note(page)) << "</p>\n";
+  }
 
   for (const auto& s : sections) {
     h << "<h2 id=\"" << anchor(s) << "\">" << html_escape(s) << "</h2>\n";
@@ -213,6 +261,22 @@ std::string report_markdown(const ReportPage& page) {
        << md_escape(p.paper.empty() ? "-" : p.paper) << " |\n";
   }
   if (page.course_cm > 0.0) md << "\nCourse: " << cm(page.course_cm) << " cm.\n";
+  if (!page.comparisons.empty()) {
+    md << "\n### Trial by trial on the same seeds\n\n"
+       << "| policy | against | pairs | median (cm) | ratio | further | shorter | tied | sign test "
+          "p "
+          "| finished | McNemar p |\n"
+       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& c : page.comparisons) {
+      const PairedComparison& r = c.result;
+      md << "| " << md_escape(c.candidate) << " | " << md_escape(c.baseline) << " | " << r.pairs
+         << " | " << cm(r.median_baseline_cm) << " -> " << cm(r.median_candidate_cm) << " | "
+         << ratio(r.median_ratio) << " | " << r.further << " | " << r.shorter << " | " << r.tied
+         << " | " << format_p(r.distance.p_two_sided) << " | " << r.finished_baseline << " -> "
+         << r.finished_candidate << " | " << format_p(r.finishing.p_two_sided) << " |\n";
+    }
+    md << "\n" << comparisons_note(page) << "\n";
+  }
   for (const auto& s : sections_of(page)) {
     md << "\n## " << s << "\n";
     for (const auto& f : page.figures) {

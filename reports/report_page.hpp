@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "reports/paired.hpp"
 #include "reports/results.hpp"
 
 namespace gaitcoach {
@@ -20,6 +21,14 @@ struct ReportPolicyRow {
   std::string trained_on;
   DistanceSummary summary;
   std::string paper;  // the paper's result for this policy; empty where the paper gives none
+};
+
+// One policy against the playback it changes, trial by trial on the same seeds
+// (reports/paired.hpp).
+struct ReportComparison {
+  std::string candidate;  // a policy row's label: "zmp-closed-loop"
+  std::string baseline;   // "zmp-advised"
+  PairedComparison result;
 };
 
 struct ReportLink {
@@ -43,6 +52,7 @@ struct ReportPage {
   std::string commit;
   double course_cm = 0.0;
   std::vector<ReportPolicyRow> policies;
+  std::vector<ReportComparison> comparisons;  // shown under the summary when not empty
   std::vector<ReportFigure> figures;
   std::vector<std::string> notes;  // what the report left out and why
 };

@@ -24,6 +24,7 @@ Command capture_command();
 Command demonstrate_command();
 Command train_command();
 Command evaluate_command();
+Command compare_command();
 Command rescue_command();
 Command report_command();
 Command film_command();

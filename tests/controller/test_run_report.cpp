@@ -233,6 +233,45 @@ TEST(RunReport, AdviceRoundsAndDemonstrationsAreDrawnWhenTheRunHasThem) {
   EXPECT_NE(rounds.find("ScaleSwing"), std::string::npos) << rounds;
 }
 
+// Adds to the run a policy evaluated on `cycle` with the same seeds as the open-loop one.
+void add_policy(const fs::path& run, const std::string& name, const std::string& label,
+                const std::string& cycle, const std::vector<double>& distances,
+                double course_cm = kCourseCm) {
+  Evaluation e = evaluation(distances);
+  e.policy = name;
+  e.cycle = cycle;
+  e.course_cm = course_cm;
+  write_evaluation(run / "evaluations" / label, e, {{"label", label}});
+  auto summary = nlohmann::json::parse(testing::read_file(run / "summary.json"));
+  summary["policies"].push_back({{"name", name},
+                                 {"label", label},
+                                 {"engine", "zmp"},
+                                 {"trained_on", nullptr},
+                                 {"evaluation", "evaluations/" + label}});
+  write_json(run / "summary.json", summary);
+}
+
+TEST(RunReport, EachPolicyIsComparedTrialByTrialWithThePlaybackItChanges) {
+  const fs::path run = make_run("run-report-paired", {50.0, 120.0, 200.0});
+  // On the open-loop cycle: seed 1001 further, 1002 within a step, 1003 shorter.
+  add_policy(run, "hand-tuned", "zmp-hand-tuned", "cycles/zmp", {90.0, 122.0, 150.0});
+  // On another cycle, with nothing of its own to compare against: no row.
+  add_policy(run, "closed-loop", "zmp-closed-loop", "cycles/zmp-advised", {60.0, 60.0, 60.0});
+  // On another course: named in the notes, not compared.
+  add_policy(run, "sensor-joint", "zmp-sensor-joint", "cycles/zmp", {10.0, 10.0, 10.0}, 500.0);
+  const fs::path out = run.parent_path() / "report";
+  const RunReport report = write_run_report(run, out);
+  const std::string md = testing::read_file(out / "summary.md");
+  EXPECT_THAT(md, HasSubstr("| zmp-hand-tuned | zmp-open-loop | 3 | 120.0 -> 122.0 | 1.02 | 1 | "
+                            "1 | 1 | 1.000 | 1 -> 0 | 1.000 |"));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("| zmp-closed-loop | zmp-open-loop")));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("| zmp-sensor-joint | zmp-open-loop")));
+  EXPECT_TRUE(std::any_of(report.notes.begin(), report.notes.end(), [](const std::string& n) {
+    return n.find("zmp-sensor-joint against zmp-open-loop left out") != std::string::npos &&
+           n.find("different courses") != std::string::npos;
+  }));
+}
+
 TEST(RunReport, AMissingRunFolderIsAClearErrorAndWritesNothing) {
   const fs::path base = testing::temp_dir("run-report-missing");
   const fs::path out = base / "report";

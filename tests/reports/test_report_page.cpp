@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "reports/paired.hpp"
 #include "reports/run_figures.hpp"
 #include "reports/staging_dir.hpp"
 #include "robot/error.hpp"
@@ -104,6 +105,44 @@ TEST(ReportPage, SummaryTableHasOurNumbersAndThePapersBeside) {
   EXPECT_THAT(paper_result("sensor-joint"), HasSubstr("956"));
   EXPECT_THAT(paper_result("closed-loop"), HasSubstr("several times"));
   EXPECT_EQ(paper_result("something-new"), "");
+}
+
+TEST(ReportPage, PairedComparisonsAreTabledWithTheirTestsWhenGiven) {
+  const fs::path dir = testing::temp_dir("report-page-paired");
+  ReportPage page = page_with_figures(dir);
+  write_report_page(dir, page);
+  EXPECT_THAT(testing::read_file(dir / "summary.md"), Not(HasSubstr("same seeds")));
+  EXPECT_THAT(testing::read_file(dir / "index.html"), Not(HasSubstr("same seeds")));
+
+  std::vector<TrialResult> open_loop;
+  std::vector<TrialResult> advised;
+  for (int i = 0; i < 10; ++i) {
+    TrialResult a;
+    a.seed = 1001 + i;
+    a.distance_cm = 50.0 + i;
+    a.fell = true;
+    TrialResult b = a;
+    b.distance_cm = i < 9 ? 1130.0 : 20.0;  // nine further, one shorter
+    b.fell = i == 9;
+    open_loop.push_back(a);
+    advised.push_back(b);
+  }
+  const PairedComparison c = compare_paired(open_loop, advised);
+  page.comparisons = {{"advised", "zmp-open-loop", c}};
+  write_report_page(dir, page);
+  const std::string md = testing::read_file(dir / "summary.md");
+  EXPECT_THAT(
+      md, HasSubstr("| advised | zmp-open-loop | 10 | " + std::string("54.5 -> 1130.0") + " | "));
+  EXPECT_THAT(md, HasSubstr("| 9 | 1 | 0 | " + format_p(c.distance.p_two_sided) + " | 0 -> 9 | " +
+                            format_p(c.finishing.p_two_sided) + " |"));
+  // The reader is told how lopsided ten pairs must be: the smallest k with p < 0.05.
+  int needed = 10;
+  while (needed > 0 && sign_test(needed - 1, 10).p_two_sided < 0.05) --needed;
+  EXPECT_THAT(md, HasSubstr("If all 10 pairs differ, p < 0.05 needs " + std::to_string(needed) +
+                            " of them"));
+  const std::string html = testing::read_file(dir / "index.html");
+  EXPECT_THAT(html, HasSubstr("<td class=\"l\">advised</td><td class=\"l\">zmp-open-loop</td>"));
+  EXPECT_THAT(html, HasSubstr("54.5 &rarr; 1130.0"));
 }
 
 TEST(ReportPage, AMissingFigureFileIsAnErrorAndNoPageIsWritten) {
