@@ -58,6 +58,12 @@ std::string ratio_text(const std::optional<double>& r) {
   return buf;
 }
 
+// "p = 0.021", "p < 0.001".
+std::string p_is(double p) {
+  const std::string text = format_p(p);
+  return text.front() == '<' ? "p " + text : "p = " + text;
+}
+
 nlohmann::ordered_json sign_test_json(const SignTest& t) {
   return {{"n", t.n},
           {"candidate_side", t.higher},
@@ -101,11 +107,10 @@ int run_compare(const Args& args) {
       << "\n"
       << "on the same seed the candidate walked further in " << c.further << ", shorter in "
       << c.shorter << ", within " << fixed1(c.tie_cm) << " cm in " << c.tied << "\n"
-      << "sign test over the " << c.distance.n
-      << " untied pairs: p = " << format_p(c.distance.p_two_sided)
-      << " two-sided; candidate further: p = " << format_p(c.distance.p_higher) << "\n"
+      << "sign test over the " << c.distance.n << " untied pairs: " << p_is(c.distance.p_two_sided)
+      << " two-sided; candidate further: " << p_is(c.distance.p_higher) << "\n"
       << "finished by one side only: candidate " << c.finished_only_candidate << ", baseline "
-      << c.finished_only_baseline << "; exact McNemar p = " << format_p(c.finishing.p_two_sided)
+      << c.finished_only_baseline << "; exact McNemar " << p_is(c.finishing.p_two_sided)
       << " two-sided\n";
 
   if (const auto json_path = args.maybe("json")) {
