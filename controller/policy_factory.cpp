@@ -47,6 +47,10 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
     throw InputError("--correction-rate: the policy " + name +
                      " does not correct the feet (the closed-loop policies do)");
   }
+  if (tuning.correction_interval && name != "sensor-joint") {
+    throw InputError("--correction-interval: the policy " + name +
+                     " has no correction interval (the sensor-joint policy has)");
+  }
   if (learned && !policy_dir) {
     throw InputError("--policy " + name + " needs --policy-dir POLICY_DIR (from gaitcoach train)");
   }
@@ -84,6 +88,7 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
   if (name == "sensor-joint") {
     SensorJointOptions options;
     options.smoothing_window = policy_smoothing_window(*policy_dir);
+    if (tuning.correction_interval) options.correction_interval = *tuning.correction_interval;
     return std::make_unique<SensorJointPolicy>(
         cycle.cycle, load_sensor_joint_model(*policy_dir / "sensor_joint.json"), options);
   }

@@ -31,6 +31,10 @@ struct PolicyOptions {
   // closed-loop-limited the teacher's median speed, policy_correction_speed_mm_per_s; none for
   // the others). Refused for a policy without the gate.
   std::optional<double> max_correction_rate_mm_per_s;
+  // The AAMAS policy's correction interval: joint corrections every this many timesteps of the
+  // cycle, none between (SensorJointOptions::correction_interval); nullopt: every timestep.
+  // Refused for a policy other than sensor-joint.
+  std::optional<int> correction_interval;
 };
 
 // Builds a policy by name over a cycle directory. Policies that were learned (the closed-loop

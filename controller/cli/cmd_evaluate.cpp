@@ -33,6 +33,9 @@ int run_evaluate(const Args& args) {
     }
     tuning.max_correction_rate_mm_per_s = rate;
   }
+  if (args.has("correction-interval")) {
+    tuning.correction_interval = static_cast<int>(args.integer("correction-interval", 1, 100000));
+  }
   const auto policy = make_policy(policy_name, cycle, policy_dir, tuning);
 
   EvaluationSpec spec;
@@ -97,6 +100,7 @@ int run_evaluate(const Args& args) {
   if (tuning.max_correction_rate_mm_per_s) {
     cfg["correction_rate_mm_per_s"] = *tuning.max_correction_rate_mm_per_s;
   }
+  if (tuning.correction_interval) cfg["correction_interval"] = *tuning.correction_interval;
   info.config_hash = config_hash(cfg.dump());
   info.scenario = args.str("scenario");
   info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
@@ -158,6 +162,10 @@ Command evaluate_command() {
        "closed-loop policies: the applied correction changes at most this fast per foot "
        "axis (0: as Algorithm 1, all at once; closed-loop-limited: the teacher's median speed)",
        ""},
+      {"correction-interval", "N",
+       "sensor-joint: correct the joints every N timesteps of the cycle, none between (the AAMAS "
+       "paper's correction interval)",
+       "1"},
       {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
       {"db", "PATH", "the results history", "gaitcoach.db"},
       {"scenario", "NAME", "label of the run in the history", "adhoc"},

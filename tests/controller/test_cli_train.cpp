@@ -90,10 +90,19 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   EXPECT_EQ(limited->describe()["max_correction_rate_mm_per_s"], speed);
   // The gate's K can be chosen, for the closed-loop policies only.
   EXPECT_EQ(closed_loop->describe()["K"], 3.0);
-  EXPECT_EQ(
-      make_policy("closed-loop", cycle, base / "policy", {1.5, std::nullopt})->describe()["K"],
-      1.5);
-  EXPECT_THROW(make_policy("sensor-joint", cycle, base / "policy", {1.5, std::nullopt}),
+  EXPECT_EQ(make_policy("closed-loop", cycle, base / "policy", {1.5, std::nullopt, std::nullopt})
+                ->describe()["K"],
+            1.5);
+  EXPECT_THROW(
+      make_policy("sensor-joint", cycle, base / "policy", {1.5, std::nullopt, std::nullopt}),
+      InputError);
+  // The AAMAS correction interval, for the sensor-joint policy only.
+  EXPECT_EQ(make_policy("sensor-joint", cycle, base / "policy")->describe()["correction_interval"],
+            1);
+  EXPECT_EQ(make_policy("sensor-joint", cycle, base / "policy", {std::nullopt, std::nullopt, 4})
+                ->describe()["correction_interval"],
+            4);
+  EXPECT_THROW(make_policy("closed-loop", cycle, base / "policy", {std::nullopt, std::nullopt, 4}),
                InputError);
   const auto db = (base / "db").string();
   r = testing::run_gaitcoach(
@@ -120,6 +129,13 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--gate-k"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(base / "eval-open"));
+  r = testing::run_gaitcoach("evaluate --cycle '" + (base / "cycle").string() +
+                             "' --policy sensor-joint --policy-dir '" + (base / "policy").string() +
+                             "' --correction-interval 0 --db '" + db + "' --out '" +
+                             (base / "eval-interval").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--correction-interval"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(base / "eval-interval"));
   // The sensor-joint model beside it learns from every point.
   const SensorJointModel sj = load_sensor_joint_model(base / "policy" / "sensor_joint.json");
   EXPECT_EQ(sj.points, 80u);
