@@ -105,14 +105,21 @@ std::string comparisons_note(const ReportPage& page) {
       " cm, one step of the walk; closer pairs are tied. p: the exact sign test over the untied "
       "pairs and the exact McNemar test over the trials only one of the two finished, both "
       "two-sided.";
-  const int n = page.comparisons.front().result.pairs;
-  for (int k = n; k >= 0; --k) {
-    if (sign_test(k, n).p_two_sided >= 0.05) {
-      note += k < n ? " If all " + std::to_string(n) + " pairs differ, p < 0.05 needs " +
-                          std::to_string(k + 1) + " of them on one side."
-                    : " With " + std::to_string(n) +
-                          " pairs the sign test cannot reach p < 0.05 whatever they show.";
-      break;
+  std::vector<int> sizes;
+  for (const auto& c : page.comparisons) {
+    if (std::find(sizes.begin(), sizes.end(), c.result.pairs) == sizes.end()) {
+      sizes.push_back(c.result.pairs);
+    }
+  }
+  for (const int n : sizes) {
+    for (int k = n; k >= 0; --k) {
+      if (sign_test(k, n).p_two_sided >= 0.05) {
+        note += k < n ? " If all " + std::to_string(n) + " pairs differ, p < 0.05 needs " +
+                            std::to_string(k + 1) + " of them on one side."
+                      : " With " + std::to_string(n) +
+                            " pairs the sign test cannot reach p < 0.05 whatever they show.";
+        break;
+      }
     }
   }
   return note;
@@ -263,9 +270,8 @@ std::string report_markdown(const ReportPage& page) {
   if (page.course_cm > 0.0) md << "\nCourse: " << cm(page.course_cm) << " cm.\n";
   if (!page.comparisons.empty()) {
     md << "\n### Trial by trial on the same seeds\n\n"
-       << "| policy | against | pairs | median (cm) | ratio | further | shorter | tied | sign test "
-          "p "
-          "| finished | McNemar p |\n"
+       << "| policy | against | pairs | median (cm) | ratio | further | shorter | tied "
+       << "| sign test p | finished | McNemar p |\n"
        << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& c : page.comparisons) {
       const PairedComparison& r = c.result;

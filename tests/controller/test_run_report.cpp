@@ -264,6 +264,8 @@ TEST(RunReport, EachPolicyIsComparedTrialByTrialWithThePlaybackItChanges) {
   const std::string md = testing::read_file(out / "summary.md");
   EXPECT_THAT(md, HasSubstr("| zmp-hand-tuned | zmp-open-loop | 3 | 120.0 -> 122.0 | 1.02 | 1 | "
                             "1 | 1 | 1.000 | 1 -> 0 | 1.000 |"));
+  // Three pairs, all on one side, give a two-sided p of 2/8: the page says so.
+  EXPECT_THAT(md, HasSubstr("With 3 pairs the sign test cannot reach p < 0.05"));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| zmp-closed-loop | zmp-open-loop")));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| zmp-sensor-joint | zmp-open-loop")));
   EXPECT_TRUE(std::any_of(report.notes.begin(), report.notes.end(), [](const std::string& n) {
