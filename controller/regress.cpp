@@ -304,6 +304,20 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
           r.missing_baseline = "the baseline (" + r.baseline->source + ") has no trials";
         } else {
           r.comparison = compare_stability(r.baseline->evaluation, *r.current, options.alpha);
+          // Pairs need the same worlds: the same course and uncertainty (a changed cycle or
+          // policy pairs like two policies do).
+          const Evaluation& b = r.baseline->evaluation;
+          const auto mismatch = pairing_mismatch(
+              {{{"course_cm", b.course_cm}, {"uncertainty", b.uncertainty}},
+               {{"course_cm", r.current->course_cm}, {"uncertainty", r.current->uncertainty}}},
+              {"baseline", "current"});
+          if (!mismatch) {
+            try {
+              r.paired = compare_paired(b.trials, r.current->trials);
+            } catch (const InputError&) {
+              // No seed in common: nothing to pair.
+            }
+          }
           switch (r.comparison->verdict) {
             case Verdict::kNoChange:
               r.verdict = CellVerdict::kNoChange;

@@ -10,6 +10,7 @@
 
 #include "controller/scenario.hpp"
 #include "reports/history.hpp"
+#include "reports/paired.hpp"
 #include "reports/results.hpp"
 #include "reports/stats.hpp"
 #include "robot/observation.hpp"
@@ -95,6 +96,11 @@ struct CellReport {
   std::optional<Evaluation> current;
   std::optional<BaselineCell> baseline;
   std::optional<StabilityComparison> comparison;
+  // The same comparison trial by trial (reports/paired.hpp), when baseline and current share
+  // seeds, course and uncertainty. Information beside the verdict, not part of it: a build that
+  // changes the numerics re-draws every trial of a chaotic walk, so its pairs differ as much as
+  // two unpaired samples would, while a build that does not leaves them all tied.
+  std::optional<PairedComparison> paired;
   bool config_changed = false;  // the baseline ran with another configuration hash
 };
 

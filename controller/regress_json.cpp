@@ -77,6 +77,20 @@ ojson cell_json(const CellReport& c) {
     j["distance"] = nullptr;
     j["finishes"] = nullptr;
   }
+  if (c.paired) {
+    const PairedComparison& p = *c.paired;
+    j["paired"] = {{"pairs", p.pairs},
+                   {"tie_cm", p.tie_cm},
+                   {"shorter", p.shorter},
+                   {"further", p.further},
+                   {"tied", p.tied},
+                   {"sign_test_p_two_sided", p.distance.p_two_sided},
+                   {"finished_only_current", p.finished_only_candidate},
+                   {"finished_only_baseline", p.finished_only_baseline},
+                   {"mcnemar_p_two_sided", p.finishing.p_two_sided}};
+  } else {
+    j["paired"] = nullptr;
+  }
   j["evaluation"] = c.current ? evaluation_to_json(*c.current) : ojson(nullptr);
   return j;
 }

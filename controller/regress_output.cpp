@@ -46,6 +46,7 @@ const std::vector<std::string>& header() {
                                           "p (distance)",
                                           "finishes",
                                           "p (finishes)",
+                                          "same seeds: shorter / further / tied",
                                           "verdict"};
   return h;
 }
@@ -60,6 +61,10 @@ std::vector<std::string> row(const CellReport& c) {
   r.push_back((c.baseline ? finishes(c.baseline->evaluation) : dash) + " -> " +
               (c.current ? finishes(*c.current) : dash));
   r.push_back(c.comparison ? p_value(c.comparison->finishes.p_two_sided) : dash);
+  r.push_back(c.paired
+                  ? std::to_string(c.paired->shorter) + " / " + std::to_string(c.paired->further) +
+                        " / " + std::to_string(c.paired->tied)
+                  : dash);
   r.push_back(to_string(c.verdict));
   return r;
 }
@@ -108,6 +113,12 @@ std::string comparison_numbers(const CellReport& c) {
        to_string(k.distance_change) + "); finished " + finishes(c.baseline->evaluation) + " -> " +
        finishes(*c.current) + ", Fisher p = " + p_value(k.finishes.p_two_sided) + " (" +
        to_string(k.finish_change) + ")";
+  if (c.paired) {
+    const PairedComparison& p = *c.paired;
+    s += "; on the same seeds shorter in " + std::to_string(p.shorter) + ", further in " +
+         std::to_string(p.further) + ", within " + format("%g", p.tie_cm) + " cm in " +
+         std::to_string(p.tied) + " (sign test p = " + p_value(p.distance.p_two_sided) + ")";
+  }
   return s;
 }
 

@@ -3,11 +3,14 @@
 // and a broken scenario, baseline or history a one-line error before any simulation.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <system_error>
 
 #include "controller/regress.hpp"
 #include "controller/walk_cycle.hpp"
@@ -37,17 +40,27 @@ constexpr double kDamage = 3.0;
 
 class Regress : public ::testing::Test {
  protected:
+  // ctest runs each test in a process of its own, two at a time: each process sets the suite up
+  // in a folder of its own. A set-up that fails fails every test (SetUp), rather than leaving
+  // them skipped, which ctest would count as passing.
   static void SetUpTestSuite() {
-    root_ = new fs::path(testing::temp_dir("regress"));
+    root_ = new fs::path(testing::temp_dir("regress-" + std::to_string(::getpid())));
+    setup_error_ = new std::string;
     const fs::path& r = *root_;
     // A real ZMP walk, captured: the cycle a nightly run plays.
     const auto walk =
         testing::run_gaitcoach("walk --engine zmp --trials 2 --distance 1 --threads 2 --out '" +
                                (r / "walk").string() + "'");
-    ASSERT_EQ(walk.status, 0) << walk.err;
+    if (walk.status != 0) {
+      *setup_error_ = "gaitcoach walk failed: " + walk.err;
+      return;
+    }
     const auto capture = testing::run_gaitcoach("capture --trials '" + (r / "walk").string() +
                                                 "' --out '" + (r / "cycle").string() + "'");
-    ASSERT_EQ(capture.status, 0) << capture.err;
+    if (capture.status != 0) {
+      *setup_error_ = "gaitcoach capture failed: " + capture.err;
+      return;
+    }
     damage(r / "cycle", r / "damaged", kDamage);
     for (const char* side : {"good", "damaged"}) {
       fs::create_directories(r / side);
@@ -60,9 +73,14 @@ class Regress : public ::testing::Test {
     }
   }
   static void TearDownTestSuite() {
+    std::error_code ignored;
+    fs::remove_all(*root_, ignored);
     delete root_;
     root_ = nullptr;
+    delete setup_error_;
+    setup_error_ = nullptr;
   }
+  void SetUp() override { ASSERT_TRUE(setup_error_->empty()) << *setup_error_; }
 
   // The hip roll swing scaled about its mean: the lateral sway grows by `factor`.
   static void damage(const fs::path& from, const fs::path& to, double factor) {
@@ -90,9 +108,11 @@ class Regress : public ::testing::Test {
   }
 
   static fs::path* root_;
+  static std::string* setup_error_;
 };
 
 fs::path* Regress::root_ = nullptr;
+std::string* Regress::setup_error_ = nullptr;
 
 void expect_one_line_error(const testing::RunResult& r, const std::vector<std::string>& words) {
   EXPECT_EQ(r.status, 2) << r.err;
@@ -136,6 +156,11 @@ TEST_F(Regress, SameBuildTwiceIsNoChangeAndDamageIsARegressionAndRepairAnImprove
   // (4 of 6 finished against 4 of 6, for one, gives 1 - 1.1e-16).
   EXPECT_NEAR(c2["finishes"]["p_two_sided"].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(c2["evaluation"]["trials"].size(), 6u);
+  // Trial by trial the same seeds walked the same: every pair tied.
+  EXPECT_EQ(c2["paired"]["pairs"], 6);
+  EXPECT_EQ(c2["paired"]["tied"], 6);
+  EXPECT_EQ(c2["paired"]["sign_test_p_two_sided"], 1.0);
+  EXPECT_THAT(second.out, HasSubstr("0 / 0 / 6"));
   EXPECT_EQ(j2["baseline_updated"], true);
   // "~", never a percentage, for a change within noise.
   EXPECT_THAT(second.out, HasSubstr(" ~ "));
@@ -167,6 +192,15 @@ TEST_F(Regress, SameBuildTwiceIsNoChangeAndDamageIsARegressionAndRepairAnImprove
   EXPECT_EQ(c3["verdict"], "regressed") << c3.dump(2);
   EXPECT_LT(c3["current"]["median_cm"].get<double>(), c3["baseline"]["median_cm"].get<double>());
   EXPECT_EQ(j3["exit_status"], kExitRegressed);
+  // Beside the verdict, the pairs: their counts and the sign test over them.
+  const auto& p3 = c3["paired"];
+  ASSERT_TRUE(p3.is_object()) << c3.dump(2);
+  const int shorter = p3["shorter"].get<int>();
+  const int further = p3["further"].get<int>();
+  EXPECT_EQ(shorter + further + p3["tied"].get<int>(), 6);
+  EXPECT_GT(shorter, further);
+  EXPECT_DOUBLE_EQ(p3["sign_test_p_two_sided"].get<double>(),
+                   sign_test(further, shorter + further).p_two_sided);
   {
     const auto x = junit(root() / "junit3.xml");
     EXPECT_EQ(x.attributes.at("failures"), "1");
@@ -177,6 +211,7 @@ TEST_F(Regress, SameBuildTwiceIsNoChangeAndDamageIsARegressionAndRepairAnImprove
     EXPECT_THAT(message, HasSubstr("zmp regressed"));
     EXPECT_THAT(message, HasSubstr("Mann-Whitney U p = "));
     EXPECT_THAT(message, HasSubstr("Fisher p = "));
+    EXPECT_THAT(message, HasSubstr("on the same seeds shorter in " + std::to_string(shorter)));
   }
   EXPECT_THAT(third.out, HasSubstr("regressed"));
 
