@@ -1,11 +1,13 @@
 #include "tests/support/test_support.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 namespace gaitcoach::testing {
 
@@ -32,7 +34,10 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 RunResult run_gaitcoach(const std::string& args) {
-  const auto dir = temp_dir("run-" + std::to_string(std::hash<std::string>{}(args)));
+  // Tests run in processes of their own, two at a time: the folder is this process's, and gone
+  // once the output is read.
+  const auto dir = temp_dir("run-" + std::to_string(::getpid()) + "-" +
+                            std::to_string(std::hash<std::string>{}(args)));
   const auto out = dir / "stdout";
   const auto err = dir / "stderr";
   const std::string command = std::string("'") + GAITCOACH_BINARY + "' " + args + " >'" +
@@ -42,6 +47,8 @@ RunResult run_gaitcoach(const std::string& args) {
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   r.out = read_file(out);
   r.err = read_file(err);
+  std::error_code ignored;
+  std::filesystem::remove_all(dir, ignored);
   return r;
 }
 
