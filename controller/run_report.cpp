@@ -104,8 +104,9 @@ std::vector<RunPolicy> read_policies(const fs::path& run_dir, const nlohmann::js
       throw InputError(w + ": its evaluation " + (rp.evaluation_dir / "evaluation.json").string() +
                        " is missing");
     }
-    rp.evaluation = read_evaluation(rp.evaluation_dir);
-    rp.evaluation_json = read_json(rp.evaluation_dir / "evaluation.json");
+    rp.evaluation_json = read_evaluation_json(rp.evaluation_dir);
+    rp.evaluation =
+        evaluation_from_json(rp.evaluation_json, evaluation_json_path(rp.evaluation_dir).string());
     if (rp.evaluation.trials.empty()) {
       throw InputError((rp.evaluation_dir / "evaluation.json").string() +
                        ": the evaluation has no trials");

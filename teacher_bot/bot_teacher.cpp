@@ -219,8 +219,9 @@ void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name,
 std::optional<WalkingTilt> know_walk(BotTeacherOptions& options, const SeenExecution& watched) {
   const std::optional<WalkingTilt> tilt = watched.walking_tilt();
   if (tilt) {
-    if (std::isnan(options.lean_reference_roll_rad))
+    if (std::isnan(options.lean_reference_roll_rad)) {
       options.lean_reference_roll_rad = tilt->roll_rad;
+    }
     if (std::isnan(options.lean_reference_pitch_rad)) {
       options.lean_reference_pitch_rad = tilt->pitch_rad;
     }
