@@ -11,12 +11,6 @@
 
 namespace gaitcoach {
 
-int DemonstrationRecording::falls() const {
-  int n = 0;
-  for (const auto& r : runs) n += r.fell ? 1 : 0;
-  return n;
-}
-
 namespace {
 
 void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
@@ -31,16 +25,18 @@ void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
   }
 }
 
-// One run: until the robot falls, reaches the end of the field or the session runs out.
-// Sets session_over when the run ended because the session's time ran out.
-DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, Teacher& teacher,
-                          const NaoKinematics& kinematics, const DemonstrateSpec& spec,
-                          double remaining_s, DemonstrationRun run, DemonstrationSet& out,
-                          bool& session_over) {
+// One run: until the robot falls, reaches the end of the field or the session runs out. Every
+// control cycle with a cycle position, correct(q, seen, time_s, t, S) applies the teacher's
+// correction to the cycle's command q and records the point; `out` holds the points, whose
+// time_to_fall_s is filled in when the run falls. Sets session_over when the run ended because
+// the session's time ran out.
+template <typename Point, typename Correct>
+DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, const DemonstrateSpec& spec,
+                          double remaining_s, DemonstrationRun run, std::vector<Point>& out,
+                          bool& session_over, Correct&& correct) {
   CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
   SensorSmoother smoother(spec.smoothing_window);
-  teacher.reset(run.seed);
-  const std::size_t first_point = out.points.size();
+  const std::size_t first_point = out.size();
   const Observation start = robot.observe();
   bool started = false;
   double start_time_s = 0.0;
@@ -71,38 +67,27 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, Teacher&
     const auto& mean = smoother.add(sensor_channels(frame));
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player.next(frame);
-    const FootCorrection correction = teacher.correct(seen, time_s);
-    if (player.position() >= 0) {
-      q = apply_foot_correction(kinematics, q, correction);
-      Demonstration d;
-      d.t = player.position();
-      d.sensors = smoothed;
-      d.correction = correction;
-      d.session = run.session;
-      d.run = run.run;
-      d.time_s = time_s;
-      out.points.push_back(d);
-    }
+    correct(q, seen, time_s, player.position(), smoothed);
     robot.write(full_stiffness(q));
   }
-  run.points = static_cast<long>(out.points.size() - first_point);
+  run.points = static_cast<long>(out.size() - first_point);
   if (run.fell) {
-    for (std::size_t i = first_point; i < out.points.size(); ++i) {
-      auto& d = out.points[i];
+    for (std::size_t i = first_point; i < out.size(); ++i) {
+      auto& d = out[i];
       d.time_to_fall_s = std::max(0.0, run.fall_time_s - d.time_s);
     }
   }
   return run;
 }
 
-}  // namespace
-
-DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
-                                             Teacher& teacher, const NaoKinematics& kinematics,
-                                             const DemonstrateSpec& spec,
-                                             const DemonstrateProgress& progress) {
-  check_spec(cycle, spec);
-  DemonstrationRecording recording;
+// The sessions: runs on seeds spec.seed onward until each session's minutes are used. run(r,
+// remaining_s, session_over) plays one.
+template <typename RunOne>
+std::vector<DemonstrationRun> run_sessions(const RobotFactory& factory, const DemonstrateSpec& spec,
+                                           const DemonstrateProgress& progress,
+                                           const std::function<std::size_t()>& points,
+                                           RunOne&& run_one) {
+  std::vector<DemonstrationRun> runs;
   const double budget_s = 60.0 * spec.minutes;
   std::uint64_t next_seed = spec.seed;
   for (int session = 0; session < spec.sessions; ++session) {
@@ -114,15 +99,82 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
       r.run = run;
       r.seed = next_seed++;
       auto robot = factory(r.seed);
-      r = run_once(cycle, *robot, teacher, kinematics, spec, budget_s - used_s, r,
-                   recording.demonstrations, session_over);
+      r = run_one(*robot, r, budget_s - used_s, session_over);
       // A robot that cannot take a single cycle would loop forever; count at least one.
       used_s += std::max(r.duration_s, robot->cycle_s());
-      recording.runs.push_back(r);
-      if (progress)
-        progress(session, std::min(used_s, budget_s), budget_s, recording.demonstrations.size());
+      runs.push_back(r);
+      if (progress) progress(session, std::min(used_s, budget_s), budget_s, points());
     }
   }
+  return runs;
+}
+
+}  // namespace
+
+int falls(const std::vector<DemonstrationRun>& runs) {
+  int n = 0;
+  for (const auto& r : runs) n += r.fell ? 1 : 0;
+  return n;
+}
+
+DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
+                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             const DemonstrateSpec& spec,
+                                             const DemonstrateProgress& progress) {
+  check_spec(cycle, spec);
+  DemonstrationRecording recording;
+  auto& points = recording.demonstrations.points;
+  recording.runs = run_sessions(
+      factory, spec, progress, [&] { return points.size(); },
+      [&](ObservedRobot& robot, const DemonstrationRun& r, double remaining_s, bool& session_over) {
+        teacher.reset(r.seed);
+        return run_once(cycle, robot, spec, remaining_s, r, points, session_over,
+                        [&](JointArray<double>& q, const Observation& seen, double time_s, int t,
+                            const std::array<double, 2>& S) {
+                          const FootCorrection correction = teacher.correct(seen, time_s);
+                          if (t < 0) return;  // still coming from standing
+                          q = apply_foot_correction(kinematics, q, correction);
+                          Demonstration d;
+                          d.t = t;
+                          d.sensors = S;
+                          d.correction = correction;
+                          d.session = r.session;
+                          d.run = r.run;
+                          d.time_s = time_s;
+                          points.push_back(d);
+                        });
+      });
+  return recording;
+}
+
+JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
+                                                        const RobotFactory& factory,
+                                                        JointTeacher& teacher,
+                                                        const DemonstrateSpec& spec,
+                                                        const DemonstrateProgress& progress) {
+  check_spec(cycle, spec);
+  JointDemonstrationRecording recording;
+  auto& points = recording.demonstrations;
+  recording.runs = run_sessions(
+      factory, spec, progress, [&] { return points.size(); },
+      [&](ObservedRobot& robot, const DemonstrationRun& r, double remaining_s, bool& session_over) {
+        teacher.reset(r.seed);
+        return run_once(cycle, robot, spec, remaining_s, r, points, session_over,
+                        [&](JointArray<double>& q, const Observation& seen, double time_s, int t,
+                            const std::array<double, 2>& S) {
+                          const HipCorrection correction = teacher.correct(seen, time_s);
+                          if (t < 0) return;
+                          q = apply_hip_correction(q, correction);
+                          HipDemonstration d;
+                          d.t = t;
+                          d.sensors = S;
+                          d.correction = correction;
+                          d.session = r.session;
+                          d.run = r.run;
+                          d.time_s = time_s;
+                          points.push_back(d);
+                        });
+      });
   return recording;
 }
 
@@ -131,16 +183,16 @@ nlohmann::json teacher_watch_info(std::size_t runs, std::uint64_t first_seed,
   return {{"runs", runs}, {"first_seed", first_seed}, {"walking_s", tilt ? tilt->seconds : 0.0}};
 }
 
-DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
-                             const DemonstrateSpec& spec, double control_dt_s, int T,
-                             const std::filesystem::path& cycle_dir) {
-  DemoDirectory demo;
-  demo.demonstrations = recording.demonstrations;
-  demo.cycle_dir = cycle_dir;
+namespace {
+
+nlohmann::ordered_json recording_info(const std::vector<DemonstrationRun>& recorded,
+                                      const std::string& teacher_name,
+                                      const std::vector<std::pair<std::string, double>>& params,
+                                      const DemonstrateSpec& spec, double control_dt_s, int T) {
   nlohmann::ordered_json info;
-  info["teacher"] = teacher.name();
+  info["teacher"] = teacher_name;
   nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : teacher.parameters()) parameters[name] = value;
+  for (const auto& [name, value] : params) parameters[name] = value;
   info["teacher_parameters"] = parameters;
   info["minutes"] = spec.minutes;
   info["seed"] = spec.seed;
@@ -150,7 +202,7 @@ DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teac
   info["cycle_T"] = T;
   double simulated_s = 0.0;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
-  for (const auto& r : recording.runs) {
+  for (const auto& r : recorded) {
     simulated_s += r.duration_s;
     nlohmann::ordered_json j;
     j["session"] = r.session;
@@ -165,7 +217,31 @@ DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teac
   }
   info["simulated_s"] = simulated_s;
   info["run_log"] = runs;
-  demo.info = info;
+  return info;
+}
+
+}  // namespace
+
+DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
+                             const DemonstrateSpec& spec, double control_dt_s, int T,
+                             const std::filesystem::path& cycle_dir) {
+  DemoDirectory demo;
+  demo.demonstrations = recording.demonstrations;
+  demo.cycle_dir = cycle_dir;
+  demo.info =
+      recording_info(recording.runs, teacher.name(), teacher.parameters(), spec, control_dt_s, T);
+  return demo;
+}
+
+DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
+                             const JointTeacher& teacher, const DemonstrateSpec& spec,
+                             double control_dt_s, int T, const std::filesystem::path& cycle_dir) {
+  DemoDirectory demo;
+  demo.interface = DemoInterface::kJoints;
+  demo.joint_demonstrations = recording.demonstrations;
+  demo.cycle_dir = cycle_dir;
+  demo.info =
+      recording_info(recording.runs, teacher.name(), teacher.parameters(), spec, control_dt_s, T);
   return demo;
 }
 

@@ -42,10 +42,20 @@ struct DemonstrationRun {
   long points = 0;
 };
 
+// How many of the runs fell.
+int falls(const std::vector<DemonstrationRun>& runs);
+
 struct DemonstrationRecording {
   DemonstrationSet demonstrations;  // in recording order
   std::vector<DemonstrationRun> runs;
-  int falls() const;
+  int falls() const { return gaitcoach::falls(runs); }
+};
+
+// A recording through the AAMAS paper's interface (hip joint offsets).
+struct JointDemonstrationRecording {
+  std::vector<HipDemonstration> demonstrations;  // in recording order
+  std::vector<DemonstrationRun> runs;
+  int falls() const { return gaitcoach::falls(runs); }
 };
 
 // Called after every run: the session, the simulated seconds of it used so far, its budget,
@@ -68,12 +78,24 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
                                              const DemonstrateSpec& spec,
                                              const DemonstrateProgress& progress = {});
 
+// The same loop through the AAMAS paper's interface: the teacher's hip offsets are added to the
+// cycle's hip roll and hip pitch commands (apply_hip_correction) and recorded as
+// HipDemonstration points. The same runs, seeds, smoothing and recording rules.
+JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
+                                                        const RobotFactory& factory,
+                                                        JointTeacher& teacher,
+                                                        const DemonstrateSpec& spec,
+                                                        const DemonstrateProgress& progress = {});
+
 // The DEMO_DIR of a recording: its points, `cycle_dir` as demo.json is to hold it, and demo.json's
 // description (the teacher and its parameters, the spec, the control period, T, the simulated
 // seconds, and every run's log).
 DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
                              const DemonstrateSpec& spec, double control_dt_s, int T,
                              const std::filesystem::path& cycle_dir);
+DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
+                             const JointTeacher& teacher, const DemonstrateSpec& spec,
+                             double control_dt_s, int T, const std::filesystem::path& cycle_dir);
 
 // demo.json's teacher_watch: what the teacher watched of the walk before correcting it (runs, the
 // first seed, and the walking seconds it took the walk's lean from: 0 when none walked well).

@@ -23,8 +23,17 @@ const std::vector<std::string>& demo_columns() {
 }
 
 const std::vector<std::string>& joint_demo_columns() {
-  static const std::vector<std::string> c{"t", "acc_x_mps2", "acc_y_mps2",
-                                          "hip_roll_correction_rad", "hip_pitch_correction_rad"};
+  static const std::vector<std::string> c{"t",
+                                          "acc_x_mps2",
+                                          "acc_y_mps2",
+                                          "left_hip_roll_rad",
+                                          "left_hip_pitch_rad",
+                                          "right_hip_roll_rad",
+                                          "right_hip_pitch_rad",
+                                          "session",
+                                          "run",
+                                          "time_s",
+                                          "time_to_fall_s"};
   return c;
 }
 
@@ -132,6 +141,25 @@ void write_demonstrations_csv(const std::filesystem::path& path, const Demonstra
   write_csv(path, table);
 }
 
+namespace {
+
+// The columns both tables share, after t, S and C.
+template <typename Point>
+void read_provenance(const CheckedTable& table, std::size_t r, Point& d) {
+  d.session = table.index(r, "session");
+  d.run = table.index(r, "run");
+  d.time_s = table.non_negative(r, "time_s");
+  const double fall = table.cell(r, "time_to_fall_s");
+  if (std::isnan(fall) || fall < 0) {
+    table.fail(
+        r, "time_to_fall_s",
+        "'" + format_number(fall) + "' is not a non-negative time (inf: the run did not fall)");
+  }
+  d.time_to_fall_s = fall;
+}
+
+}  // namespace
+
 DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int T) {
   const CheckedTable table(path, demo_columns());
   DemonstrationSet set;
@@ -142,68 +170,91 @@ DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int 
     d.sensors = {table.finite(r, "acc_x_mps2"), table.finite(r, "acc_y_mps2")};
     d.correction = {table.finite(r, "left_x_mm"), table.finite(r, "left_y_mm"),
                     table.finite(r, "right_x_mm"), table.finite(r, "right_y_mm")};
-    d.session = table.index(r, "session");
-    d.run = table.index(r, "run");
-    d.time_s = table.non_negative(r, "time_s");
-    const double fall = table.cell(r, "time_to_fall_s");
-    if (std::isnan(fall) || fall < 0) {
-      table.fail(
-          r, "time_to_fall_s",
-          "'" + format_number(fall) + "' is not a non-negative time (inf: the run did not fall)");
-    }
-    d.time_to_fall_s = fall;
+    read_provenance(table, r, d);
     set.points.push_back(d);
   }
   return set;
 }
 
+JointDemonstration joint_demonstration(const HipDemonstration& d) {
+  const HipCorrection& c = d.correction;
+  return {d.t, d.sensors[0], d.sensors[1], 0.5 * (c.left_roll_rad + c.right_roll_rad),
+          0.5 * (c.left_pitch_rad + c.right_pitch_rad)};
+}
+
 void write_joint_demonstrations_csv(const std::filesystem::path& path,
-                                    const std::vector<JointDemonstration>& points) {
+                                    const std::vector<HipDemonstration>& points) {
   CsvTable table;
   table.columns = joint_demo_columns();
+  table.rows.reserve(points.size());
   for (const auto& d : points) {
-    table.rows.push_back({static_cast<double>(d.t), d.acc_x, d.acc_y, d.hip_roll_correction_rad,
-                          d.hip_pitch_correction_rad});
+    const auto& c = d.correction;
+    table.rows.push_back({static_cast<double>(d.t), d.sensors[0], d.sensors[1], c.left_roll_rad,
+                          c.left_pitch_rad, c.right_roll_rad, c.right_pitch_rad,
+                          static_cast<double>(d.session), static_cast<double>(d.run), d.time_s,
+                          d.time_to_fall_s});
   }
   write_csv(path, table);
 }
 
-std::vector<JointDemonstration> read_joint_demonstrations_csv(const std::filesystem::path& path,
-                                                              int T) {
+std::vector<HipDemonstration> read_joint_demonstrations_csv(const std::filesystem::path& path,
+                                                            int T) {
   const CheckedTable table(path, joint_demo_columns());
-  std::vector<JointDemonstration> out;
+  std::vector<HipDemonstration> out;
   out.reserve(table.rows());
   for (std::size_t r = 0; r < table.rows(); ++r) {
-    JointDemonstration d;
+    HipDemonstration d;
     d.t = table.index(r, "t", T);
-    d.acc_x = table.finite(r, "acc_x_mps2");
-    d.acc_y = table.finite(r, "acc_y_mps2");
-    d.hip_roll_correction_rad = table.finite(r, "hip_roll_correction_rad");
-    d.hip_pitch_correction_rad = table.finite(r, "hip_pitch_correction_rad");
+    d.sensors = {table.finite(r, "acc_x_mps2"), table.finite(r, "acc_y_mps2")};
+    d.correction = {table.finite(r, "left_hip_roll_rad"), table.finite(r, "left_hip_pitch_rad"),
+                    table.finite(r, "right_hip_roll_rad"), table.finite(r, "right_hip_pitch_rad")};
+    read_provenance(table, r, d);
     out.push_back(d);
   }
   return out;
 }
 
-void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& demo) {
-  const std::filesystem::path tmp = dir.string() + ".tmp";
-  std::filesystem::remove_all(tmp);
-  std::filesystem::create_directories(tmp);
-  write_demonstrations_csv(tmp / "demonstrations.csv", demo.demonstrations);
+std::string to_string(DemoInterface interface) {
+  return interface == DemoInterface::kJoints ? "joints" : "feet";
+}
 
+namespace {
+
+template <typename Point>
+void count_runs(const std::vector<Point>& points, nlohmann::ordered_json& info) {
   std::set<int> sessions;
   std::set<std::pair<int, int>> runs, falls;
-  for (const auto& d : demo.demonstrations.points) {
+  for (const auto& d : points) {
     sessions.insert(d.session);
     runs.insert({d.session, d.run});
     if (std::isfinite(d.time_to_fall_s)) falls.insert({d.session, d.run});
   }
-  nlohmann::ordered_json info = nlohmann::ordered_json::object();
-  info["cycle_dir"] = demo.cycle_dir.string();
-  info["points"] = demo.demonstrations.size();
+  info["points"] = points.size();
   info["sessions"] = sessions.size();
   info["runs"] = runs.size();
   info["falls"] = falls.size();
+}
+
+const char* points_file(DemoInterface interface) {
+  return interface == DemoInterface::kJoints ? "joint_demonstrations.csv" : "demonstrations.csv";
+}
+
+}  // namespace
+
+void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& demo) {
+  const std::filesystem::path tmp = dir.string() + ".tmp";
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+  nlohmann::ordered_json info = nlohmann::ordered_json::object();
+  info["cycle_dir"] = demo.cycle_dir.string();
+  info["interface"] = to_string(demo.interface);
+  if (demo.interface == DemoInterface::kJoints) {
+    write_joint_demonstrations_csv(tmp / points_file(demo.interface), demo.joint_demonstrations);
+    count_runs(demo.joint_demonstrations, info);
+  } else {
+    write_demonstrations_csv(tmp / points_file(demo.interface), demo.demonstrations);
+    count_runs(demo.demonstrations.points, info);
+  }
   for (const auto& [key, value] : demo.info.items()) {
     if (!info.contains(key)) info[key] = value;
   }
@@ -240,13 +291,30 @@ DemoDirectory load_demo_directory(const std::filesystem::path& dir) {
     throw InputError(info_path.string() + ": needs a string \"cycle_dir\" (the cycle directory)");
   }
   demo.cycle_dir = demo.info["cycle_dir"].get<std::string>();
-  demo.demonstrations = read_demonstrations_csv(dir / "demonstrations.csv");
+  if (demo.info.contains("interface")) {
+    const auto& i = demo.info["interface"];
+    if (i == "joints") {
+      demo.interface = DemoInterface::kJoints;
+    } else if (i != "feet") {
+      throw InputError(info_path.string() + ": \"interface\" is " + i.dump() +
+                       " (expected \"feet\" or \"joints\")");
+    }
+  }
+  const auto points_path = dir / points_file(demo.interface);
+  std::size_t rows = 0;
+  if (demo.interface == DemoInterface::kJoints) {
+    demo.joint_demonstrations = read_joint_demonstrations_csv(points_path);
+    rows = demo.joint_demonstrations.size();
+  } else {
+    demo.demonstrations = read_demonstrations_csv(points_path);
+    rows = demo.demonstrations.size();
+  }
   if (demo.info.contains("points")) {
     const auto& p = demo.info["points"];
-    if (!p.is_number_unsigned() || p.get<std::size_t>() != demo.demonstrations.size()) {
+    if (!p.is_number_unsigned() || p.get<std::size_t>() != rows) {
       throw InputError(info_path.string() + ": \"points\" is " + p.dump() + " but " +
-                       (dir / "demonstrations.csv").string() + " has " +
-                       std::to_string(demo.demonstrations.size()) + " rows (truncated file?)");
+                       points_path.string() + " has " + std::to_string(rows) +
+                       " rows (truncated file?)");
     }
   }
   return demo;

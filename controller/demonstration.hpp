@@ -9,6 +9,7 @@
 
 #include "controller/foot_correction.hpp"
 #include "controller/walk_cycle.hpp"
+#include "robot/hip_correction.hpp"
 
 namespace gaitcoach {
 
@@ -27,8 +28,20 @@ struct Demonstration {
   double time_to_fall_s = kNoFall;  // from this point to the fall that ended its run
 };
 
-// The AAMAS paper's variant: the teacher's corrections as angle offsets on joints (hip roll and
-// hip pitch, the same offset on both legs), recorded with the smoothed accelerometer.
+// One point of a demonstration through the AAMAS paper's interface: the teacher's offsets on the
+// hip roll and hip pitch joints of each leg, with the same S and provenance as Demonstration.
+struct HipDemonstration {
+  int t = 0;
+  std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
+  HipCorrection correction;         // rad
+  int session = 0;
+  int run = 0;
+  double time_s = 0.0;
+  double time_to_fall_s = kNoFall;
+};
+
+// What the sensor-joint model is fitted on: a joint correction per joint group (hip roll and
+// hip pitch, the same offset on both legs), with the smoothed accelerometer.
 struct JointDemonstration {
   int t = 0;
   double acc_x = 0.0;  // smoothed AccX, m/s^2
@@ -58,29 +71,44 @@ void write_demonstrations_csv(const std::filesystem::path& path, const Demonstra
 // is not a non-negative whole number, or a negative time. With T > 0, t must also be < T.
 DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int T = 0);
 
-// joint_demonstrations.csv: t, acc_x_mps2, acc_y_mps2, hip_roll_correction_rad,
-// hip_pitch_correction_rad; the same checks.
+// A point through the AAMAS interface as the sensor-joint model takes it: each joint group's
+// offset averaged over the two legs.
+JointDemonstration joint_demonstration(const HipDemonstration& d);
+
+// joint_demonstrations.csv: t, acc_x_mps2, acc_y_mps2, left_hip_roll_rad, left_hip_pitch_rad,
+// right_hip_roll_rad, right_hip_pitch_rad, session, run, time_s, time_to_fall_s; written
+// atomically, read with the same checks as demonstrations.csv.
 void write_joint_demonstrations_csv(const std::filesystem::path& path,
-                                    const std::vector<JointDemonstration>& points);
-std::vector<JointDemonstration> read_joint_demonstrations_csv(const std::filesystem::path& path,
-                                                              int T = 0);
+                                    const std::vector<HipDemonstration>& points);
+std::vector<HipDemonstration> read_joint_demonstrations_csv(const std::filesystem::path& path,
+                                                            int T = 0);
+
+// Which handles the teacher corrected through: the RoboCup paper's foot displacements or the
+// AAMAS paper's hip joint offsets.
+enum class DemoInterface { kFeet, kJoints };
+std::string to_string(DemoInterface interface);  // "feet", "joints"
 
 // A DEMO_DIR, what `gaitcoach demonstrate` writes and `gaitcoach train` reads:
-//   demonstrations.csv  every recorded point, in recording order
-//   demo.json           {"cycle_dir": the cycle directory played (relative paths are taken
-//                        from DEMO_DIR), "points", "sessions", "runs", "falls", plus whatever
-//                        the recorder adds (teacher, seed, minutes, ...)}
+//   demonstrations.csv        every recorded point, in recording order (feet)
+//   joint_demonstrations.csv  the same, for a demonstration through the joints
+//   demo.json                 {"cycle_dir": the cycle directory played (relative paths are
+//                              taken from DEMO_DIR), "interface": "feet" or "joints" (no
+//                              "interface": feet), "points", "sessions", "runs", "falls", plus
+//                              whatever the recorder adds (teacher, seed, minutes, ...)}
 struct DemoDirectory {
-  DemonstrationSet demonstrations;
-  std::filesystem::path cycle_dir;  // as written in demo.json
+  DemoInterface interface = DemoInterface::kFeet;
+  DemonstrationSet demonstrations;                     // feet
+  std::vector<HipDemonstration> joint_demonstrations;  // joints
+  std::filesystem::path cycle_dir;                     // as written in demo.json
   nlohmann::json info = nlohmann::json::object();
 };
 
 // Writes into a temporary directory beside `dir` and renames it into place. The counts in
 // demo.json are computed from the points.
 void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& demo);
-// Throws InputError for a missing folder or file, demo.json without a string cycle_dir or
-// whose "points" disagrees with the CSV (a truncated file), and every error of the CSV reader.
+// Throws InputError for a missing folder or file, demo.json without a string cycle_dir, with an
+// unknown "interface" or whose "points" disagrees with the CSV (a truncated file), and every
+// error of the CSV reader.
 DemoDirectory load_demo_directory(const std::filesystem::path& dir);
 // The running mean's window (control cycles) the demonstrations' S was smoothed with: demo.json's
 // smoothing_window, SensorSmoother::kDefaultWindow when an older demo.json has none. Throws

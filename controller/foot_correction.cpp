@@ -1,5 +1,7 @@
 #include "controller/foot_correction.hpp"
 
+#include <algorithm>
+
 namespace gaitcoach {
 
 JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
@@ -18,6 +20,20 @@ JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
     write_leg_angles(ik.angles, side, out);
   }
   out[LHipYawPitch] = out[RHipYawPitch] = hyp;
+  return out;
+}
+
+JointArray<double> apply_hip_correction(const JointArray<double>& joints, const HipCorrection& c) {
+  if (c.is_zero()) return joints;
+  JointArray<double> out = joints;
+  const std::pair<Joint, double> offsets[] = {{LHipRoll, c.left_roll_rad},
+                                              {LHipPitch, c.left_pitch_rad},
+                                              {RHipRoll, c.right_roll_rad},
+                                              {RHipPitch, c.right_pitch_rad}};
+  for (const auto& [joint, offset] : offsets) {
+    const JointInfo& info = joint_info(joint);
+    out[joint] = std::clamp(out[joint] + offset, info.lower_rad, info.upper_rad);
+  }
   return out;
 }
 

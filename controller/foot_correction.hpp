@@ -1,6 +1,7 @@
 #pragma once
 
 #include "robot/foot_correction.hpp"
+#include "robot/hip_correction.hpp"
 #include "robot/joints.hpp"
 #include "robot/kinematics.hpp"
 
@@ -13,5 +14,10 @@ namespace gaitcoach {
 JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
                                          const JointArray<double>& joints,
                                          const FootCorrection& correction);
+
+// The AAMAS paper's joint corrections: the offsets added to the hip roll and hip pitch
+// commands, the results clamped to those joints' limits. Other joints pass through unchanged.
+JointArray<double> apply_hip_correction(const JointArray<double>& joints,
+                                        const HipCorrection& correction);
 
 }  // namespace gaitcoach

@@ -245,12 +245,30 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   log("demos/zmp: " + std::to_string(recording.runs.size()) + " runs, " +
       std::to_string(recording.falls()) + " falls, " +
       std::to_string(recording.demonstrations.size()) + " points");
+  // The same teacher through the AAMAS paper's interface, on the same seeds: hip offsets, for
+  // the sensor-joint policy.
+  BotJointTeacher joint_teacher(teacher_options, demo_spec.seed);
+  const JointDemonstrationRecording joint_recording =
+      record_joint_demonstrations(advised.cycle, factory, joint_teacher, demo_spec);
+  const auto joint_demo_dir = options.out / "demos/zmp-joints";
+  DemoDirectory joint_demo = demo_directory(
+      joint_recording, joint_teacher, demo_spec, advised.cycle.timestep_s, advised.cycle.T(),
+      relative_cycle_dir(joint_demo_dir, options.out / "cycles/zmp-advised"));
+  joint_demo.info["teacher_watch"] = demo.info["teacher_watch"];
+  save_demo_directory(joint_demo_dir, joint_demo);
+  log("demos/zmp-joints: " + std::to_string(joint_recording.runs.size()) + " runs, " +
+      std::to_string(joint_recording.falls()) + " falls, " +
+      std::to_string(joint_recording.demonstrations.size()) + " points");
+
   const auto policy_dir = options.out / "policies/zmp";
+  const JointDemoSource joints{joint_demo, joint_demo_dir};
   const TrainOutcome trained =
       train_policy(demo, demo_dir, advised, options.out / "cycles/zmp-advised", kinematics,
-                   TrainSpec{}, policy_dir);
+                   TrainSpec{}, policy_dir, &joints);
   log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
-      std::to_string(trained.selection.total) + " demonstration points");
+      std::to_string(trained.selection.total) +
+      " demonstration points; the sensor-joint model on the " +
+      std::to_string(trained.sensor_joint_points) + " joint demonstration points");
   const std::string learned = policy_dir.string();
   stage.evaluate_policy("closed-loop", advised, "zmp-closed-loop", "zmp", advised_dir, "zmp",
                         learned);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "robot/hip_correction.hpp"
+#include "teacher_bot/lean_trim.hpp"
 #include "teacher_bot/seen_trial.hpp"
 #include "teacher_bot/teacher.hpp"
 #include "teacher_bot/wiimote.hpp"
@@ -75,7 +77,21 @@ struct BotTeacherOptions {
   double lean_reference_pitch_rad = std::numeric_limits<double>::quiet_NaN();
   double gamma_mm_per_rad = kPaperGamma_mm_per_rad;
   HandOptions hands;
+  // The joints interface (BotJointTeacher, the AAMAS paper's): the lean trim bends both hips by
+  // these many radians per radian of lean, and the handles turn the hips this many radians per
+  // radian of handle roll or pitch. A hip roll or pitch offset turns the torso by as much the
+  // other way while the feet stay on the floor, so a gain of 1 is what undoes the lean seen.
+  // The AAMAS paper does not give its handles' scale. 0.2 is the feet interface's sensitivity
+  // in angle: gamma, 50 mm per radian, over the Nao's hip height of about 0.26 m. At 1 rad per
+  // rad the hands' imprecision alone (hand_noise_rad, 0.02 rad) shook the simulated Nao down
+  // in nearly every run (docs/teacher.md).
+  double lean_roll_joint_gain = 1.0;
+  double lean_pitch_joint_gain = 1.0;
+  double joint_rad_per_handle_rad = 0.2;
 };
+
+// The lean trim's part of the options.
+LeanTrimOptions lean_trim_options(const BotTeacherOptions& options);
 
 // Sets the option `name` (the names parameters() reports) to `value`; throws InputError naming
 // the option for an unknown name. The values are checked when a BotTeacher is made.
@@ -85,7 +101,8 @@ void set_bot_teacher_option(BotTeacherOptions& options, const std::string& name,
 // whose reference the options do not already hold (NaN). Returns the tilt it saw, or nullopt,
 // leaving the options as they were, when no trial walked well for any time.
 std::optional<WalkingTilt> know_walk(BotTeacherOptions& options, const SeenExecution& watched);
-// The names set_bot_teacher_option knows, in the order parameters() reports them.
+// The names set_bot_teacher_option knows, in the order parameters() reports them (the feet
+// interface's and the joints interface's).
 std::vector<std::string> bot_teacher_option_names();
 
 // The synthetic teacher's real-time corrections: the rule above gives the foot displacements it
@@ -115,12 +132,41 @@ class BotTeacher : public Teacher {
   std::optional<double> usual_pitch_rad_;
   // What the teacher perceives: {roll, pitch} deviations and {roll, pitch} rates.
   std::array<double, 4> perceived_{};
-  // The lean: {roll, pitch} averaged over lean_s, and the reference from the first seconds.
-  std::array<double, 2> lean_{};
-  std::array<double, 2> reference_sum_{};
-  int reference_samples_ = 0;
+  LeanTrim lean_trim_;
   double last_time_s_ = 0.0;
   FootCorrection wanted_;
+};
+
+// The same teacher through the AAMAS paper's interface: it holds a handle in each hand, and
+// rolling or pitching one bends that half of the robot the same way (Figure 2 there): the
+// Nunchuk's roll and pitch offset the left hip roll and hip pitch, the Wiimote's the right,
+// joint_rad_per_handle_rad radians per radian. Only the lean trim of BotTeacher's rule is there
+// (its fast part is in millimetres of foot and is refused): the torso leaning forward (pitch
+// > 0) or to its right (roll > 0) beyond the reference raises both hip pitches (rolls) by
+// lean_pitch_joint_gain (lean_roll_joint_gain) times the lean, which turns the torso back with
+// the feet planted. The same hands: reaction delay, noise, range and rate, in handle radians.
+// Deterministic for the seed of each run.
+class BotJointTeacher : public JointTeacher {
+ public:
+  // Throws InputError for a non-zero fast gain, a non-finite joint gain, a joint_rad_per_handle_rad
+  // that is not positive, and every lean and hand option BotTeacher refuses.
+  explicit BotJointTeacher(BotTeacherOptions options = {}, std::uint64_t seed = 1);
+
+  void reset(std::uint64_t seed) override;
+  HipCorrection correct(const Observation& seen, double time_s) override;
+  std::string name() const override { return "bot"; }
+  std::vector<std::pair<std::string, double>> parameters() const override;
+
+  // What the rule asked for at the last call, before the hands.
+  const HipCorrection& wanted() const { return wanted_; }
+
+ private:
+  BotTeacherOptions options_;
+  HandModel hands_;
+  LeanTrim lean_trim_;
+  double last_time_s_ = 0.0;
+  bool started_ = false;
+  HipCorrection wanted_;
 };
 
 }  // namespace gaitcoach

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "robot/foot_correction.hpp"
+#include "robot/hip_correction.hpp"
 #include "robot/observation.hpp"
 
 namespace gaitcoach {
@@ -25,6 +26,17 @@ class Teacher {
 
   virtual std::string name() const = 0;
   // Named numbers that describe the teacher, for the demonstration's log (units in the names).
+  virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
+};
+
+// The same, through the AAMAS paper's interface: the teacher's corrections are angle offsets on
+// the hip roll and hip pitch joints of each leg.
+class JointTeacher {
+ public:
+  virtual ~JointTeacher() = default;
+  virtual void reset(std::uint64_t seed) = 0;
+  virtual HipCorrection correct(const Observation& seen, double time_s) = 0;
+  virtual std::string name() const = 0;
   virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
 };
 

@@ -28,6 +28,16 @@ int run_demonstrate(const Args& args) {
   const std::filesystem::path out_dir = args.str("out");
   if (out_dir.empty()) throw InputError("--out is required: the demonstration directory to write");
   args.choice("teacher", {"bot"});
+  const bool joints = args.choice("interface", {"feet", "joints"}) == "joints";
+  if (joints) {
+    for (const char* flag : {"gamma", "teacher-gain", "teacher-deadband", "teacher-lookahead"}) {
+      if (args.has(flag)) {
+        throw InputError(std::string("--") + flag +
+                         " is the feet interface's; --interface joints has only the lean trim "
+                         "(--teacher-param lean_pitch_joint_gain=..., ...)");
+      }
+    }
+  }
 
   DemonstrateSpec spec;
   spec.sessions = static_cast<int>(args.integer("sessions", 1, 1000));
@@ -56,7 +66,12 @@ int run_demonstrate(const Args& args) {
   for (const auto& [name, value] : args.named_numbers("teacher-param")) {
     set_bot_teacher_option(teacher_options, name, value);
   }
-  BotTeacher{teacher_options};  // refuses bad options before any simulation
+  // Refuses bad options before any simulation.
+  if (joints) {
+    BotJointTeacher{teacher_options};
+  } else {
+    BotTeacher{teacher_options};
+  }
 
   const CycleDirectory cycle = load_cycle_directory(cycle_path);
   const RobotModel model = load_model(args);
@@ -91,30 +106,42 @@ int run_demonstrate(const Args& args) {
                 << "takes its lean reference from each run's first seconds\n";
     }
   }
-  BotTeacher teacher(teacher_options, spec.seed);
-
   const bool tty = isatty(STDERR_FILENO);
-  const DemonstrationRecording recording = record_demonstrations(
-      cycle.cycle, factory, teacher, kinematics, spec,
-      [&](int session, double used_s, double budget_s, std::size_t points) {
-        if (!tty) return;
-        std::cerr << "\rdemonstrate: session " << session + 1 << "/" << spec.sessions << ", "
-                  << static_cast<int>(used_s) << "/" << static_cast<int>(budget_s) << " s, "
-                  << points << " points" << std::flush;
-      });
+  const DemonstrateProgress progress = [&](int session, double used_s, double budget_s,
+                                           std::size_t points) {
+    if (!tty) return;
+    std::cerr << "\rdemonstrate: session " << session + 1 << "/" << spec.sessions << ", "
+              << static_cast<int>(used_s) << "/" << static_cast<int>(budget_s) << " s, " << points
+              << " points" << std::flush;
+  };
+  const auto cycle_dir = relative_cycle_dir(out_dir, cycle_path);
+  DemoDirectory demo;
+  std::size_t runs = 0, points = 0;
+  int fell = 0;
+  const auto keep = [&](const auto& recording, const auto& teacher) {
+    demo =
+        demo_directory(recording, teacher, spec, config.control_dt_s, cycle.cycle.T(), cycle_dir);
+    runs = recording.runs.size();
+    fell = recording.falls();
+    points = recording.demonstrations.size();
+  };
+  if (joints) {
+    BotJointTeacher teacher(teacher_options, spec.seed);
+    keep(record_joint_demonstrations(cycle.cycle, factory, teacher, spec, progress), teacher);
+  } else {
+    BotTeacher teacher(teacher_options, spec.seed);
+    keep(record_demonstrations(cycle.cycle, factory, teacher, kinematics, spec, progress), teacher);
+  }
   if (tty) std::cerr << "\n";
-
-  DemoDirectory demo = demo_directory(recording, teacher, spec, config.control_dt_s,
-                                      cycle.cycle.T(), relative_cycle_dir(out_dir, cycle_path));
   // What the teacher watched before the sessions (null: nothing; its lean reference is then
   // taken from each run's first seconds).
   demo.info["teacher_watch"] = watch_log;
   save_demo_directory(out_dir, demo);
 
-  std::cout << spec.sessions << " session(s) of " << spec.minutes
-            << " min: " << recording.runs.size() << " runs, " << recording.falls() << " falls, "
-            << recording.demonstrations.size() << " points; wrote "
-            << (out_dir / "demonstrations.csv").string() << "\n";
+  std::cout << spec.sessions << " session(s) of " << spec.minutes << " min: " << runs << " runs, "
+            << fell << " falls, " << points << " points; wrote "
+            << (out_dir / (joints ? "joint_demonstrations.csv" : "demonstrations.csv")).string()
+            << "\n";
   return 0;
 }
 
@@ -125,7 +152,8 @@ Command demonstrate_command() {
   c.name = "demonstrate";
   c.summary = "record the teacher's real-time corrections on a walk cycle (phase 3)";
   c.usage =
-      "--cycle DIR --teacher bot --minutes M --seed S --out DEMO_DIR [--sessions N] [--watch N]";
+      "--cycle DIR --teacher bot --minutes M --seed S --out DEMO_DIR [--sessions N] [--watch N] "
+      "[--interface feet|joints]";
   c.description =
       "The synthetic teacher first watches --watch runs of the cycle uncorrected, to know how\n"
       "the walk looks going well. Then the cycle plays on the simulated Nao while the teacher\n"
@@ -134,9 +162,19 @@ Command demonstrate_command() {
       "the correction is applied to the feet through FK/IK and recorded with the smoothed\n"
       "accelerometer as <t, S, C>. A fall, or the end of the field, ends a run; the session goes\n"
       "on with a fresh robot on the next seed until its simulated minutes are used. Writes\n"
-      "DEMO_DIR/demonstrations.csv and DEMO_DIR/demo.json.";
+      "DEMO_DIR/demonstrations.csv and DEMO_DIR/demo.json.\n"
+      "\n"
+      "With --interface joints the handles work as in the AAMAS paper: rolling or pitching one\n"
+      "bends that half of the robot (the Nunchuk the left hip roll and pitch, the Wiimote the\n"
+      "right), and the teacher's lean trim bends both hips against the lean. The offsets are\n"
+      "added to the hip commands and recorded in DEMO_DIR/joint_demonstrations.csv, for\n"
+      "`gaitcoach train --joint-demos`.";
   c.flags = {{"cycle", "DIR", "cycle directory to play (from capture, or advised)", ""},
              {"teacher", "NAME", "who corrects: bot (the synthetic teacher)", "bot"},
+             {"interface", "NAME",
+              "what the handles move: feet (the RoboCup paper's foot displacements) or joints "
+              "(the AAMAS paper's hip roll and pitch offsets)",
+              "feet"},
              {"sessions", "N", "demonstration sessions", "2"},
              {"minutes", "M", "simulated minutes of each session", "18"},
              {"course", "M", "metres of field: a run that gets there ends", "11.3"},

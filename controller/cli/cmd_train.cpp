@@ -1,5 +1,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
@@ -47,8 +48,14 @@ int run_train(const Args& args) {
   TrainSpec spec;
   spec.selection = selection;
   spec.select = select;
-  const TrainOutcome trained =
-      train_policy(demo, demo_dir, cycle, cycle_dir, kinematics, spec, out_dir);
+  const std::filesystem::path joint_dir = args.maybe("joint-demos").value_or("");
+  std::optional<DemoDirectory> joint_demo;
+  if (!joint_dir.empty()) joint_demo = load_demo_directory(joint_dir);
+  const std::optional<JointDemoSource> joints =
+      joint_demo ? std::optional<JointDemoSource>(JointDemoSource{*joint_demo, joint_dir})
+                 : std::nullopt;
+  const TrainOutcome trained = train_policy(demo, demo_dir, cycle, cycle_dir, kinematics, spec,
+                                            out_dir, joints ? &*joints : nullptr);
 
   const auto& r = trained.selection;
   std::cout << "selected " << r.kept << " of " << r.total << " demonstration points";
@@ -58,8 +65,11 @@ int run_train(const Args& args) {
               << " at a run's end, " << r.no_recovery << " without recovery)";
   }
   std::cout << "\nLWR policy over T = " << trained.T << " cycle positions"
-            << (trained.regularised ? ", covariance regularised" : "") << "; wrote "
-            << out_dir.string() << "\n";
+            << (trained.regularised ? ", covariance regularised" : "") << "; sensor-joint model on "
+            << trained.sensor_joint_points << " points "
+            << (trained.sensor_joint_from_joints ? "of the joint demonstrations"
+                                                 : "of the foot demonstrations through FK/IK")
+            << "; wrote " << out_dir.string() << "\n";
   return 0;
 }
 
@@ -69,7 +79,7 @@ Command train_command() {
   Command c;
   c.name = "train";
   c.summary = "select good demonstrations and fit the LWR correction policy";
-  c.usage = "--demos DEMO_DIR --out POLICY_DIR";
+  c.usage = "--demos DEMO_DIR --out POLICY_DIR [--joint-demos JOINT_DEMO_DIR]";
   c.description =
       "Reads DEMO_DIR (demonstrations.csv and demo.json, which names the cycle directory whose\n"
       "sensor model mu(t), sigma(t) the demonstrations were recorded against), keeps the points\n"
@@ -77,7 +87,9 @@ Command train_command() {
       "fall (docs in controller/demonstration.hpp), and fits locally weighted regression with a\n"
       "Gaussian kernel over them. Writes POLICY_DIR/policy.json (covariance, counts, selection)\n"
       "and POLICY_DIR/demonstrations.csv (the points kept), and the AAMAS paper's sensor-joint\n"
-      "model fitted on every point in joint space (POLICY_DIR/sensor_joint.json).";
+      "model fitted on every point in joint space (POLICY_DIR/sensor_joint.json): on the\n"
+      "hip offsets of --joint-demos (demonstrate --interface joints) when given, else on the\n"
+      "foot demonstrations turned into hip changes through FK/IK.";
   c.flags = {
       {"demos", "DEMO_DIR", "demonstration directory", ""},
       {"out", "POLICY_DIR", "policy directory to write", ""},
@@ -86,6 +98,10 @@ Command train_command() {
       {"min-deviation", "SIGMAS", "keep only corrections given this far off the stable walk", "1"},
       {"no-fall-seconds", "S", "drop corrections this close before a fall", "1"},
       {"keep-all", "", "fit on every demonstration point, without selection", ""},
+      {"joint-demos", "DIR",
+       "demonstrations through the joints (demonstrate --interface joints) to fit the "
+       "sensor-joint model on; S smoothed as in DEMO_DIR",
+       ""},
   };
   append(c.flags, model_flags());
   c.run = run_train;

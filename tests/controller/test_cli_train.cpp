@@ -141,6 +141,93 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   EXPECT_EQ(sj.points, 80u);
 }
 
+// A demonstration directory through the joints beside make_demos' cycle: at AccX 1.0 the
+// teacher raised both hip pitches by 0.1 and 0.3 rad (mean 0.2), at AccX -1.0 lowered them.
+std::filesystem::path make_joint_demos(const std::filesystem::path& base, int smoothing_window = 7,
+                                       int t_max = 9) {
+  DemoDirectory demo;
+  demo.interface = DemoInterface::kJoints;
+  demo.cycle_dir = "../cycle";
+  demo.info["smoothing_window"] = smoothing_window;
+  for (int k = 0; k < 20; ++k) {
+    HipDemonstration d;
+    d.t = k % (t_max + 1);
+    d.time_s = 0.02 * k;
+    const bool up = k % 2 == 0;
+    d.sensors = {up ? 1.0 : -1.0, 0.0};
+    d.correction = up ? HipCorrection{0.0, 0.1, 0.0, 0.3} : HipCorrection{0.0, -0.1, 0.0, -0.3};
+    demo.joint_demonstrations.push_back(d);
+  }
+  save_demo_directory(base / "joint-demos", demo);
+  return base / "joint-demos";
+}
+
+TEST(CliTrain, TheSensorJointModelLearnsFromJointDemonstrationsWhenGiven) {
+  const auto base = testing::temp_dir("cli-train-joints");
+  const auto demos = make_demos(base);
+  const auto joints = make_joint_demos(base);
+  const auto r =
+      testing::run_gaitcoach("train --demos '" + demos.string() + "' --joint-demos '" +
+                             joints.string() + "' --out '" + (base / "policy").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sensor-joint model on 20 points of the joint demonstrations"),
+            std::string::npos)
+      << r.out;
+  const SensorJointModel sj = load_sensor_joint_model(base / "policy" / "sensor_joint.json");
+  EXPECT_EQ(sj.points, 20u);
+  EXPECT_NEAR(sj.hip_pitch.correction_rad(1.0), 0.2, 1e-12);
+  EXPECT_NEAR(sj.hip_pitch.correction_rad(-1.0), -0.2, 1e-12);
+  EXPECT_EQ(sj.hip_roll.correction_rad(0.0), 0.0);
+  const nlohmann::json info = load_policy_info(base / "policy");
+  EXPECT_NE(info["sensor_joint_from"].get<std::string>().find("joint demonstrations"),
+            std::string::npos)
+      << info.dump();
+  // The LWR policy is still the foot demonstrations'.
+  EXPECT_EQ(info["selection_counts"]["total"], 80);
+
+  // Without them, the feet through FK/IK, and policy.json says so.
+  ASSERT_EQ(testing::run_gaitcoach("train --demos '" + demos.string() + "' --out '" +
+                                   (base / "feet-policy").string() + "'")
+                .status,
+            0);
+  EXPECT_EQ(load_policy_info(base / "feet-policy")["sensor_joint_from"],
+            "the foot demonstrations through FK/IK");
+}
+
+TEST(CliTrain, JointDemonstrationsInTheWrongPlaceOrOfAnotherWalkAreRefused) {
+  const auto base = testing::temp_dir("cli-train-joints-bad");
+  const auto demos = make_demos(base);
+  const auto joints = make_joint_demos(base);
+  const auto train = [&](const std::string& args, const std::string& out) {
+    return testing::run_gaitcoach("train " + args + " --out '" + (base / out).string() + "'");
+  };
+  const auto expect_refused = [&](const testing::RunResult& r, const std::string& out,
+                                  const std::string& mentions) {
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(base / out));
+  };
+  // Joint demonstrations given as the foot ones, and the other way round.
+  expect_refused(train("--demos '" + joints.string() + "'", "p1"), "p1", "--joint-demos");
+  expect_refused(
+      train("--demos '" + demos.string() + "' --joint-demos '" + demos.string() + "'", "p2"), "p2",
+      "foot demonstrations");
+  // S smoothed over another window than the foot demonstrations'.
+  const auto other_window = make_joint_demos(base / "w", 5);
+  expect_refused(
+      train("--demos '" + demos.string() + "' --joint-demos '" + other_window.string() + "'", "p3"),
+      "p3", "over 5 control cycles");
+  // Recorded on a longer cycle: a t beyond this one's T = 10.
+  const auto longer = make_joint_demos(base / "t", 7, 12);
+  expect_refused(
+      train("--demos '" + demos.string() + "' --joint-demos '" + longer.string() + "'", "p4"), "p4",
+      "joint_demonstrations.csv");
+  expect_refused(
+      train("--demos '" + demos.string() + "' --joint-demos '" + (base / "none").string() + "'",
+            "p5"),
+      "p5", "none");
+}
+
 TEST(CliTrain, BadInputIsOneSentenceAndExitStatus2) {
   const auto base = testing::temp_dir("cli-train-bad");
   auto r = testing::run_gaitcoach("train --demos '" + (base / "none").string() + "' --out '" +

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -226,6 +227,74 @@ TEST(Demonstrate, IsDeterministicForASeed) {
   EXPECT_TRUE(corrected);
 }
 
+// Gives hip offsets that depend on what it saw and when.
+class ScriptedJointTeacher : public JointTeacher {
+ public:
+  void reset(std::uint64_t seed) override { resets.push_back(seed); }
+  HipCorrection correct(const Observation& seen, double time_s) override {
+    return {0.1 * time_s, -0.05, seen.torso_position_m.x(), 0.02};
+  }
+  std::string name() const override { return "scripted"; }
+  std::vector<std::uint64_t> resets;
+};
+
+TEST(Demonstrate, ThroughTheJointsTheTeachersHipOffsetsAreAddedAndRecorded) {
+  FakeLog log, feet_log;
+  ScriptedJointTeacher teacher;
+  const WalkCycle cycle = tiny_cycle();
+  const auto rec =
+      record_joint_demonstrations(cycle, fake_factory(log, 26), teacher, spec_for(0.99 / 60.0));
+  // The same runs as through the feet: seeds, falls, points, S.
+  ScriptedTeacher feet_teacher;
+  const auto feet = record_demonstrations(cycle, fake_factory(feet_log, 26), feet_teacher,
+                                          kinematics(), spec_for(0.99 / 60.0));
+  ASSERT_EQ(rec.runs.size(), 2u);
+  ASSERT_EQ(rec.demonstrations.size(), 50u);
+  EXPECT_EQ(rec.falls(), 2);
+  EXPECT_EQ(log.seeds, feet_log.seeds);
+  EXPECT_EQ(teacher.resets, log.seeds);
+  for (std::size_t i = 0; i < rec.demonstrations.size(); ++i) {
+    const HipDemonstration& d = rec.demonstrations[i];
+    const Demonstration& f = feet.demonstrations.points[i];
+    const int run = static_cast<int>(i / 25), k = static_cast<int>(i % 25);
+    EXPECT_EQ(d.t, f.t);
+    EXPECT_EQ(d.run, run);
+    EXPECT_EQ(d.sensors, f.sensors);
+    EXPECT_EQ(d.time_s, f.time_s);
+    EXPECT_EQ(d.time_to_fall_s, f.time_to_fall_s);
+    EXPECT_NEAR(d.correction.left_roll_rad, 0.1 * d.time_s, 1e-12);
+    EXPECT_EQ(d.correction.left_pitch_rad, -0.05);
+    EXPECT_NEAR(d.correction.right_roll_rad, 0.1 * d.time_s, 1e-9);  // the torso's x
+    // The robot was told wc(t) with the offsets on the four hip joints, nothing else changed.
+    const JointArray<double> wc = cycle.at(d.t);
+    const auto& told = log.written[run][k];
+    for (const auto& info : joint_table()) {
+      const Joint j = info.joint;
+      const bool hip = j == LHipRoll || j == LHipPitch || j == RHipRoll || j == RHipPitch;
+      double offset = 0.0;
+      if (j == LHipRoll) offset = d.correction.left_roll_rad;
+      if (j == LHipPitch) offset = d.correction.left_pitch_rad;
+      if (j == RHipRoll) offset = d.correction.right_roll_rad;
+      if (j == RHipPitch) offset = d.correction.right_pitch_rad;
+      EXPECT_NEAR(told[j], hip ? std::clamp(wc[j] + offset, info.lower_rad, info.upper_rad) : wc[j],
+                  1e-12)
+          << joint_name(j);
+    }
+  }
+  EXPECT_EQ(rec.runs[0].points, 25);
+}
+
+TEST(Demonstrate, HipOffsetsStayWithinTheJointsLimits) {
+  const JointArray<double> q = tiny_cycle().at(0);
+  const JointArray<double> out = apply_hip_correction(q, {10.0, -10.0, -10.0, 10.0});
+  EXPECT_EQ(out[LHipRoll], joint_info(LHipRoll).upper_rad);
+  EXPECT_EQ(out[LHipPitch], joint_info(LHipPitch).lower_rad);
+  EXPECT_EQ(out[RHipRoll], joint_info(RHipRoll).lower_rad);
+  EXPECT_EQ(out[RHipPitch], joint_info(RHipPitch).upper_rad);
+  for (Joint j : {LKneePitch, RAnklePitch, LAnkleRoll, LShoulderRoll}) EXPECT_EQ(out[j], q[j]);
+  EXPECT_EQ(apply_hip_correction(q, {}), q);
+}
+
 TEST(Demonstrate, RefusesAnEmptyCycleOrABadSpec) {
   FakeLog log;
   ScriptedTeacher teacher;
@@ -278,6 +347,40 @@ TEST(CliDemonstrate, WritesADemonstrationDirectory) {
       << demo.info["teacher_parameters"].dump();
   EXPECT_EQ(demo.info["points"], demo.demonstrations.size());
   EXPECT_TRUE(demo.info.contains("run_log"));
+  EXPECT_EQ(demo.info["interface"], "feet");
+
+  // Through the joints (the AAMAS interface): hip offsets, in their own file.
+  const auto joints = testing::run_gaitcoach(
+      "demonstrate --interface joints --cycle " + (dir / "cycle").string() +
+      " --minutes 0.05 --sessions 1 --seed 3 --watch 1 --teacher-param lean_pitch_joint_gain=0.5 "
+      "--out " +
+      (dir / "joint-demo").string());
+  ASSERT_EQ(joints.status, 0) << joints.err;
+  EXPECT_THAT(joints.out, ::testing::HasSubstr("joint_demonstrations.csv"));
+  const DemoDirectory joint_demo = load_demo_directory(dir / "joint-demo");
+  EXPECT_EQ(joint_demo.interface, DemoInterface::kJoints);
+  EXPECT_EQ(joint_demo.info["interface"], "joints");
+  EXPECT_GT(joint_demo.joint_demonstrations.size(), 50u);
+  EXPECT_TRUE(joint_demo.demonstrations.points.empty());
+  EXPECT_EQ(joint_demo.info["points"], joint_demo.joint_demonstrations.size());
+  EXPECT_EQ(joint_demo.info["teacher_parameters"]["lean_pitch_joint_gain"], 0.5);
+  EXPECT_FALSE(joint_demo.info["teacher_parameters"].contains("gamma_mm_per_rad"));
+  EXPECT_FALSE(fs::exists(dir / "joint-demo" / "demonstrations.csv"));
+  // The feet interface's flags mean nothing there and are refused, as is a fast gain.
+  for (const std::string flag :
+       {"--gamma 40", "--teacher-gain 100", "--teacher-param pitch_gain_mm_per_rad=100"}) {
+    const auto bad = testing::run_gaitcoach("demonstrate --interface joints --cycle " +
+                                            (dir / "cycle").string() + " " + flag + " --out " +
+                                            (dir / "nothing").string());
+    EXPECT_EQ(bad.status, 2) << flag;
+    EXPECT_THAT(bad.err, ::testing::StartsWith("error:")) << flag;
+    EXPECT_FALSE(fs::exists(dir / "nothing")) << flag;
+  }
+  const auto unknown =
+      testing::run_gaitcoach("demonstrate --interface hands --cycle " + (dir / "cycle").string() +
+                             " --out " + (dir / "nothing").string());
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.err, ::testing::HasSubstr("hands"));
 
   const auto missing =
       testing::run_gaitcoach("demonstrate --minutes 1 --out " + (dir / "nothing").string());

@@ -111,15 +111,93 @@ TEST(Demonstrations, BadCellsAreNamedByFileLineAndColumn) {
             std::string::npos);
 }
 
-TEST(Demonstrations, JointDemonstrationCsvRoundTrip) {
+TEST(Demonstrations, JointDemonstrationCsvRoundTripIsExactAndBadCellsAreNamed) {
   const auto dir = testing::temp_dir("joint-demo-csv");
-  std::vector<JointDemonstration> points{{3, 0.5, -0.25, 0.01, -0.02}, {0, -9.5, 19.0, 0, 1e-9}};
+  HipDemonstration a;
+  a.t = 3;
+  a.sensors = {0.5, -0.25};
+  a.correction = {0.01, -0.02, 0.03, 1e-9};
+  a.session = 1;
+  a.run = 4;
+  a.time_s = 2.5;
+  a.time_to_fall_s = 0.75;
+  HipDemonstration b;
+  b.sensors = {-9.5, 19.0};
+  std::vector<HipDemonstration> points{a, b};
   write_joint_demonstrations_csv(dir / "j.csv", points);
   const auto back = read_joint_demonstrations_csv(dir / "j.csv");
   ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[1].acc_y, 19.0);
-  EXPECT_EQ(back[0].hip_pitch_correction_rad, -0.02);
-  EXPECT_THROW(read_joint_demonstrations_csv(dir / "j.csv", 2), InputError);  // t = 3 >= T
+  EXPECT_EQ(back[0].t, 3);
+  EXPECT_EQ(back[0].correction.as_array(), a.correction.as_array());
+  EXPECT_EQ(back[0].session, 1);
+  EXPECT_EQ(back[0].run, 4);
+  EXPECT_EQ(back[0].time_s, 2.5);
+  EXPECT_EQ(back[0].time_to_fall_s, 0.75);
+  EXPECT_EQ(back[1].sensors[1], 19.0);
+  EXPECT_EQ(back[1].time_to_fall_s, kNoFall);
+  const auto t_error = error_of([&] { read_joint_demonstrations_csv(dir / "j.csv", 2); });
+  EXPECT_NE(t_error.find("j.csv:2: column 't'"), std::string::npos) << t_error;  // t = 3 >= T
+
+  std::ofstream(dir / "bad.csv")
+      << "t,acc_x_mps2,acc_y_mps2,left_hip_roll_rad,left_hip_pitch_rad,right_hip_roll_rad,"
+         "right_hip_pitch_rad,session,run,time_s,time_to_fall_s\n"
+      << "1,0.1,0.2,0,0,0,0,0,0,0,inf\n"
+      << "1,0.1,0.2,0,nan,0,0,0,0,0.02,inf\n";
+  const auto cell_error = error_of([&] { read_joint_demonstrations_csv(dir / "bad.csv"); });
+  EXPECT_NE(cell_error.find("bad.csv:3: column 'left_hip_pitch_rad'"), std::string::npos)
+      << cell_error;
+}
+
+TEST(Demonstrations, AJointPointIsFittedOnTheMeanOfTheTwoLegs) {
+  HipDemonstration d;
+  d.t = 7;
+  d.sensors = {1.5, -0.5};
+  d.correction = {0.02, -0.04, 0.06, -0.08};
+  const JointDemonstration j = joint_demonstration(d);
+  EXPECT_EQ(j.t, 7);
+  EXPECT_EQ(j.acc_x, 1.5);
+  EXPECT_EQ(j.acc_y, -0.5);
+  EXPECT_DOUBLE_EQ(j.hip_roll_correction_rad, 0.04);
+  EXPECT_DOUBLE_EQ(j.hip_pitch_correction_rad, -0.06);
+}
+
+TEST(Demonstrations, AJointDemoDirectoryRoundTripsAndAnUnknownInterfaceIsRefused) {
+  const auto dir = testing::temp_dir("joint-demo-dir");
+  DemoDirectory demo;
+  demo.interface = DemoInterface::kJoints;
+  demo.cycle_dir = "../cycle";
+  for (int run = 0; run < 3; ++run) {
+    HipDemonstration d;
+    d.run = run;
+    d.t = run;
+    d.correction.left_pitch_rad = 0.01 * run;
+    if (run == 2) d.time_to_fall_s = 0.5;
+    demo.joint_demonstrations.push_back(d);
+  }
+  save_demo_directory(dir / "demo", demo);
+  EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "joint_demonstrations.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "demo" / "demonstrations.csv"));
+  const DemoDirectory back = load_demo_directory(dir / "demo");
+  EXPECT_EQ(back.interface, DemoInterface::kJoints);
+  ASSERT_EQ(back.joint_demonstrations.size(), 3u);
+  EXPECT_EQ(back.joint_demonstrations[2].correction.left_pitch_rad, 0.02);
+  EXPECT_EQ(back.info["runs"], 3);
+  EXPECT_EQ(back.info["falls"], 1);
+
+  nlohmann::json info = back.info;
+  info["interface"] = "hands";
+  std::ofstream(dir / "demo" / "demo.json") << info.dump();
+  const auto e = error_of([&] { load_demo_directory(dir / "demo"); });
+  EXPECT_NE(e.find("\"interface\" is \"hands\""), std::string::npos) << e;
+  // A directory from before interfaces were recorded is of the feet.
+  DemoDirectory old;
+  old.cycle_dir = "../cycle";
+  old.demonstrations.points.resize(2);
+  save_demo_directory(dir / "old", old);
+  nlohmann::json old_info = nlohmann::json::parse(std::ifstream(dir / "old" / "demo.json"));
+  old_info.erase("interface");
+  std::ofstream(dir / "old" / "demo.json") << old_info.dump();
+  EXPECT_EQ(load_demo_directory(dir / "old").interface, DemoInterface::kFeet);
 }
 
 TEST(Demonstrations, MarkFallGivesEachPointOfTheRunItsTimeToTheFall) {

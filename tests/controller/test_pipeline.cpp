@@ -5,6 +5,8 @@
 #include <set>
 
 #include "controller/advice.hpp"
+#include "controller/demonstration.hpp"
+#include "controller/sensor_joint_policy.hpp"
 #include "controller/walk_cycle.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -92,6 +94,18 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
   EXPECT_EQ(policy["policy"], "lwr");
   EXPECT_GT(policy["selection_counts"]["total"].get<int>(), 1000);  // a minute at 50 Hz
   EXPECT_TRUE(std::filesystem::exists(dir / "run/policies/zmp/sensor_joint.json"));
+  // The same teacher through the joints, on the same seeds, for the sensor-joint policy.
+  const DemoDirectory joints = load_demo_directory(dir / "run/demos/zmp-joints");
+  EXPECT_EQ(joints.interface, DemoInterface::kJoints);
+  EXPECT_EQ(joints.info["seed"], demo["seed"]);
+  EXPECT_EQ(joints.info["teacher_parameters"]["lean_reference_pitch_rad"],
+            demo["teacher_parameters"]["lean_reference_pitch_rad"]);
+  EXPECT_GT(joints.joint_demonstrations.size(), 1000u);
+  EXPECT_EQ(load_sensor_joint_model(dir / "run/policies/zmp/sensor_joint.json").points,
+            joints.joint_demonstrations.size());
+  EXPECT_NE(policy["sensor_joint_from"].get<std::string>().find("demos/zmp-joints"),
+            std::string::npos)
+      << policy["sensor_joint_from"];
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,10 @@ Observation tilted(double t, double roll_rad, double pitch_rad) {
 
 // `upright_s` seconds upright (the teacher learns how the robot usually looks), then `scene(t)`
 // for `scene_s`; returns the teacher's corrections during the scene.
-std::vector<std::pair<double, FootCorrection>> watch_for(
-    BotTeacher& teacher, double upright_s, double scene_s,
-    const std::function<Observation(double)>& scene) {
-  std::vector<std::pair<double, FootCorrection>> out;
+template <typename Teacher>
+auto watch_for(Teacher& teacher, double upright_s, double scene_s,
+               const std::function<Observation(double)>& scene) {
+  std::vector<std::pair<double, decltype(teacher.correct(Observation{}, 0.0))>> out;
   const int before = static_cast<int>(std::lround(upright_s / kDt_s));
   for (int k = 0; k < before; ++k) teacher.correct(upright(k * kDt_s), k * kDt_s);
   for (int k = 0; k * kDt_s <= scene_s + 1e-9; ++k) {
@@ -48,8 +49,8 @@ std::vector<std::pair<double, FootCorrection>> watch_for(
   return out;
 }
 
-std::vector<std::pair<double, FootCorrection>> watch(
-    BotTeacher& teacher, const std::function<Observation(double)>& scene) {
+template <typename Teacher>
+auto watch(Teacher& teacher, const std::function<Observation(double)>& scene) {
   return watch_for(teacher, 2.0, 1.0, scene);
 }
 
@@ -293,18 +294,26 @@ TEST(BotTeacher, OptionsAreSetByTheirLoggedNames) {
   EXPECT_TRUE(std::isnan(o.lean_reference_pitch_rad));
   set_bot_teacher_option(o, "lean_reference_pitch_rad", -0.05);
   set_bot_teacher_option(o, "lean_reference_roll_rad", 0.01);
-  // Every name parameters() logs can be set, and only that option changes.
-  const auto logged = BotTeacher(o, 1).parameters();
-  ASSERT_EQ(logged.size(), bot_teacher_option_names().size());
-  for (std::size_t i = 0; i < logged.size(); ++i) {
-    BotTeacherOptions copy = o;
-    set_bot_teacher_option(copy, logged[i].first, logged[i].second + 0.5);
-    const auto changed = BotTeacher(copy, 1).parameters();
-    for (std::size_t k = 0; k < logged.size(); ++k) {
-      EXPECT_EQ(changed[k].second, logged[k].second + (k == i ? 0.5 : 0.0))
-          << "setting " << logged[i].first << ": " << logged[k].first;
+  // Every name either teacher logs can be set, and only that option changes; between them
+  // they log every name there is.
+  std::set<std::string> names;
+  const auto check = [&](const auto& make) {
+    const auto logged = make(o).parameters();
+    for (std::size_t i = 0; i < logged.size(); ++i) {
+      names.insert(logged[i].first);
+      BotTeacherOptions copy = o;
+      set_bot_teacher_option(copy, logged[i].first, logged[i].second + 0.5);
+      const auto changed = make(copy).parameters();
+      for (std::size_t k = 0; k < logged.size(); ++k) {
+        EXPECT_EQ(changed[k].second, logged[k].second + (k == i ? 0.5 : 0.0))
+            << "setting " << logged[i].first << ": " << logged[k].first;
+      }
     }
-  }
+  };
+  check([](const BotTeacherOptions& options) { return BotTeacher(options, 1); });
+  check([](const BotTeacherOptions& options) { return BotJointTeacher(options, 1); });
+  const auto all = bot_teacher_option_names();
+  EXPECT_EQ(names, std::set<std::string>(all.begin(), all.end()));
   try {
     set_bot_teacher_option(o, "lean_gain", 1.0);
     FAIL();
@@ -366,6 +375,124 @@ TEST(BotTeacher, DescribesItselfAndRefusesBadOptions) {
   bad = {};
   bad.lean_reference_pitch_rad = std::numeric_limits<double>::infinity();
   EXPECT_THROW(BotTeacher{bad}, InputError);
+}
+
+// The joints interface: the lean trim with steady hands.
+BotTeacherOptions trimming_joint_teacher() {
+  BotTeacherOptions o;
+  o.hands.noise_rad = 0.0;
+  return o;
+}
+
+TEST(BotJointTeacher, BendsBothHipsAgainstALean) {
+  struct Case {
+    const char* what;
+    double roll_rad, pitch_rad;
+    double hip_roll_rad, hip_pitch_rad;  // both legs
+  };
+  BotTeacherOptions o = trimming_joint_teacher();
+  o.lean_pitch_joint_gain = 0.8;
+  o.lean_roll_joint_gain = 1.5;
+  const double lean_rad = 0.03;
+  // A hip pitch (roll) raised with the foot planted turns the torso back about Y (X).
+  const Case cases[] = {{"leaning forward", 0.0, lean_rad, 0.0, 0.8 * lean_rad},
+                        {"leaning back", 0.0, -lean_rad, 0.0, -0.8 * lean_rad},
+                        {"leaning right", lean_rad, 0.0, 1.5 * lean_rad, 0.0},
+                        {"leaning left", -lean_rad, 0.0, -1.5 * lean_rad, 0.0}};
+  for (const Case& c : cases) {
+    BotJointTeacher teacher(o, 1);
+    const auto seen = watch_for(teacher, o.lean_reference_end_s + 1.0, 5.0 * o.lean_s,
+                                [&](double t) { return tilted(t, c.roll_rad, c.pitch_rad); });
+    const HipCorrection last = seen.back().second;
+    const double tolerance_rad =
+        0.02 * std::max(std::abs(c.hip_roll_rad), std::abs(c.hip_pitch_rad));
+    EXPECT_NEAR(last.left_roll_rad, c.hip_roll_rad, tolerance_rad) << c.what;
+    EXPECT_NEAR(last.right_roll_rad, c.hip_roll_rad, tolerance_rad) << c.what;
+    EXPECT_NEAR(last.left_pitch_rad, c.hip_pitch_rad, tolerance_rad) << c.what;
+    EXPECT_NEAR(last.right_pitch_rad, c.hip_pitch_rad, tolerance_rad) << c.what;
+    // Upright before the lean: nothing.
+    EXPECT_TRUE(seen.front().second.is_zero()) << c.what;
+  }
+}
+
+TEST(BotJointTeacher, TheHandlesReachAndNoiseAreInHandleRadians) {
+  BotTeacherOptions o = trimming_joint_teacher();
+  o.lean_pitch_joint_gain = 2.0;
+  o.hands.range_rad = 0.6;
+  // Each hip radian takes two radians of handle: the reach of 0.6 rad is 0.3 rad of hip.
+  o.joint_rad_per_handle_rad = 0.5;
+  BotJointTeacher teacher(o, 1);
+  const auto seen = watch_for(teacher, o.lean_reference_end_s + 1.0, 5.0,
+                              [](double t) { return tilted(t, 0.0, 0.25); });
+  EXPECT_NEAR(teacher.wanted().left_pitch_rad, 0.5, 0.01);  // what the rule asked for
+  EXPECT_NEAR(seen.back().second.left_pitch_rad, 0.3, 1e-9);
+  EXPECT_NEAR(seen.back().second.right_pitch_rad, 0.3, 1e-9);
+
+  // Noisy hands: the same noise in handle radians is half as much hip with this scale.
+  const auto spread = [](double scale) {
+    BotTeacherOptions noisy;
+    noisy.joint_rad_per_handle_rad = scale;
+    BotJointTeacher t(noisy, 3);
+    double ss = 0.0;
+    int n = 0;
+    for (int k = 0; k < 5000; ++k) {
+      const double c = t.correct(upright(k * kDt_s), k * kDt_s).left_roll_rad;
+      ss += c * c;
+      ++n;
+    }
+    return std::sqrt(ss / n);
+  };
+  EXPECT_NEAR(spread(0.5) / spread(1.0), 0.5, 1e-9);
+}
+
+TEST(BotJointTeacher, IsDeterministicDescribesItselfAndRefusesBadOptions) {
+  auto run = [](BotJointTeacher& teacher) {
+    std::vector<double> v;
+    for (const auto& [t, c] : watch(teacher, [](double t) { return tilted(t, 0.1, 0.05); })) {
+      for (double x : c.as_array()) v.push_back(x);
+    }
+    return v;
+  };
+  BotJointTeacher a(BotTeacherOptions{}, 5), b(BotTeacherOptions{}, 5), c(BotTeacherOptions{}, 6);
+  const auto first = run(a);
+  EXPECT_EQ(first, run(b));
+  EXPECT_NE(first, run(c));
+  a.reset(5);
+  EXPECT_EQ(first, run(a));
+
+  EXPECT_EQ(a.name(), "bot");
+  std::set<std::string> logged;
+  for (const auto& [name, value] : a.parameters()) logged.insert(name);
+  EXPECT_TRUE(logged.count("lean_pitch_joint_gain"));
+  EXPECT_TRUE(logged.count("hand_noise_rad"));
+  EXPECT_FALSE(logged.count("gamma_mm_per_rad"));  // the feet interface's
+  for (const auto& [name, value] : BotTeacher().parameters()) {
+    EXPECT_NE(name, "lean_pitch_joint_gain");
+  }
+
+  const auto refused = [](BotTeacherOptions bad, const std::string& mentions) {
+    try {
+      BotJointTeacher{bad};
+      ADD_FAILURE() << "accepted; expected a refusal naming " << mentions;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(mentions), std::string::npos) << e.what();
+    }
+  };
+  BotTeacherOptions bad;
+  bad.pitch_gain_mm_per_rad = 260.0;  // the fast part, in mm of foot
+  refused(bad, "pitch_gain_mm_per_rad");
+  bad = {};
+  bad.lean_roll_joint_gain = std::numeric_limits<double>::infinity();
+  refused(bad, "joint lean gains");
+  bad = {};
+  bad.joint_rad_per_handle_rad = 0.0;
+  refused(bad, "joint_rad_per_handle_rad");
+  bad = {};
+  bad.lean_s = 0;
+  refused(bad, "lean_s");
+  bad = {};
+  bad.hands.range_rad = 0;
+  EXPECT_THROW(BotJointTeacher{bad}, InputError);
 }
 
 }  // namespace
