@@ -117,24 +117,27 @@ int falls(const std::vector<DemonstrationRun>& runs) {
   return n;
 }
 
-DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
-                                             Teacher& teacher, const NaoKinematics& kinematics,
-                                             const DemonstrateSpec& spec,
-                                             const DemonstrateProgress& progress) {
+namespace {
+
+// Both interfaces' recordings: the teacher's correction applied to the cycle's command by
+// apply(q, correction) and recorded as a Point with t, S and where it came from.
+template <typename Point, typename AnyTeacher, typename Apply>
+std::vector<DemonstrationRun> record_sessions(const WalkCycle& cycle, const RobotFactory& factory,
+                                              AnyTeacher& teacher, const DemonstrateSpec& spec,
+                                              const DemonstrateProgress& progress,
+                                              std::vector<Point>& points, Apply&& apply) {
   check_spec(cycle, spec);
-  DemonstrationRecording recording;
-  auto& points = recording.demonstrations.points;
-  recording.runs = run_sessions(
+  return run_sessions(
       factory, spec, progress, [&] { return points.size(); },
       [&](ObservedRobot& robot, const DemonstrationRun& r, double remaining_s, bool& session_over) {
         teacher.reset(r.seed);
         return run_once(cycle, robot, spec, remaining_s, r, points, session_over,
                         [&](JointArray<double>& q, const Observation& seen, double time_s, int t,
                             const std::array<double, 2>& S) {
-                          const FootCorrection correction = teacher.correct(seen, time_s);
+                          const auto correction = teacher.correct(seen, time_s);
                           if (t < 0) return;  // still coming from standing
-                          q = apply_foot_correction(kinematics, q, correction);
-                          Demonstration d;
+                          q = apply(q, correction);
+                          Point d;
                           d.t = t;
                           d.sensors = S;
                           d.correction = correction;
@@ -144,6 +147,20 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
                           points.push_back(d);
                         });
       });
+}
+
+}  // namespace
+
+DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
+                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             const DemonstrateSpec& spec,
+                                             const DemonstrateProgress& progress) {
+  DemonstrationRecording recording;
+  recording.runs =
+      record_sessions(cycle, factory, teacher, spec, progress, recording.demonstrations.points,
+                      [&](const JointArray<double>& q, const FootCorrection& c) {
+                        return apply_foot_correction(kinematics, q, c);
+                      });
   return recording;
 }
 
@@ -152,29 +169,9 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
                                                         JointTeacher& teacher,
                                                         const DemonstrateSpec& spec,
                                                         const DemonstrateProgress& progress) {
-  check_spec(cycle, spec);
   JointDemonstrationRecording recording;
-  auto& points = recording.demonstrations;
-  recording.runs = run_sessions(
-      factory, spec, progress, [&] { return points.size(); },
-      [&](ObservedRobot& robot, const DemonstrationRun& r, double remaining_s, bool& session_over) {
-        teacher.reset(r.seed);
-        return run_once(cycle, robot, spec, remaining_s, r, points, session_over,
-                        [&](JointArray<double>& q, const Observation& seen, double time_s, int t,
-                            const std::array<double, 2>& S) {
-                          const HipCorrection correction = teacher.correct(seen, time_s);
-                          if (t < 0) return;
-                          q = apply_hip_correction(q, correction);
-                          HipDemonstration d;
-                          d.t = t;
-                          d.sensors = S;
-                          d.correction = correction;
-                          d.session = r.session;
-                          d.run = r.run;
-                          d.time_s = time_s;
-                          points.push_back(d);
-                        });
-      });
+  recording.runs = record_sessions(cycle, factory, teacher, spec, progress,
+                                   recording.demonstrations, apply_hip_correction);
   return recording;
 }
 

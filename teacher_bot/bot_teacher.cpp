@@ -248,7 +248,8 @@ HipCorrection BotJointTeacher::correct(const Observation& seen, double time_s) {
     pitch_rad = options_.lean_pitch_joint_gain * (*lean)[1];
   }
   wanted_ = seen.fallen ? HipCorrection{} : HipCorrection{roll_rad, pitch_rad, roll_rad, pitch_rad};
-  // Nunchuk roll, pitch → left hip roll, pitch; Wiimote roll, pitch → right hip roll, pitch.
+  // Nunchuk roll, pitch → left hip roll, pitch; Wiimote roll, pitch → right hip roll, pitch. The
+  // hands move any four axes alike; HandleAngles' four slots hold these, in HipCorrection's order.
   const double k = options_.joint_rad_per_handle_rad;
   std::array<double, 4> handles = wanted_.as_array();
   for (double& a : handles) a /= k;
