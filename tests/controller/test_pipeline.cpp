@@ -42,11 +42,25 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
                                         "evaluation.json"))
         << p["label"];
   }
-  const std::set<std::string> expected{
-      "zmp-open-loop",   "sine-open-loop",          "zmp-advised",
-      "zmp-closed-loop", "zmp-closed-loop-limited", "zmp-sensor-joint",
-      "zmp-hand-tuned",  "sine-closed-loop",        "sine-closed-loop-limited"};
+  const std::set<std::string> expected{"zmp-open-loop",
+                                       "sine-open-loop",
+                                       "zmp-advised",
+                                       "zmp-closed-loop",
+                                       "zmp-closed-loop-limited",
+                                       "zmp-sensor-joint",
+                                       "zmp-sensor-joint-interval-5",
+                                       "zmp-hand-tuned",
+                                       "sine-closed-loop",
+                                       "sine-closed-loop-limited"};
   EXPECT_EQ(labels, expected);
+  // The sensor-joint policy also at the AAMAS paper's correction interval of 5 timesteps.
+  {
+    std::ifstream in(dir / "run/evaluations/zmp-sensor-joint-interval-5/evaluation.json");
+    ASSERT_TRUE(in);
+    const auto e = nlohmann::json::parse(in);
+    EXPECT_EQ(e["policy"], "sensor-joint");
+    EXPECT_EQ(e["policy_options"]["correction_interval"], 5) << e["policy_options"].dump();
+  }
   for (const auto& p : summary["policies"]) {
     if (p["label"] == "sine-closed-loop" || p["label"] == "sine-closed-loop-limited") {
       EXPECT_EQ(p["trained_on"], "zmp");
