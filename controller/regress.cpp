@@ -243,7 +243,7 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
       Prepared p;
       p.cycle = std::make_unique<CycleDirectory>(load_cycle_directory(cell.cycle));
       p.engine = engine_of(*p.cycle);
-      p.policy = make_policy(cell.policy, *p.cycle, cell.policy_dir);
+      p.policy = make_policy(cell.policy, *p.cycle, cell.policy_dir, cell.options);
       p.setup = setup(cell);
       prepared.push_back(std::move(p));
     } catch (const InputError& e) {

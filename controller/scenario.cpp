@@ -94,8 +94,17 @@ class CellReader {
 };
 
 const std::vector<std::string>& cell_fields() {
-  static const std::vector<std::string> fields{"name",        "cycle",  "policy",   "policy_dir",
-                                               "uncertainty", "trials", "course_m", "seed"};
+  static const std::vector<std::string> fields{"name",
+                                               "cycle",
+                                               "policy",
+                                               "policy_dir",
+                                               "uncertainty",
+                                               "trials",
+                                               "course_m",
+                                               "seed",
+                                               "gate_k",
+                                               "correction_rate_mm_per_s",
+                                               "correction_interval"};
   return fields;
 }
 
@@ -185,6 +194,23 @@ ScenarioCell read_cell(const YAML::Node& node, std::size_t index, const fs::path
   }
   if (fields.count("seed")) {
     cell.seed = static_cast<std::uint64_t>(r.integer(fields["seed"], "seed", 0, 2147483647LL));
+  }
+  if (fields.count("gate_k")) {
+    const double k = r.number(fields["gate_k"], "gate_k");
+    if (!(k > 0.0)) throw InputError(r.where(fields["gate_k"], "gate_k") + " must be positive");
+    cell.options.gate_K = k;
+  }
+  if (fields.count("correction_rate_mm_per_s")) {
+    const double rate = r.number(fields["correction_rate_mm_per_s"], "correction_rate_mm_per_s");
+    if (rate < 0.0) {
+      throw InputError(r.where(fields["correction_rate_mm_per_s"], "correction_rate_mm_per_s") +
+                       " must not be negative (0: all at once)");
+    }
+    cell.options.max_correction_rate_mm_per_s = rate;
+  }
+  if (fields.count("correction_interval")) {
+    cell.options.correction_interval = static_cast<int>(
+        r.integer(fields["correction_interval"], "correction_interval", 1, 100000));
   }
   return cell;
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "controller/policy_factory.hpp"
+
 namespace gaitcoach {
 
 // One cell of the nightly matrix: a cycle, a policy and the evaluation it gets.
@@ -19,6 +21,10 @@ struct ScenarioCell {
   int trials = 30;
   double course_m = 11.3;
   std::uint64_t seed = 1;
+  // evaluate's --gate-k, --correction-rate and --correction-interval: gate_k,
+  // correction_rate_mm_per_s, correction_interval (make_policy refuses them for a policy they
+  // do not fit).
+  PolicyOptions options;
 };
 
 // A scenario file (YAML; JSON is YAML too):
@@ -31,6 +37,7 @@ struct ScenarioCell {
 //       trials: 30
 //       course_m: 11.3
 //       seed: 1
+//       correction_interval: 5        # optional, as are gate_k and correction_rate_mm_per_s
 // name and cycle are required; the other fields default as in ScenarioCell.
 struct Scenario {
   std::filesystem::path file;

@@ -114,7 +114,7 @@ int run_regress_command(const Args& args) {
   const CellSetupFunction setup = [&](const ScenarioCell& cell) {
     SimConfig config;
     config.uncertainty = load_uncertainty(cell.uncertainty);
-    const nlohmann::ordered_json canonical = {
+    nlohmann::ordered_json canonical = {
         {"cycle", cell.cycle.string()},
         {"policy", cell.policy},
         {"policy_dir", cell.policy_dir ? cell.policy_dir->string() : ""},
@@ -125,6 +125,14 @@ int run_regress_command(const Args& args) {
         {"model", model_key},
         {"physics_dt_s", config.physics_dt_s},
         {"control_dt_s", config.control_dt_s}};
+    // Only when given, so that a cell without them keeps its configuration's hash.
+    if (cell.options.gate_K) canonical["gate_k"] = *cell.options.gate_K;
+    if (cell.options.max_correction_rate_mm_per_s) {
+      canonical["correction_rate_mm_per_s"] = *cell.options.max_correction_rate_mm_per_s;
+    }
+    if (cell.options.correction_interval) {
+      canonical["correction_interval"] = *cell.options.correction_interval;
+    }
     return CellSetup{sim_factory(model, config), config_hash(canonical.dump())};
   };
 

@@ -271,6 +271,12 @@ TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
   expect_one_line_error(
       testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "typo.yaml")),
       {"typo.yaml", "line 4", "cell 'zmp'", "unknown field 'seeds'"});
+  // A policy option the cell's policy does not have.
+  std::ofstream(dir / "misfit.yaml")
+      << "cells:\n  - name: zmp\n    cycle: ../cycle\n    gate_k: 2\n";
+  expect_one_line_error(
+      testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "misfit.yaml")),
+      {"misfit.yaml", "cell 'zmp'", "gate-k", "open-loop"});
 }
 
 TEST(RegressLabel, GroupsARegressRunsCellsInTheConfigHash) {

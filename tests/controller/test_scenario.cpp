@@ -89,6 +89,29 @@ TEST(Scenario, TheIssuesExampleWithPathsRelativeToTheFile) {
   EXPECT_EQ(b.seed, 7u);
 }
 
+TEST(Scenario, APolicysOptionsAreThoseOfEvaluate) {
+  const Tree t = tree("options");
+  const Scenario s = load(t, R"(cells:
+  - name: gated
+    cycle: ../runs/base/cycles/zmp
+    policy: closed-loop
+    policy_dir: ../runs/base/policies/closed-loop
+    gate_k: 2.5
+    correction_rate_mm_per_s: 20
+  - name: every-fifth
+    cycle: ../runs/base/cycles/zmp
+    policy: sensor-joint
+    policy_dir: ../runs/base/policies/closed-loop
+    correction_interval: 5
+)");
+  ASSERT_EQ(s.cells.size(), 2u);
+  EXPECT_EQ(s.cells[0].options.gate_K, 2.5);
+  EXPECT_EQ(s.cells[0].options.max_correction_rate_mm_per_s, 20.0);
+  EXPECT_FALSE(s.cells[0].options.correction_interval.has_value());
+  EXPECT_EQ(s.cells[1].options.correction_interval, 5);
+  EXPECT_FALSE(s.cells[1].options.gate_K.has_value());
+}
+
 TEST(Scenario, JsonIsAcceptedAndMeansTheSame) {
   const Tree t = tree("json");
   const Scenario yaml = load(t, kIssueExample);
@@ -140,6 +163,12 @@ TEST(Scenario, MistakesNameTheFileTheCellTheFieldAndTheLine) {
   EXPECT_THAT(e, HasSubstr("gives the field 'trials' twice"));
   e = error_of(t, head + "    uncertainty: stormy.json\n");
   EXPECT_THAT(e, HasSubstr("field 'uncertainty' is neither none, default nor a file"));
+  e = error_of(t, head + "    gate_k: 0\n");
+  EXPECT_THAT(e, HasSubstr("field 'gate_k' must be positive"));
+  e = error_of(t, head + "    correction_rate_mm_per_s: -1\n");
+  EXPECT_THAT(e, HasSubstr("field 'correction_rate_mm_per_s' must not be negative"));
+  e = error_of(t, head + "    correction_interval: 2.5\n");
+  EXPECT_THAT(e, HasSubstr("field 'correction_interval' must be a whole number"));
   e = error_of(t, head + "    policy_dir: ../runs/base/policies/missing\n");
   EXPECT_THAT(e, HasSubstr("field 'policy_dir'"));
   EXPECT_THAT(e, HasSubstr("does not exist"));
@@ -193,8 +222,12 @@ TEST(Scenario, TheDefaultNightlyMatrixLoadsBesideThePipelinesOutputs) {
     fs::create_directories(root / d);
   }
   const Scenario s = load_scenario(file);
-  // Both engines open loop, advised, closed-loop as written and limited, sensor-joint.
-  ASSERT_EQ(s.cells.size(), 6u);
+  // Both engines open loop, advised, closed-loop as written and limited, sensor-joint every
+  // timestep and every fifth.
+  ASSERT_EQ(s.cells.size(), 7u);
+  EXPECT_EQ(s.cells.back().name, "zmp-sensor-joint-interval-5");
+  EXPECT_EQ(s.cells.back().options.correction_interval, 5);
+  EXPECT_FALSE(s.cells.front().options.correction_interval.has_value());
   for (const auto& c : s.cells) {
     EXPECT_EQ(c.trials, 30) << c.name;
     EXPECT_DOUBLE_EQ(c.course_m, 11.3) << c.name;
