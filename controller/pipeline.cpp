@@ -295,6 +295,11 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   stage.evaluate_policy("closed-loop", sine, "sine-closed-loop", "sine", sine_dir, "zmp", learned);
   stage.evaluate_policy("closed-loop-limited", sine, "sine-closed-loop-limited", "sine", sine_dir,
                         "zmp", learned);
+  // The AAMAS paper's transfer: its sensor-joint policy, learned on one walk, on the other.
+  stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint", "sine", sine_dir, "zmp",
+                        learned);
+  stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint-interval-5", "sine", sine_dir,
+                        "zmp", learned, every_fifth);
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

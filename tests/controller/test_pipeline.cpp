@@ -51,7 +51,9 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
                                        "zmp-sensor-joint-interval-5",
                                        "zmp-hand-tuned",
                                        "sine-closed-loop",
-                                       "sine-closed-loop-limited"};
+                                       "sine-closed-loop-limited",
+                                       "sine-sensor-joint",
+                                       "sine-sensor-joint-interval-5"};
   EXPECT_EQ(labels, expected);
   // The sensor-joint policy also at the AAMAS paper's correction interval of 5 timesteps.
   {
@@ -62,8 +64,9 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
     EXPECT_EQ(e["policy_options"]["correction_interval"], 5) << e["policy_options"].dump();
   }
   for (const auto& p : summary["policies"]) {
-    if (p["label"] == "sine-closed-loop" || p["label"] == "sine-closed-loop-limited") {
-      EXPECT_EQ(p["trained_on"], "zmp");
+    // Every corrected sine walk is the transfer: a policy learned on the ZMP cycle.
+    if (p["engine"] == "sine" && p["label"] != "sine-open-loop") {
+      EXPECT_EQ(p["trained_on"], "zmp") << p["label"];
     }
     if (p["label"] == "zmp-open-loop") {
       EXPECT_TRUE(p["trained_on"].is_null());
