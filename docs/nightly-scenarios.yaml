@@ -66,3 +66,12 @@ cells:
     trials: 30
     course_m: 11.3
     seed: 1001
+  - name: sine-sensor-joint-interval-5
+    cycle: ../runs/pipeline/cycles/sine
+    policy: sensor-joint
+    policy_dir: ../runs/pipeline/policies/zmp
+    correction_interval: 5
+    uncertainty: default
+    trials: 30
+    course_m: 11.3
+    seed: 1001

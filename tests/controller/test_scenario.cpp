@@ -223,9 +223,11 @@ TEST(Scenario, TheDefaultNightlyMatrixLoadsBesideThePipelinesOutputs) {
   }
   const Scenario s = load_scenario(file);
   // Both engines open loop, advised, closed-loop as written and limited, sensor-joint every
-  // timestep and every fifth.
-  ASSERT_EQ(s.cells.size(), 7u);
-  EXPECT_EQ(s.cells.back().name, "zmp-sensor-joint-interval-5");
+  // timestep and every fifth, and the latter on the sine cycle (the transfer).
+  ASSERT_EQ(s.cells.size(), 8u);
+  EXPECT_EQ(s.cells[6].name, "zmp-sensor-joint-interval-5");
+  EXPECT_EQ(s.cells[6].options.correction_interval, 5);
+  EXPECT_EQ(s.cells.back().name, "sine-sensor-joint-interval-5");
   EXPECT_EQ(s.cells.back().options.correction_interval, 5);
   EXPECT_FALSE(s.cells.front().options.correction_interval.has_value());
   for (const auto& c : s.cells) {
