@@ -109,6 +109,8 @@ struct Stage {
     nlohmann::json extra{
         {"label", label}, {"commit", git_commit()}, {"policy_options", policy.describe()}};
     if (!policy_dir.empty()) extra["policy_dir"] = policy_dir;
+    if (options.control_dt_s) extra["control_dt_s"] = *options.control_dt_s;
+    if (options.physics_dt_s) extra["physics_dt_s"] = *options.physics_dt_s;
     write_evaluation(dir, run.evaluation, extra);
     RunInfo info;
     info.run_time = options.run_time;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "robot/observation.hpp"
@@ -33,6 +34,10 @@ struct PipelineOptions {
   std::string uncertainty = "default";            // recorded with the results
   std::string db;                                 // results history; empty: OUT/gaitcoach.db
   std::string run_time = "1970-01-01T00:00:00Z";  // ISO-8601, for the results history only
+  // The simulation's steps, recorded in every evaluation.json as `evaluate` records them (so
+  // that `compare` can refuse to pair evaluations of other steps); nothing when not given.
+  std::optional<double> physics_dt_s;
+  std::optional<double> control_dt_s;
   void apply_quick();
 };
 

@@ -26,6 +26,8 @@ int run_pipeline_command(const Args& args) {
   o.run_time = iso_now();
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
+  o.physics_dt_s = config.physics_dt_s;
+  o.control_dt_s = config.control_dt_s;
   const auto summary = run_pipeline(o, sim_factory(model, config), [](const std::string& line) {
     std::cerr << "pipeline: " << line << "\n";
   });

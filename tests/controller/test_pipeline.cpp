@@ -62,6 +62,9 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
     const auto e = nlohmann::json::parse(in);
     EXPECT_EQ(e["policy"], "sensor-joint");
     EXPECT_EQ(e["policy_options"]["correction_interval"], 5) << e["policy_options"].dump();
+    // The simulation's steps, as evaluate records them, so compare can tell runs apart.
+    EXPECT_DOUBLE_EQ(e["physics_dt_s"].get<double>(), 0.001);
+    EXPECT_DOUBLE_EQ(e["control_dt_s"].get<double>(), 0.02);
   }
   for (const auto& p : summary["policies"]) {
     // Every corrected sine walk is the transfer: a policy learned on the ZMP cycle.
