@@ -26,16 +26,17 @@ void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
 }
 
 // One run: until the robot falls, reaches the end of the field or the session runs out. Every
-// control cycle with a cycle position, correct(q, seen, time_s, t, S) applies the teacher's
-// correction to the cycle's command q and records the point; `out` holds the points, whose
-// time_to_fall_s is filled in when the run falls. Sets session_over when the run ended because
-// the session's time ran out.
-template <typename Point, typename Correct>
-DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, const DemonstrateSpec& spec,
-                          double remaining_s, DemonstrationRun run, std::vector<Point>& out,
-                          bool& session_over, Correct&& correct) {
+// control cycle the teacher sees the robot; once the player has a cycle position, its correction
+// is applied to the cycle's command by apply(q, correction) and recorded in `out` as a Point
+// <t, S, C> with where it came from (time_to_fall_s filled in when the run falls). Sets
+// session_over when the run ended because the session's time ran out.
+template <typename Point, typename AnyTeacher, typename Apply>
+DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeacher& teacher,
+                          const Apply& apply, const DemonstrateSpec& spec, double remaining_s,
+                          DemonstrationRun run, std::vector<Point>& out, bool& session_over) {
   CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
   SensorSmoother smoother(spec.smoothing_window);
+  teacher.reset(run.seed);
   const std::size_t first_point = out.size();
   const Observation start = robot.observe();
   bool started = false;
@@ -67,7 +68,18 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, const De
     const auto& mean = smoother.add(sensor_channels(frame));
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player.next(frame);
-    correct(q, seen, time_s, player.position(), smoothed);
+    const auto correction = teacher.correct(seen, time_s);
+    if (player.position() >= 0) {
+      q = apply(q, correction);
+      Point d;
+      d.t = player.position();
+      d.sensors = smoothed;
+      d.correction = correction;
+      d.session = run.session;
+      d.run = run.run;
+      d.time_s = time_s;
+      out.push_back(d);
+    }
     robot.write(full_stiffness(q));
   }
   run.points = static_cast<long>(out.size() - first_point);
@@ -80,13 +92,15 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, const De
   return run;
 }
 
-// The sessions: runs on seeds spec.seed onward until each session's minutes are used. run(r,
-// remaining_s, session_over) plays one.
-template <typename RunOne>
-std::vector<DemonstrationRun> run_sessions(const RobotFactory& factory, const DemonstrateSpec& spec,
-                                           const DemonstrateProgress& progress,
-                                           const std::function<std::size_t()>& points,
-                                           RunOne&& run_one) {
+// Both interfaces' recordings: sessions of runs on seeds spec.seed onward until each session's
+// minutes are used, the points appended to `points`.
+template <typename Point, typename AnyTeacher, typename Apply>
+std::vector<DemonstrationRun> record_sessions(const WalkCycle& cycle, const RobotFactory& factory,
+                                              AnyTeacher& teacher, const Apply& apply,
+                                              const DemonstrateSpec& spec,
+                                              const DemonstrateProgress& progress,
+                                              std::vector<Point>& points) {
+  check_spec(cycle, spec);
   std::vector<DemonstrationRun> runs;
   const double budget_s = 60.0 * spec.minutes;
   std::uint64_t next_seed = spec.seed;
@@ -99,11 +113,11 @@ std::vector<DemonstrationRun> run_sessions(const RobotFactory& factory, const De
       r.run = run;
       r.seed = next_seed++;
       auto robot = factory(r.seed);
-      r = run_one(*robot, r, budget_s - used_s, session_over);
+      r = run_once(cycle, *robot, teacher, apply, spec, budget_s - used_s, r, points, session_over);
       // A robot that cannot take a single cycle would loop forever; count at least one.
       used_s += std::max(r.duration_s, robot->cycle_s());
       runs.push_back(r);
-      if (progress) progress(session, std::min(used_s, budget_s), budget_s, points());
+      if (progress) progress(session, std::min(used_s, budget_s), budget_s, points.size());
     }
   }
   return runs;
@@ -117,50 +131,16 @@ int falls(const std::vector<DemonstrationRun>& runs) {
   return n;
 }
 
-namespace {
-
-// Both interfaces' recordings: the teacher's correction applied to the cycle's command by
-// apply(q, correction) and recorded as a Point with t, S and where it came from.
-template <typename Point, typename AnyTeacher, typename Apply>
-std::vector<DemonstrationRun> record_sessions(const WalkCycle& cycle, const RobotFactory& factory,
-                                              AnyTeacher& teacher, const DemonstrateSpec& spec,
-                                              const DemonstrateProgress& progress,
-                                              std::vector<Point>& points, Apply&& apply) {
-  check_spec(cycle, spec);
-  return run_sessions(
-      factory, spec, progress, [&] { return points.size(); },
-      [&](ObservedRobot& robot, const DemonstrationRun& r, double remaining_s, bool& session_over) {
-        teacher.reset(r.seed);
-        return run_once(cycle, robot, spec, remaining_s, r, points, session_over,
-                        [&](JointArray<double>& q, const Observation& seen, double time_s, int t,
-                            const std::array<double, 2>& S) {
-                          const auto correction = teacher.correct(seen, time_s);
-                          if (t < 0) return;  // still coming from standing
-                          q = apply(q, correction);
-                          Point d;
-                          d.t = t;
-                          d.sensors = S;
-                          d.correction = correction;
-                          d.session = r.session;
-                          d.run = r.run;
-                          d.time_s = time_s;
-                          points.push_back(d);
-                        });
-      });
-}
-
-}  // namespace
-
 DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
                                              Teacher& teacher, const NaoKinematics& kinematics,
                                              const DemonstrateSpec& spec,
                                              const DemonstrateProgress& progress) {
   DemonstrationRecording recording;
-  recording.runs =
-      record_sessions(cycle, factory, teacher, spec, progress, recording.demonstrations.points,
-                      [&](const JointArray<double>& q, const FootCorrection& c) {
-                        return apply_foot_correction(kinematics, q, c);
-                      });
+  const auto through_feet = [&](const JointArray<double>& q, const FootCorrection& c) {
+    return apply_foot_correction(kinematics, q, c);
+  };
+  recording.runs = record_sessions(cycle, factory, teacher, through_feet, spec, progress,
+                                   recording.demonstrations.points);
   return recording;
 }
 
@@ -170,8 +150,8 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
                                                         const DemonstrateSpec& spec,
                                                         const DemonstrateProgress& progress) {
   JointDemonstrationRecording recording;
-  recording.runs = record_sessions(cycle, factory, teacher, spec, progress,
-                                   recording.demonstrations, apply_hip_correction);
+  recording.runs = record_sessions(cycle, factory, teacher, apply_hip_correction, spec, progress,
+                                   recording.demonstrations);
   return recording;
 }
 

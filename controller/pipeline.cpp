@@ -265,10 +265,9 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
       std::to_string(joint_recording.demonstrations.size()) + " points");
 
   const auto policy_dir = options.out / "policies/zmp";
-  const JointDemoSource joints{joint_demo, joint_demo_dir};
   const TrainOutcome trained =
       train_policy(demo, demo_dir, advised, options.out / "cycles/zmp-advised", kinematics,
-                   TrainSpec{}, policy_dir, &joints);
+                   TrainSpec{}, policy_dir, JointDemoSource{std::move(joint_demo), joint_demo_dir});
   log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
       std::to_string(trained.selection.total) +
       " demonstration points; the sensor-joint model on the " +

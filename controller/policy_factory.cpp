@@ -33,6 +33,14 @@ const SensorModel& gate_model(const CycleDirectory& cycle, int smoothing_window,
       std::to_string(SensorSmoother::kDefaultWindow));
 }
 
+void add_to_config(nlohmann::ordered_json& config, const PolicyOptions& options) {
+  if (options.gate_K) config["gate_k"] = *options.gate_K;
+  if (options.max_correction_rate_mm_per_s) {
+    config["correction_rate_mm_per_s"] = *options.max_correction_rate_mm_per_s;
+  }
+  if (options.correction_interval) config["correction_interval"] = *options.correction_interval;
+}
+
 std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDirectory& cycle,
                                         const std::optional<std::filesystem::path>& policy_dir,
                                         const PolicyOptions& tuning) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,11 @@ struct PolicyOptions {
   // Refused for a policy other than sensor-joint.
   std::optional<int> correction_interval;
 };
+
+// Adds the options that are given to a run's configuration, as its hash records them (gate_k,
+// correction_rate_mm_per_s, correction_interval); none that is not given, so that a
+// configuration of before an option existed keeps its hash.
+void add_to_config(nlohmann::ordered_json& config, const PolicyOptions& options);
 
 // Builds a policy by name over a cycle directory. Policies that were learned (the closed-loop
 // ones, sensor-joint) load POLICY_DIR; the others refuse one. A closed-loop policy trained on a

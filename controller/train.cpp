@@ -9,11 +9,29 @@
 #include "robot/error.hpp"
 
 namespace gaitcoach {
+namespace {
+
+// Every point's cycle position lies in the cycle trained for; `file` is the CSV the points came
+// from, its line named in the error.
+template <typename Point>
+void check_cycle_positions(const std::vector<Point>& points, const std::filesystem::path& file,
+                           int T, const std::filesystem::path& cycle_dir) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (points[i].t >= T) {
+      throw InputError(file.string() + ":" + std::to_string(i + 2) + ": column 't': " +
+                       std::to_string(points[i].t) + " is outside the walk cycle of " +
+                       cycle_dir.string() + " (T = " + std::to_string(T) + ")");
+    }
+  }
+}
+
+}  // namespace
 
 TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path& demo_dir,
                           const CycleDirectory& cycle, const std::filesystem::path& cycle_dir,
                           const NaoKinematics& kinematics, const TrainSpec& spec,
-                          const std::filesystem::path& out_dir, const JointDemoSource* joints) {
+                          const std::filesystem::path& out_dir,
+                          const std::optional<JointDemoSource>& joints) {
   const int T = cycle.cycle.T();
   if (demo.interface != DemoInterface::kFeet) {
     throw InputError(
@@ -23,14 +41,7 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
   }
   // Algorithm 1 must smooth S as the demonstrations did: the policy carries the window.
   const int smoothing_window = demonstration_smoothing_window(demo, demo_dir);
-  for (std::size_t i = 0; i < demo.demonstrations.size(); ++i) {
-    if (demo.demonstrations.points[i].t >= T) {
-      throw InputError((demo_dir / "demonstrations.csv").string() + ":" + std::to_string(i + 2) +
-                       ": column 't': " + std::to_string(demo.demonstrations.points[i].t) +
-                       " is outside the walk cycle of " + cycle_dir.string() +
-                       " (T = " + std::to_string(T) + ")");
-    }
-  }
+  check_cycle_positions(demo.demonstrations.points, demo_dir / "demonstrations.csv", T, cycle_dir);
   Selection chosen;
   if (spec.select) {
     // The deviation of S from the stable walk is judged as the gate will judge it: against the
@@ -61,16 +72,9 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
                        "; the policy smooths as both did, so they must agree");
     }
     const auto& points = joints->demo.joint_demonstrations;
+    check_cycle_positions(points, joints->dir / "joint_demonstrations.csv", T, cycle_dir);
     joint_points.reserve(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (points[i].t >= T) {
-        throw InputError((joints->dir / "joint_demonstrations.csv").string() + ":" +
-                         std::to_string(i + 2) + ": column 't': " + std::to_string(points[i].t) +
-                         " is outside the walk cycle of " + cycle_dir.string() +
-                         " (T = " + std::to_string(T) + ")");
-      }
-      joint_points.push_back(joint_demonstration(points[i]));
-    }
+    for (const auto& d : points) joint_points.push_back(joint_demonstration(d));
   } else {
     joint_points = joint_demonstrations_from_feet(kinematics, cycle.cycle, demo.demonstrations);
   }
@@ -98,7 +102,6 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
   out.T = T;
   out.regularised = policy.regularised();
   out.sensor_joint_points = joint_points.size();
-  out.sensor_joint_from_joints = joints != nullptr;
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 
 #include "controller/demonstration.hpp"
 #include "controller/walk_cycle.hpp"
@@ -24,13 +25,12 @@ struct TrainOutcome {
   int T = 0;
   bool regularised = false;  // the LWR metric needed regularising
   std::size_t sensor_joint_points = 0;
-  bool sensor_joint_from_joints = false;  // fitted on joint demonstrations
 };
 
 // Demonstrations through the AAMAS paper's interface (hip joint offsets), to fit the sensor-joint
 // model on instead of the foot demonstrations' FK/IK bridge.
 struct JointDemoSource {
-  const DemoDirectory& demo;
+  DemoDirectory demo;
   std::filesystem::path dir;
 };
 
@@ -42,6 +42,6 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
                           const CycleDirectory& cycle, const std::filesystem::path& cycle_dir,
                           const NaoKinematics& kinematics, const TrainSpec& spec,
                           const std::filesystem::path& out_dir,
-                          const JointDemoSource* joints = nullptr);
+                          const std::optional<JointDemoSource>& joints = std::nullopt);
 
 }  // namespace gaitcoach

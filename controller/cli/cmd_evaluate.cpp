@@ -95,12 +95,7 @@ int run_evaluate(const Args& args) {
                                 {"uncertainty", run.evaluation.uncertainty},
                                 {"physics_dt_s", config.physics_dt_s},
                                 {"control_dt_s", config.control_dt_s}};
-  // A configuration of before --gate-k keeps its hash.
-  if (tuning.gate_K) cfg["gate_k"] = *tuning.gate_K;
-  if (tuning.max_correction_rate_mm_per_s) {
-    cfg["correction_rate_mm_per_s"] = *tuning.max_correction_rate_mm_per_s;
-  }
-  if (tuning.correction_interval) cfg["correction_interval"] = *tuning.correction_interval;
+  add_to_config(cfg, tuning);
   info.config_hash = config_hash(cfg.dump());
   info.scenario = args.str("scenario");
   info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());

@@ -125,14 +125,7 @@ int run_regress_command(const Args& args) {
         {"model", model_key},
         {"physics_dt_s", config.physics_dt_s},
         {"control_dt_s", config.control_dt_s}};
-    // Only when given, so that a cell without them keeps its configuration's hash.
-    if (cell.options.gate_K) canonical["gate_k"] = *cell.options.gate_K;
-    if (cell.options.max_correction_rate_mm_per_s) {
-      canonical["correction_rate_mm_per_s"] = *cell.options.max_correction_rate_mm_per_s;
-    }
-    if (cell.options.correction_interval) {
-      canonical["correction_interval"] = *cell.options.correction_interval;
-    }
+    add_to_config(canonical, cell.options);
     return CellSetup{sim_factory(model, config), config_hash(canonical.dump())};
   };
 

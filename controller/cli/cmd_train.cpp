@@ -48,14 +48,12 @@ int run_train(const Args& args) {
   TrainSpec spec;
   spec.selection = selection;
   spec.select = select;
-  const std::filesystem::path joint_dir = args.maybe("joint-demos").value_or("");
-  std::optional<DemoDirectory> joint_demo;
-  if (!joint_dir.empty()) joint_demo = load_demo_directory(joint_dir);
-  const std::optional<JointDemoSource> joints =
-      joint_demo ? std::optional<JointDemoSource>(JointDemoSource{*joint_demo, joint_dir})
-                 : std::nullopt;
-  const TrainOutcome trained = train_policy(demo, demo_dir, cycle, cycle_dir, kinematics, spec,
-                                            out_dir, joints ? &*joints : nullptr);
+  std::optional<JointDemoSource> joints;
+  if (const auto joint_dir = args.maybe("joint-demos")) {
+    joints = JointDemoSource{load_demo_directory(*joint_dir), *joint_dir};
+  }
+  const TrainOutcome trained =
+      train_policy(demo, demo_dir, cycle, cycle_dir, kinematics, spec, out_dir, joints);
 
   const auto& r = trained.selection;
   std::cout << "selected " << r.kept << " of " << r.total << " demonstration points";
@@ -67,8 +65,7 @@ int run_train(const Args& args) {
   std::cout << "\nLWR policy over T = " << trained.T << " cycle positions"
             << (trained.regularised ? ", covariance regularised" : "") << "; sensor-joint model on "
             << trained.sensor_joint_points << " points "
-            << (trained.sensor_joint_from_joints ? "of the joint demonstrations"
-                                                 : "of the foot demonstrations through FK/IK")
+            << (joints ? "of the joint demonstrations" : "of the foot demonstrations through FK/IK")
             << "; wrote " << out_dir.string() << "\n";
   return 0;
 }
