@@ -3,6 +3,7 @@
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
 #include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
@@ -15,10 +16,21 @@ namespace {
 // Below the heightfield by more than any contact-breaking threshold (a few millimetres for
 // the robot's links), so that inside the area it never makes contact points.
 constexpr double kOuterFloorDropM = 0.01;
+// Half the side of the box floor: far beyond any course.
+constexpr double kBoxFloorHalfM = 100.0;
 
 }  // namespace
 
-Floor::Floor(const FloorConfig& carpet, const UncertaintyConfig& u, std::uint64_t seed) {
+double Floor::point_stiffness_npm(const FloorConfig& carpet, const SoleConfig& sole) {
+  return carpet.stiffness_npm_per_m2 * carpet.sole_area_m2 / sole.points_per_sole();
+}
+
+double Floor::point_damping_nspm(const FloorConfig& carpet, const SoleConfig& sole) {
+  return carpet.damping_nspm_per_m2 * carpet.sole_area_m2 / sole.points_per_sole();
+}
+
+Floor::Floor(const FloorConfig& carpet, const SoleConfig& sole, const UncertaintyConfig& u,
+             std::uint64_t seed) {
   const double floor_factor = u.factor(u.floor);
   if (floor_factor > 0 && u.floor.amplitude_m > 0) {
     auto rng = source_stream(seed, "uneven_floor");
@@ -39,15 +51,25 @@ Floor::Floor(const FloorConfig& carpet, const UncertaintyConfig& u, std::uint64_
     object->setRollingFriction(carpet.rolling_friction);
     object->setSpinningFriction(carpet.spinning_friction);
     object->setRestitution(0.0);
-    object->setContactStiffnessAndDamping(carpet.contact_stiffness_npm,
-                                          carpet.contact_damping_nspm);
+    object->setContactStiffnessAndDamping(point_stiffness_npm(carpet, sole),
+                                          point_damping_nspm(carpet, sole));
     shapes_.push_back(std::move(shape));
     objects_.push_back(std::move(object));
   };
 
+  // A flat floor: the plane, or a box whose top face is the plane (pybullet's own plane is a
+  // 200 x 200 x 10 m box), against which a box clips face to face.
+  auto add_flat = [&](double height_m) {
+    if (sole.contact == SoleContact::kBoxFloor) {
+      add_object(std::make_unique<btBoxShape>(btVector3(kBoxFloorHalfM, kBoxFloorHalfM, 5.0)),
+                 btTransform(btQuaternion::getIdentity(), btVector3(0, 0, height_m - 5.0)));
+    } else {
+      add_object(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), height_m),
+                 btTransform::getIdentity());
+    }
+  };
   if (!height_field_) {
-    add_object(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0),
-               btTransform::getIdentity());
+    add_flat(0.0);
     return;
   }
   const HeightField& h = *height_field_;
@@ -60,8 +82,7 @@ Floor::Floor(const FloorConfig& carpet, const UncertaintyConfig& u, std::uint64_
   const btVector3 centre(0.5 * (h.x0_m() + h.x_max_m()), 0.5 * (h.y0_m() + h.y_max_m()),
                          0.5 * (h.min_m() + h.max_m()));
   add_object(std::move(terrain), btTransform(btQuaternion::getIdentity(), centre));
-  add_object(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), h.min_m() - kOuterFloorDropM),
-             btTransform::getIdentity());
+  add_flat(h.min_m() - kOuterFloorDropM);
 }
 
 Floor::~Floor() = default;

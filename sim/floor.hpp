@@ -21,8 +21,16 @@ namespace gaitcoach {
 // with patch friction on, each contact point's friction set by the patch it lies in.
 class Floor {
  public:
-  // Draws the heightfield and the patches from their own streams of `seed`.
-  Floor(const FloorConfig& carpet, const UncertaintyConfig& uncertainty, std::uint64_t seed);
+  // Draws the heightfield and the patches from their own streams of `seed`. Each contact
+  // point gets the carpet's stiffness and damping over the sole's share of it that one of the
+  // sole's points stands for. A flat floor is a large box in place of the plane when
+  // `sole.contact` asks for it.
+  Floor(const FloorConfig& carpet, const SoleConfig& sole, const UncertaintyConfig& uncertainty,
+        std::uint64_t seed);
+
+  // Per contact point: the carpet over the area one of a sole's points stands for.
+  static double point_stiffness_npm(const FloorConfig& carpet, const SoleConfig& sole);
+  static double point_damping_nspm(const FloorConfig& carpet, const SoleConfig& sole);
   ~Floor();
   Floor(const Floor&) = delete;
   Floor& operator=(const Floor&) = delete;

@@ -5,11 +5,6 @@
 
 namespace gaitcoach {
 
-double ServoError::through_play(double error_rad, double backlash_rad) {
-  if (std::abs(error_rad) <= backlash_rad) return 0.0;
-  return error_rad > 0 ? error_rad - backlash_rad : error_rad + backlash_rad;
-}
-
 ServoError draw_servo_error(const ServoErrorConfig& config, double factor, std::mt19937_64& rng) {
   ServoError e;
   std::normal_distribution<double> gauss(0.0, 1.0);

@@ -12,9 +12,6 @@ struct ServoError {
   JointArray<double> encoder_offset_rad{};  // the encoder reads the joint this much high
   JointArray<double> backlash_rad{};        // half-width of the gear play
   JointArray<double> kp_factor{};           // multiplies the nominal position gain
-
-  // The position error the motor sees through the gear play: none within ±backlash.
-  static double through_play(double error_rad, double backlash_rad);
 };
 
 // Draws every joint's values in joint-table order (the same number of draws whatever the

@@ -9,13 +9,50 @@ namespace gaitcoach {
 
 // The floor is SPL field carpet. Bullet multiplies the two bodies' friction coefficients; the
 // robot's links carry 1.0, so `friction` here is the combined coefficient foot-on-carpet.
+//
+// The carpet's give is stated per square metre of sole (a Winkler foundation: the pressure
+// under the sole is proportional to how far it sinks in), not per contact point: Bullet's
+// contact stiffness and damping act on each point, so each point is given the share of the sole
+// it stands for (the sole's area over the points a sole stands on). Adding points then does not
+// stiffen the floor. docs/simulation.md gives the numbers' origin.
 struct FloorConfig {
-  double friction = 0.8;                 // sliding (Coulomb) coefficient, foot on carpet
-  double rolling_friction = 0.0;         // boxes do not roll; kept for other shapes
-  double spinning_friction = 0.005;      // torsional friction per contact (m)
-  double contact_stiffness_npm = 5.0e4;  // per contact point: the carpet's give
-  double contact_damping_nspm = 3.0e2;
+  double friction = 0.8;             // sliding (Coulomb) coefficient, foot on carpet
+  double rolling_friction = 0.0;     // boxes do not roll; kept for other shapes
+  double spinning_friction = 0.005;  // torsional friction per contact (m)
+  // Pressure per metre of sinkage (N/m per m² of sole) and its damping (N·s/m per m²): a
+  // standing Nao sinks about 0.26 mm, with a time constant d/k of 6 ms.
+  double stiffness_npm_per_m2 = 7.24e6;
+  double damping_nspm_per_m2 = 4.34e4;
+  // The area each sole presses into the carpet: the Nao's 157 x 88 mm.
+  double sole_area_m2 = 0.157 * 0.088;
 };
+
+// How a sole touches the floor. Bullet's box-on-plane test reports one point per physics step,
+// so a box sole finds two diagonal corners and stands on them (docs/simulation.md).
+enum class SoleContact {
+  kCorners,     // the sole box on the plane as Bullet does it by default: two corners
+  kMultipoint,  // the sole box, with Bullet's perturbed multi-point plane test: four corners
+  kBoxFloor,    // the sole box on a floor that is a large box (face against face clipping)
+  kPads,        // a pad under each FSR carries the sole; the box above it catches the edges
+};
+
+struct SoleConfig {
+  SoleContact contact = SoleContact::kPads;
+  // kPads: a grid of spheres spanning the FSR rectangle (2 x 2: one under each FSR), their
+  // lowest points on the sole plane; the sole box is raised by `edge_clearance_m` so that it
+  // meets the carpet only where the foot tilts onto an edge.
+  int pad_rows = 2;     // along the foot (x)
+  int pad_columns = 2;  // across it (y)
+  double pad_radius_m = 0.004;
+  double edge_clearance_m = 0.001;
+  // The points one sole stands on, over which its carpet area is shared.
+  int points_per_sole() const { return contact == SoleContact::kPads ? pad_rows * pad_columns : 4; }
+};
+
+// The names of SoleContact on the command line and in JSON.
+const char* sole_contact_name(SoleContact contact);
+// Throws InputError naming `where` for an unknown name.
+SoleContact parse_sole_contact(const std::string& name, const std::string& where);
 
 // Position servos as on the Nao: a PD loop at the physics rate with the torque capped by the
 // motor's torque-speed line, scaled by stiffness 0..1 as on NAOqi and LoLA.
@@ -53,6 +90,7 @@ struct SimConfig {
   double control_dt_s = 0.020;  // ALMotion; 0.010 (DCM) and 0.012 (LoLA) also work
   int solver_iterations = 10;
   FloorConfig floor;
+  SoleConfig sole;
   ServoConfig servo;
   SensorNoiseConfig noise;
   // Off except the sensor noise unless chosen (the command line's --uncertainty defaults to

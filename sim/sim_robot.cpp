@@ -86,12 +86,21 @@ class FloorFrictionWorld : public btMultiBodyDynamicsWorld {
   }
 };
 
+// The motor side of a gear train with play: the motor turns freely across the gap and drives
+// the joint only while it presses on one of the gap's faces.
+struct DriveState {
+  double motor_rad = 0.0;  // the motor's position, in joint units
+  double motor_radps = 0.0;
+  int side = 0;  // +1 / -1: pressing the joint forward / back; 0: crossing the gap
+};
+
 struct ServoParams {
   double kp = 0.0;
   double kd = 0.0;
   double stall_torque_nm = 0.0;
   double no_load_speed_radps = 0.0;
   double friction_nm_per_radps = 0.0;  // gear train viscous loss, present at any stiffness
+  double motor_inertia_kgm2 = 0.0;     // the rotor's inertia through the gears (the armature)
 };
 
 bool is_roll_group(Joint j) {
@@ -125,6 +134,7 @@ struct SimRobot::Impl {
   // Bullet link index per Nao joint (-1: not simulated), and servo parameters.
   JointArray<int> link_of_joint{};
   JointArray<ServoParams> servo{};
+  JointArray<DriveState> drive{};
   JointCommand active{};
   std::vector<JointCommand> pending;
   JointCommand last_written{};
@@ -140,7 +150,15 @@ struct SimRobot::Impl {
   int fsr_samples = 0;
   // FSR rectangle per foot in its ankle frame: x rear, x front, y right, y left.
   std::array<std::array<double, 4>, 2> fsr_rect{};
+  // Each FSR's position in its foot's ankle frame (on the sole plane), LoLA's order.
+  std::array<Eigen::Vector3d, kFsrCount> fsr_in_ankle{};
   std::array<bool, 2> foot_contact{};
+  // Per foot over the last control cycle: the floor's force summed over the physics steps and
+  // its moment about the world origin's vertical (for the centre of pressure), and the points
+  // that pressed at the last physics step.
+  std::array<double, 2> contact_force_sum_n{};
+  std::array<Eigen::Vector2d, 2> contact_moment_sum{};
+  std::array<int, 2> contact_points{};
 
   int foot_body[2] = {-1, -1};
   int torso_body = 0;
@@ -158,6 +176,9 @@ struct SimRobot::Impl {
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
   void build(const RobotModel& model);
+  void locate_feet(const RobotModel& model);
+  std::vector<CollisionShape> foot_shapes(int foot,
+                                          const std::vector<CollisionShape>& shapes) const;
   void apply_servo_torques();
   void accumulate_fsr();
   void step_cycle();
@@ -236,7 +257,13 @@ void SimRobot::Impl::build(const RobotModel& model) {
     }
   }
 
+  locate_feet(model);
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's box-on-plane test finds one point a step; perturbing the box in 5 x 5 directions
+  // finds all four corners from the first step (3 x 3, the documented value, often misses).
+  if (config.sole.contact == SoleContact::kMultipoint) {
+    collision_config->setPlaneConvexMultipointIterations(5, 5);
+  }
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btMultiBodyConstraintSolver>();
@@ -247,7 +274,7 @@ void SimRobot::Impl::build(const RobotModel& model) {
   world->getDispatchInfo().m_deterministicOverlappingPairs = true;
 
   // Floor: the carpet plane, or the uneven floor in its place.
-  floor = std::make_unique<Floor>(config.floor, config.uncertainty, config.seed);
+  floor = std::make_unique<Floor>(config.floor, config.sole, config.uncertainty, config.seed);
   floor->add_to(*world);
   if (floor->has_patches()) world->floor = floor.get();
 
@@ -287,8 +314,13 @@ void SimRobot::Impl::build(const RobotModel& model) {
   for (std::size_t bi = 0; bi < art.bodies.size(); ++bi) {
     const SimBody& b = art.bodies[bi];
     if (b.shapes.empty()) continue;
-    auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(b.shapes.size()));
-    for (const auto& s : b.shapes) {
+    const int foot = static_cast<int>(bi) == foot_body[0]   ? 0
+                     : static_cast<int>(bi) == foot_body[1] ? 1
+                                                            : -1;
+    const std::vector<CollisionShape> body_shapes =
+        foot >= 0 ? foot_shapes(foot, b.shapes) : b.shapes;
+    auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(body_shapes.size()));
+    for (const auto& s : body_shapes) {
       std::unique_ptr<btCollisionShape> child;
       switch (s.kind) {
         case CollisionShape::Kind::kBox:
@@ -321,10 +353,15 @@ void SimRobot::Impl::build(const RobotModel& model) {
     const int link = static_cast<int>(bi) - 1;
     auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), link);
     collider->setCollisionShape(compound.get());
+    // Bullet combines sliding coefficients by product, but rolling and spinning ones as
+    // rolling_A·friction_B + friction_A·rolling_B: with 1 here and 0 on the floor, the robot's
+    // friction 1 and the floor's rolling and spinning coefficients give exactly the floor's
+    // numbers. A robot-side 1 would give every contact 0.8 m of rolling and spinning
+    // resistance, which carries a standing foot's moments without any pressure moving.
     collider->setFriction(1.0);  // the floor's coefficient is the combined one
     collider->setRestitution(0.0);
-    collider->setRollingFriction(1.0);
-    collider->setSpinningFriction(1.0);
+    collider->setRollingFriction(0.0);
+    collider->setSpinningFriction(0.0);
     world->addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
                               btBroadphaseProxy::AllFilter);
     if (link < 0) {
@@ -360,6 +397,7 @@ void SimRobot::Impl::build(const RobotModel& model) {
       p.no_load_speed_radps = info.urdf_velocity_radps;
     }
     p.kp *= servo_error.kp_factor[j];
+    p.motor_inertia_kgm2 = std::max(armature[j], 1e-5);
     p.kd = 2.0 * sc.damping_ratio * std::sqrt(p.kp * inertia);
     p.friction_nm_per_radps = 0.01;
   }
@@ -383,6 +421,9 @@ void SimRobot::Impl::build(const RobotModel& model) {
     imu_in_torso = model.link_pose("ImuTorsoAccelerometer_frame").translation() -
                    model.link_pose("torso").translation();
   }
+}
+
+void SimRobot::Impl::locate_feet(const RobotModel& model) {
   const char* soles[2] = {"l_sole", "r_sole"};
   const char* prefixes[2] = {"L", "R"};
   for (int f = 0; f < 2; ++f) {
@@ -390,7 +431,8 @@ void SimRobot::Impl::build(const RobotModel& model) {
     foot_body[f] = ankle.first;
     ankle_in_body[f] = ankle.second;
     sole_in_body[f] = art.locate(soles[f]).second;
-    // The FSR rectangle, from the model's FSR frames where it has them (published defaults).
+    const double sole_z = (ankle_in_body[f].inverse() * sole_in_body[f]).translation().z();
+    // The FSRs, from the model's FSR frames where it has them (published defaults).
     const Eigen::Isometry3d ankle0 = model.link_pose(fsr_foot_link[f]);
     auto fsr_xy = [&](const std::string& corner, double dx, double dy) {
       const std::string name = std::string(prefixes[f]) + "Fsr" + corner + "_frame";
@@ -405,7 +447,53 @@ void SimRobot::Impl::build(const RobotModel& model) {
     const Eigen::Vector2d rr = fsr_xy("RR", -0.02965, side > 0 ? -0.0191 : -0.0299);
     fsr_rect[static_cast<std::size_t>(f)] = {0.5 * (rl.x() + rr.x()), 0.5 * (fl.x() + fr.x()),
                                              0.5 * (fr.y() + rr.y()), 0.5 * (fl.y() + rl.y())};
+    const std::size_t o = static_cast<std::size_t>(4 * f);
+    fsr_in_ankle[o + LFsrFL] = Eigen::Vector3d(fl.x(), fl.y(), sole_z);
+    fsr_in_ankle[o + LFsrFR] = Eigen::Vector3d(fr.x(), fr.y(), sole_z);
+    fsr_in_ankle[o + LFsrRL] = Eigen::Vector3d(rl.x(), rl.y(), sole_z);
+    fsr_in_ankle[o + LFsrRR] = Eigen::Vector3d(rr.x(), rr.y(), sole_z);
   }
+}
+
+// A foot's collision shapes in its body frame. With pads, the model's shapes are raised by the
+// edge clearance (a box keeps its top and loses that much height) and a grid of spheres over the
+// FSR rectangle is added, their lowest points on the sole plane.
+std::vector<CollisionShape> SimRobot::Impl::foot_shapes(
+    int foot, const std::vector<CollisionShape>& shapes) const {
+  const SoleConfig& sole = config.sole;
+  if (sole.contact != SoleContact::kPads) return shapes;
+  const Eigen::Isometry3d& ankle = ankle_in_body[static_cast<std::size_t>(foot)];
+  const Eigen::Vector3d up_in_body = ankle.linear() * Eigen::Vector3d::UnitZ();
+  const double c = sole.edge_clearance_m;
+  std::vector<CollisionShape> out;
+  for (CollisionShape s : shapes) {
+    if (s.kind == CollisionShape::Kind::kBox) {
+      s.box_size_m.z() = std::max(1e-3, s.box_size_m.z() - c);
+      s.origin.pretranslate(0.5 * c * up_in_body);
+    } else {
+      s.origin.pretranslate(c * up_in_body);
+    }
+    out.push_back(std::move(s));
+  }
+  const auto& rect = fsr_rect[static_cast<std::size_t>(foot)];
+  const double sole_z =
+      (ankle.inverse() * sole_in_body[static_cast<std::size_t>(foot)]).translation().z();
+  auto at = [](double lo, double hi, int k, int n) {
+    return n <= 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * k / (n - 1);
+  };
+  for (int i = 0; i < sole.pad_rows; ++i) {
+    for (int j = 0; j < sole.pad_columns; ++j) {
+      CollisionShape pad;
+      pad.kind = CollisionShape::Kind::kSphere;
+      pad.radius_m = sole.pad_radius_m;
+      pad.origin = Eigen::Isometry3d::Identity();
+      pad.origin.translation() = ankle * Eigen::Vector3d(at(rect[0], rect[1], i, sole.pad_rows),
+                                                         at(rect[2], rect[3], j, sole.pad_columns),
+                                                         sole_z + sole.pad_radius_m);
+      out.push_back(std::move(pad));
+    }
+  }
+  return out;
 }
 
 Eigen::Isometry3d SimRobot::Impl::body_world(int b) const {
@@ -428,25 +516,48 @@ double SimRobot::Impl::joint_position(Joint j) const {
 }
 
 void SimRobot::Impl::apply_servo_torques() {
+  const double dt = config.physics_dt_s;
   for (const auto& info : joint_table()) {
     const Joint j = info.joint;
     const int link = link_of_joint[j];
     if (link < 0) continue;
+    const double q = body->getJointPos(link);
     const double qd = body->getJointVel(link);
     const ServoParams& p = servo[j];
     double tau = -p.friction_nm_per_radps * qd;
     if (j != RHipYawPitch) {  // driven through the gear constraint by LHipYawPitch's motor
-      // The servo closes its loop on its own encoder (offset by the calibration error), and
-      // its torque reaches the joint only once the gear play is taken up.
-      const double measured = body->getJointPos(link) + servo_error.encoder_offset_rad[j];
+      // The Nao's magnetic encoders sit on the joint's axis, so the servo closes its loop on
+      // the joint itself (offset by the calibration error), on the far side of the gear play.
+      const double measured = q + servo_error.encoder_offset_rad[j];
       const double stiffness = std::clamp(active.stiffness[j], 0.0, 1.0);
-      const double error =
-          ServoError::through_play(active.position_rad[j] - measured, servo_error.backlash_rad[j]);
-      const double pd = p.kp * error - p.kd * qd;
+      const double pd = p.kp * (active.position_rad[j] - measured) - p.kd * qd;
+      const double b = servo_error.backlash_rad[j];
+      DriveState& d = drive[j];
       // The motor's torque-speed line: less torque the faster it already turns that way.
+      const double speed = b > 0 && d.side == 0 ? d.motor_radps : qd;
       double cap = stiffness * p.stall_torque_nm;
-      if (pd * qd > 0) cap *= std::max(0.0, 1.0 - std::abs(qd) / p.no_load_speed_radps);
-      tau += std::clamp(pd, -cap, cap);
+      if (pd * speed > 0) cap *= std::max(0.0, 1.0 - std::abs(speed) / p.no_load_speed_radps);
+      const double motor_nm = std::clamp(pd, -cap, cap);
+      if (b <= 0) {
+        tau += motor_nm;
+      } else if (d.side != 0 && motor_nm * d.side >= 0) {
+        // Pressing on a face of the gap: the gear train is one body with the joint.
+        tau += motor_nm;
+        d.motor_rad = q + d.side * b;
+        d.motor_radps = qd;
+      } else {
+        // Pulling away from the face, or crossing: the rotor turns on its own until it meets
+        // a face, and the joint feels only the gear train's friction meanwhile.
+        d.side = 0;
+        d.motor_radps += motor_nm / p.motor_inertia_kgm2 * dt;
+        d.motor_rad += d.motor_radps * dt;
+        const double gap = d.motor_rad - q;
+        if (gap >= b || gap <= -b) {
+          d.side = gap > 0 ? 1 : -1;
+          d.motor_rad = q + d.side * b;
+          d.motor_radps = qd;
+        }
+      }
     }
     body->addJointTorque(link, tau);
   }
@@ -454,6 +565,7 @@ void SimRobot::Impl::apply_servo_torques() {
 
 void SimRobot::Impl::accumulate_fsr() {
   foot_contact = {false, false};
+  contact_points = {0, 0};
   const int manifolds = dispatcher->getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
@@ -472,8 +584,12 @@ void SimRobot::Impl::accumulate_fsr() {
         const btManifoldPoint& pt = manifold->getContactPoint(c);
         const double force_n = pt.getAppliedImpulse() / config.physics_dt_s;
         if (force_n <= 0) continue;
-        foot_contact[static_cast<std::size_t>(f)] = true;
+        const auto fi = static_cast<std::size_t>(f);
+        foot_contact[fi] = true;
+        ++contact_points[fi];
         const btVector3 on_foot = a_floor ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA();
+        contact_force_sum_n[fi] += force_n;
+        contact_moment_sum[fi] += force_n * Eigen::Vector2d(on_foot.x(), on_foot.y());
         const Eigen::Vector3d local = world_to_ankle * eig(on_foot);
         const double u = std::clamp((local.x() - rect[0]) / (rect[1] - rect[0]), 0.0, 1.0);
         const double v = std::clamp((local.y() - rect[2]) / (rect[3] - rect[2]), 0.0, 1.0);
@@ -497,6 +613,8 @@ void SimRobot::Impl::step_cycle() {
   const int substeps = static_cast<int>(std::lround(config.control_dt_s / config.physics_dt_s));
   fsr_accumulated_n.fill(0.0);
   fsr_samples = 0;
+  contact_force_sum_n = {0.0, 0.0};
+  contact_moment_sum = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   for (int s = 0; s < substeps; ++s) {
     apply_servo_torques();
     if (pushes) {
@@ -581,6 +699,7 @@ void SimRobot::reset_posture(const JointArray<double>& posture_rad) {
                                 info.lower_rad, info.upper_rad);
     s.active.position_rad[j] = q;
     s.active.stiffness[j] = 1.0;
+    s.drive[j] = DriveState{q, 0.0, 0};
     const int link = s.link_of_joint[j];
     if (link >= 0) {
       s.body->setJointPos(link, q);
@@ -677,6 +796,49 @@ std::vector<BodyPose> SimRobot::body_poses() const {
 
 double SimRobot::total_mass_kg() const {
   return impl_->total_mass;
+}
+
+std::array<FootContact, 2> SimRobot::foot_contacts() const {
+  const Impl& s = *impl_;
+  const int substeps = static_cast<int>(std::lround(s.config.control_dt_s / s.config.physics_dt_s));
+  std::array<FootContact, 2> out;
+  for (std::size_t f = 0; f < 2; ++f) {
+    out[f].points = s.contact_points[f];
+    out[f].force_n = s.contact_force_sum_n[f] / substeps;
+    if (s.contact_force_sum_n[f] > 0) {
+      out[f].cop_world_m = s.contact_moment_sum[f] / s.contact_force_sum_n[f];
+    }
+  }
+  return out;
+}
+
+std::array<Eigen::Vector3d, kFsrCount> SimRobot::fsr_world_m() const {
+  const Impl& s = *impl_;
+  std::array<Eigen::Vector3d, kFsrCount> out;
+  for (int f = 0; f < 2; ++f) {
+    const Eigen::Isometry3d ankle = s.body_world(s.foot_body[f]) * s.ankle_in_body[f];
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::size_t i = static_cast<std::size_t>(4 * f) + k;
+      out[i] = ankle * s.fsr_in_ankle[i];
+    }
+  }
+  return out;
+}
+
+std::array<Eigen::Isometry3d, 2> SimRobot::sole_poses_world() const {
+  const Impl& s = *impl_;
+  return {s.body_world(s.foot_body[0]) * s.sole_in_body[0],
+          s.body_world(s.foot_body[1]) * s.sole_in_body[1]};
+}
+
+Eigen::Vector3d SimRobot::com_world_m() const {
+  const Impl& s = *impl_;
+  Eigen::Vector3d sum = s.art.bodies[0].mass_kg * eig(s.body->getBasePos());
+  for (int l = 0; l < s.body->getNumLinks(); ++l) {
+    sum += s.art.bodies[static_cast<std::size_t>(l + 1)].mass_kg *
+           eig(s.body->localPosToWorld(l, btVector3(0, 0, 0)));
+  }
+  return sum / s.total_mass;
 }
 
 long SimRobot::physics_steps() const {

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +20,15 @@ using GroundTruth = Observation;
 struct BodyPose {
   std::string link;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+// What the floor does to one foot over the last control cycle: ground truth, not a sensor.
+struct FootContact {
+  int points = 0;        // contact points pressing on the floor at the last physics step
+  double force_n = 0.0;  // the floor's normal force, averaged over the cycle
+  // The centre of pressure on the floor (world x, y), averaged over the cycle; NaN without
+  // contact.
+  Eigen::Vector2d cop_world_m = Eigen::Vector2d::Constant(std::nan(""));
 };
 
 // The Bullet Nao. Implements RobotInterface: read() advances the world by one control cycle
@@ -41,6 +52,14 @@ class SimRobot : public ObservedRobot {
   Observation observe() const override { return ground_truth(); }
   std::vector<BodyPose> body_poses() const;
   double total_mass_kg() const;
+  // Left and right foot.
+  std::array<FootContact, 2> foot_contacts() const;
+  // Each FSR's point on its sole in the world, in LoLA's order.
+  std::array<Eigen::Vector3d, kFsrCount> fsr_world_m() const;
+  // Left and right sole frames (on the sole plane under the ankle) in the world.
+  std::array<Eigen::Isometry3d, 2> sole_poses_world() const;
+  // The whole robot's centre of mass in the world.
+  Eigen::Vector3d com_world_m() const;
   long physics_steps() const;
   // A hash of the full simulation state, for determinism checks.
   std::uint64_t state_hash() const;

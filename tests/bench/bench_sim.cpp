@@ -31,9 +31,19 @@ JointCommand standing_command() {
 
 // One iteration = one 20 ms control cycle (read, then write) of a robot standing on carpet.
 // Counters: physics steps per wall second, and simulated seconds per wall second.
+// The sole contacts in the benchmarks' `sole` argument: 0 pads (the default), 1 multipoint,
+// 2 box-floor, 3 corners (Bullet's default box on plane).
+SoleContact sole_contact(long index) {
+  constexpr SoleContact kSoles[] = {SoleContact::kPads, SoleContact::kMultipoint,
+                                    SoleContact::kBoxFloor, SoleContact::kCorners};
+  return kSoles[index];
+}
+
 void run_standing(benchmark::State& state, const RobotModel& model) {
   SimConfig config;
   config.physics_dt_s = static_cast<double>(state.range(0)) * 1e-6;
+  config.sole.contact = sole_contact(state.range(1));
+  state.SetLabel(sole_contact_name(config.sole.contact));
   SimRobot robot(model, config);
   const JointCommand command = standing_command();
   // Let the robot settle on the carpet first: contact at rest is what trials mostly see.
@@ -61,11 +71,14 @@ void run_standing(benchmark::State& state, const RobotModel& model) {
 void BM_StandControlCycle(benchmark::State& state) {
   run_standing(state, builtin_nao_model());
 }
-// Physics step in microseconds: 1 ms (the default) and 2 ms.
+// Physics step in microseconds: 1 ms (the default) and 2 ms; each sole contact at 1 ms.
 BENCHMARK(BM_StandControlCycle)
-    ->ArgName("physics_dt_us")
-    ->Arg(1000)
-    ->Arg(2000)
+    ->ArgNames({"physics_dt_us", "sole"})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
+    ->Args({1000, 2})
+    ->Args({1000, 3})
+    ->Args({2000, 0})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_StandControlCycleOfficialUrdf(benchmark::State& state) {
@@ -81,8 +94,9 @@ void BM_StandControlCycleOfficialUrdf(benchmark::State& state) {
   run_standing(state, load_urdf_file(path, options));
 }
 BENCHMARK(BM_StandControlCycleOfficialUrdf)
-    ->ArgName("physics_dt_us")
-    ->Arg(1000)
+    ->ArgNames({"physics_dt_us", "sole"})
+    ->Args({1000, 0})
+    ->Args({1000, 3})
     ->Unit(benchmark::kMicrosecond);
 
 // What each seeded trial pays before its first cycle: the Bullet world and the articulation.

@@ -215,8 +215,8 @@ TEST(Stand, OfficialUrdfWithPrimitivesStandsFiveSeconds) {
 }
 
 // Moving the one HipYawPitch motor turns the two feet against each other about the vertical
-// (the tilted axes' yaw parts have opposite signs), so with both feet planted on carpet the
-// joint cannot move. On a slippery floor the feet turn and the coupling shows.
+// (the tilted axes' yaw parts have opposite signs). On a slippery floor the feet turn freely and
+// the coupling shows.
 TEST(Stand, RHipYawPitchFollowsLHipYawPitch) {
   SimConfig config = quiet_config();
   config.floor.friction = 0.05;
@@ -236,7 +236,10 @@ TEST(Stand, RHipYawPitchFollowsLHipYawPitch) {
   EXPECT_FALSE(any_fall(samples));
 }
 
-TEST(Stand, HipYawPitchHeldByPlantedFeetStaysCoupled) {
+// On carpet the feet resist the turn with their friction alone (a few millimetres of torsional
+// friction per contact point, not a glue): the joint moves, slower than on ice, and the pair
+// stays coupled.
+TEST(Stand, HipYawPitchOnCarpetStaysCoupled) {
   SimRobot robot(builtin_nao_model(), quiet_config());
   JointCommand command = standing_command();
   hold(robot, command, 0.5);
@@ -245,7 +248,6 @@ TEST(Stand, HipYawPitchHeldByPlantedFeetStaysCoupled) {
   for (const auto& s : samples) {
     const auto& q = s.truth.joint_position_rad;
     ASSERT_NEAR(q[RHipYawPitch], q[LHipYawPitch], 0.01) << "t = " << s.frame.time_s;
-    ASSERT_LT(std::abs(q[LHipYawPitch]), 0.05) << "t = " << s.frame.time_s;
   }
   EXPECT_FALSE(any_fall(samples));
 }

@@ -238,7 +238,7 @@ TEST(UnevenFloor, HeightsHaveTheAmplitudeAndCorrelationLength) {
 
 TEST(UnevenFloor, BulletsHeightfieldIsWhereTheHeightsSayItIs) {
   const UncertaintyConfig u = only([](UncertaintyConfig& c) { c.floor.enabled = true; });
-  Floor floor(FloorConfig{}, u, 4);
+  Floor floor(FloorConfig{}, SoleConfig{}, u, 4);
   ASSERT_NE(floor.height_field(), nullptr);
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher(&config);
@@ -279,7 +279,7 @@ TEST(UnevenFloor, RobotStandsFiveSecondsOnIt) {
   EXPECT_LT(std::abs(g.torso_pitch_rad), 0.1);
   // The soles rest on this floor, not on the plane: within a millimetre of its highest point
   // under each sole (the same seed gives the same floor).
-  const Floor floor(config.floor, u, config.seed);
+  const Floor floor(config.floor, config.sole, u, config.seed);
   for (const Eigen::Vector3d& sole : {g.left_sole_m, g.right_sole_m}) {
     const double top =
         floor.highest_m(sole.x() - 0.05, sole.x() + 0.11, sole.y() - 0.045, sole.y() + 0.045);
@@ -329,7 +329,7 @@ TEST(PatchFriction, ContactsOnAPatchGetItsFriction) {
   // Bullet's spinning friction mixes both bodies' sliding and spinning coefficients; with the
   // carpet's at 0 it is the sliding one, so that both worlds round alike.
   patched.floor.spinning_friction = 0.0;
-  const Floor floor(patched.floor, u, patched.seed);
+  const Floor floor(patched.floor, patched.sole, u, patched.seed);
   const double f = floor.friction_factor(0.0, 0.0);
   ASSERT_GT(std::abs(f - 1.0), 0.05) << "pick a seed whose patch differs from the carpet";
 
@@ -388,14 +388,6 @@ TEST(Pushes, APushMovesTheTorso) {
 
 // --- servo error ---------------------------------------------------------------------------
 
-TEST(ServoError, GearPlayPassesNothingWithinTheBand) {
-  EXPECT_EQ(ServoError::through_play(0.002, 0.003), 0.0);
-  EXPECT_EQ(ServoError::through_play(-0.003, 0.003), 0.0);
-  EXPECT_NEAR(ServoError::through_play(0.010, 0.003), 0.007, 1e-15);
-  EXPECT_NEAR(ServoError::through_play(-0.010, 0.003), -0.007, 1e-15);
-  EXPECT_EQ(ServoError::through_play(0.010, 0.0), 0.010);
-}
-
 TEST(ServoError, EncodersDisagreeWithTheTrueJointsByTheCalibrationError) {
   UncertaintyConfig u = only([](UncertaintyConfig& c) { c.servo.enabled = true; });
   u.servo.offset_sigma_rad = 0.01;
@@ -426,29 +418,53 @@ TEST(ServoError, EncodersDisagreeWithTheTrueJointsByTheCalibrationError) {
               drawn.backlash_rad[HeadYaw] + 1e-3);
 }
 
-TEST(ServoError, GearPlayLetsLoadedJointsSagFurther) {
+UncertaintyConfig play_only(double backlash_rad) {
   UncertaintyConfig play = only([](UncertaintyConfig& c) { c.servo.enabled = true; });
   play.servo.offset_sigma_rad = 0.0;
   play.servo.kp_scatter = 0.0;
-  play.servo.backlash_rad = 0.01;
+  play.servo.backlash_rad = backlash_rad;
+  return play;
+}
+
+// The encoders sit on the joints' axes, past the gears: a servo holding a load finds its joint
+// through the play, so the play does not move where a loaded joint stands.
+TEST(ServoError, GearPlayDoesNotMoveWhereALoadedJointStands) {
+  const UncertaintyConfig play = play_only(0.02);
   SimRobot loose(builtin_nao_model(), with(play, 1));
   SimRobot tight(builtin_nao_model(), with(UncertaintyConfig::none(), 1));
   JointCommand command = standing_command();
-  for (int k = 0; k < 50; ++k) {
+  for (int k = 0; k < 100; ++k) {
     loose.read();
     tight.read();
     loose.write(command);
     tight.write(command);
   }
-  auto sag = [&](const SimRobot& r) {
-    double s = 0.0;
-    for (Joint j : {LKneePitch, RKneePitch, LAnklePitch, RAnklePitch, LHipPitch, RHipPitch}) {
-      s += std::abs(r.ground_truth().joint_position_rad[j] - command.position_rad[j]);
+  ASSERT_FALSE(loose.ground_truth().fallen);
+  for (Joint j : {LKneePitch, RKneePitch, LAnklePitch, RAnklePitch, LHipPitch, RHipPitch}) {
+    // A dead band on the servo's error would leave each joint up to 10 to 20 mrad off.
+    EXPECT_NEAR(loose.ground_truth().joint_position_rad[j],
+                tight.ground_truth().joint_position_rad[j], 0.002)
+        << joint_info(j).name;
+  }
+}
+
+// What the play does cost: each reversal, the motor crosses the gap before it drives the joint
+// again, so a joint moved back and forth lags further behind its commands.
+TEST(ServoError, GearPlayDelaysAJointEachTimeItReverses) {
+  auto tracking_error = [](const UncertaintyConfig& u) {
+    SimRobot robot(builtin_nao_model(), with(u, 1));
+    JointCommand command = standing_command();
+    double error = 0.0;
+    for (int k = 0; k < 100; ++k) {
+      command.position_rad[HeadYaw] = (k / 10) % 2 == 0 ? 0.2 : -0.2;
+      robot.read();
+      robot.write(command);
+      error += std::abs(robot.ground_truth().joint_position_rad[HeadYaw] -
+                        command.position_rad[HeadYaw]);
     }
-    return s / 6;
+    return error;
   };
-  // Each joint's play is drawn in [b/2, b]: the loaded ones sag by at least b/2 more.
-  EXPECT_GT(sag(loose), sag(tight) + 0.5 * play.servo.backlash_rad * 0.8);
+  EXPECT_GT(tracking_error(play_only(0.03)), tracking_error(UncertaintyConfig::none()) * 1.05);
 }
 
 // --- mass error ----------------------------------------------------------------------------
