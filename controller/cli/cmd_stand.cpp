@@ -25,6 +25,13 @@ int run_stand(const Args& args) {
       std::max(0L, cycles - static_cast<long>(std::lround(1.0 / robot.cycle_s())));
   std::array<double, 3> accel{};
   double fsr_total = 0.0;
+  std::array<double, kFsrCount> fsr_kg{};
+  // Centres of pressure from the FSRs (both feet, left, right) and of the mass, summed.
+  std::array<Eigen::Vector2d, 3> cop_sum{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                         Eigen::Vector2d::Zero()};
+  std::array<Eigen::Vector2d, 2> cop_truth_sum{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  Eigen::Vector2d com_sum = Eigen::Vector2d::Zero();
+  std::array<int, 2> min_points{1 << 30, 1 << 30};
   long averaged = 0;
   bool fallen = false;
   double fell_at = -1;
@@ -40,6 +47,29 @@ int run_stand(const Args& args) {
       for (int a = 0; a < 3; ++a)
         accel[static_cast<std::size_t>(a)] += frame.accelerometer_mps2[static_cast<std::size_t>(a)];
       for (double v : frame.fsr_kg) fsr_total += v;
+      const auto fsr_at = robot.fsr_world_m();
+      std::array<Eigen::Vector2d, 3> moment{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                            Eigen::Vector2d::Zero()};
+      std::array<double, 3> load{};
+      for (std::size_t i = 0; i < kFsrCount; ++i) {
+        fsr_kg[i] += frame.fsr_kg[i];
+        const Eigen::Vector2d p = fsr_at[i].head<2>();
+        const std::size_t foot = i < 4 ? 1 : 2;
+        for (std::size_t g : {std::size_t{0}, foot}) {
+          moment[g] += frame.fsr_kg[i] * p;
+          load[g] += frame.fsr_kg[i];
+        }
+      }
+      for (std::size_t g = 0; g < 3; ++g) {
+        cop_sum[g] += load[g] > 0 ? Eigen::Vector2d(moment[g] / load[g])
+                                  : Eigen::Vector2d::Constant(std::nan(""));
+      }
+      const auto contacts = robot.foot_contacts();
+      for (std::size_t f = 0; f < 2; ++f) {
+        cop_truth_sum[f] += contacts[f].cop_world_m;
+        min_points[f] = std::min(min_points[f], contacts[f].points);
+      }
+      com_sum += robot.com_world_m().head<2>();
       ++averaged;
     }
   }
@@ -47,6 +77,14 @@ int run_stand(const Args& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   for (auto& a : accel) a /= static_cast<double>(averaged);
   fsr_total /= static_cast<double>(averaged);
+  const double n = static_cast<double>(averaged);
+  for (auto& v : fsr_kg) v /= n;
+  auto xy = [n](const Eigen::Vector2d& sum) {
+    const Eigen::Vector2d m = sum / n;
+    return std::isfinite(m.x()) && std::isfinite(m.y())
+               ? nlohmann::ordered_json::array({m.x(), m.y()})
+               : nlohmann::ordered_json(nullptr);
+  };
   const GroundTruth truth = robot.ground_truth();
   const double steps_per_second =
       static_cast<double>(robot.physics_steps()) / std::max(wall_s, 1e-9);
@@ -59,6 +97,12 @@ int run_stand(const Args& args) {
     j["torso_height_m"] = truth.torso_position_m.z();
     j["total_mass_kg"] = robot.total_mass_kg();
     j["fsr_total_kg"] = fsr_total;
+    j["fsr_kg"] = fsr_kg;
+    j["cop_m"] = {{"both", xy(cop_sum[0])}, {"left", xy(cop_sum[1])}, {"right", xy(cop_sum[2])}};
+    j["com_ground_m"] = xy(com_sum);
+    j["contact_cop_m"] = {{"left", xy(cop_truth_sum[0])}, {"right", xy(cop_truth_sum[1])}};
+    j["contact_points_min"] = min_points;
+    j["sole"] = sole_contact_name(config.sole.contact);
     j["accelerometer"] = accel;
     j["steps_per_second"] = steps_per_second;
     j["real_time_factor"] = truth.time_s / std::max(wall_s, 1e-9);
@@ -72,6 +116,9 @@ int run_stand(const Args& args) {
               << "  FSR total      " << fsr_total << " kg (last second)\n"
               << "  accelerometer  " << accel[0] << " " << accel[1] << " " << accel[2]
               << " m/s^2 (last second)\n"
+              << "  FSR (kg)       L " << fsr_kg[0] << " " << fsr_kg[1] << " " << fsr_kg[2] << " "
+              << fsr_kg[3] << "  R " << fsr_kg[4] << " " << fsr_kg[5] << " " << fsr_kg[6] << " "
+              << fsr_kg[7] << " (FL FR RL RR, last second)\n"
               << "  speed          " << steps_per_second << " physics steps/s, real-time factor "
               << truth.time_s / std::max(wall_s, 1e-9) << "\n";
   }
@@ -93,7 +140,10 @@ Command stand_command() {
   c.flags = {{"seconds", "S", "simulated seconds to stand", "10"},
              {"json", "",
               "print one JSON object: fallen, seconds, torso_height_m, total_mass_kg, "
-              "fsr_total_kg, accelerometer, steps_per_second",
+              "fsr_total_kg, fsr_kg (8, LoLA's order), cop_m (from the FSRs: both feet, left, "
+              "right; world x, y), com_ground_m, contact_cop_m (from the contact forces), "
+              "contact_points_min (per foot), accelerometer, steps_per_second; FSR and pressure "
+              "figures are means over the last second",
               ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

@@ -19,6 +19,7 @@ struct Command {
 
 // Each subcommand lives in its own cmd_*.cpp.
 Command stand_command();
+Command soles_command();
 Command walk_command();
 Command capture_command();
 Command demonstrate_command();

@@ -42,6 +42,11 @@ std::vector<FlagSpec> sim_flags() {
        "none (a perfect world), default, or a JSON file of uncertainty parameters "
        "(docs/uncertainty.md)",
        "default"},
+      {"sole", "MODE",
+       "how a sole touches the floor: pads (one under each FSR, the sole box catching the "
+       "edges), multipoint (the box's four corners), box-floor (the box on a box floor), corners "
+       "(Bullet's default: two diagonal corners) (docs/simulation.md)",
+       "pads"},
   };
 }
 
@@ -57,6 +62,7 @@ SimConfig sim_config(const Args& args) {
   }
   c.uncertainty = load_uncertainty(args.str("uncertainty"));
   c.noise.enabled = !args.has("no-noise");
+  c.sole.contact = parse_sole_contact(args.str("sole"), "--sole");
   return c;
 }
 
