@@ -14,7 +14,7 @@ struct WalkTrialSpec {
   WalkEngineOptions engine;
   double distance_m = 3.0;    // walk until the torso has covered this, then stop cleanly
   double max_time_s = 120.0;  // give up after this much simulated time
-  double stop_time_s = 3.0;   // time allowed for coming back to standing
+  double stop_time_s = 4.0;   // time allowed for coming back to standing
   bool record = true;
 };
 

@@ -7,9 +7,9 @@
 namespace gaitcoach {
 namespace {
 
-// How long the engine stands after its closing step before it reports stopped: as long as the
-// ZMP engine's final stand, about what the simulated Nao takes to stop rocking after the step.
-constexpr double kStandAfterStopS = 1.0;
+// How long the engine stands after its closing step before it reports stopped: about what the
+// simulated Nao takes to stop rocking from side to side once the sway has stopped.
+constexpr double kStandAfterStopS = 2.5;
 
 }  // namespace
 

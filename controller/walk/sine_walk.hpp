@@ -18,7 +18,7 @@ struct SineWalkParams {
   double sway_m = 0.025;
   double sway_lead = 0.12;  // the sway leads the steps by this fraction of a step
   double foot_lift_m = 0.020;
-  double double_support_ratio = 0.25;
+  double double_support_ratio = 0.4;  // chosen on tuning seeds (docs/walk-engines.md)
   double torso_pitch_rad = 0.0;
   double hip_x_offset_m = 0.015;  // soles this far ahead of the torso origin
   double arm_swing_rad = 0.15;
