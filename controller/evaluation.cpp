@@ -71,7 +71,12 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
     const bool finished = distance_cm >= course_cm;
     out.timed_out = !o.fallen && !finished && o.time_s >= spec.max_time_s;
     const bool done = o.fallen || finished || out.timed_out;
-    const JointCommand command = done ? JointCommand{} : controller.step(frame);
+    JointCommand command = done ? JointCommand{} : controller.step(frame);
+    const auto& perturbation = spec.perturbation;
+    if (!done && perturbation && !out.perturbed_at_s && o.time_s >= perturbation->time_s) {
+      command.position_rad[perturbation->joint] += perturbation->delta_rad;
+      out.perturbed_at_s = o.time_s;
+    }
     if (!done) robot.write(command);
     if (spec.record == "full" || (spec.record == "path" && (cycle % 5 == 0 || done))) {
       std::vector<double> row{o.time_s,

@@ -2,8 +2,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "controller/joint_perturbation.hpp"
 #include "controller/policy.hpp"
 #include "reports/csv.hpp"
 #include "reports/results.hpp"
@@ -21,11 +23,17 @@ struct EvaluationSpec {
   // Recording of each trial: "path" keeps the torso's path (every 5th cycle); "full" every
   // cycle with the 12 Joints' commands and positions and the sensors; "none" nothing.
   std::string record = "path";
+  // One joint command changed once in every trial (`evaluate --perturb`); none: the commands
+  // as the policy gives them.
+  std::optional<JointPerturbation> perturbation;
 };
 
 struct EvaluatedTrial {
   TrialResult result;
   bool timed_out = false;
+  // When the spec's perturbation was applied: the time of that control cycle; nullopt when
+  // there is none or the trial ended before its time.
+  std::optional<double> perturbed_at_s;
   CsvTable record;
 };
 

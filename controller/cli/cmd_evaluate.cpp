@@ -45,6 +45,7 @@ int run_evaluate(const Args& args) {
   spec.threads = static_cast<int>(args.integer("threads", 1, 256));
   spec.max_time_s = args.positive("max-seconds");
   spec.record = args.choice("record", {"none", "path", "full"});
+  if (const auto p = args.maybe("perturb")) spec.perturbation = parse_joint_perturbation(*p);
   const std::filesystem::path out = args.str("out");
   const std::filesystem::path db = args.str("db");
   const RobotModel model = load_model(args);
@@ -81,6 +82,13 @@ int run_evaluate(const Args& args) {
     }
   }
   extra["timed_out"] = timed_out;
+  if (spec.perturbation) {
+    nlohmann::json perturbation = to_json(*spec.perturbation);
+    int applied = 0;
+    for (const auto& t : run.trials) applied += t.perturbed_at_s ? 1 : 0;
+    perturbation["applied_trials"] = applied;  // a trial that ended before the time has none
+    extra["perturbation"] = perturbation;
+  }
   write_evaluation(out, run.evaluation, extra);
 
   RunInfo info;
@@ -96,6 +104,8 @@ int run_evaluate(const Args& args) {
                                 {"physics_dt_s", config.physics_dt_s},
                                 {"control_dt_s", config.control_dt_s}};
   add_to_config(cfg, tuning);
+  // Only when given, so that the hash of an unperturbed run stays what it was before --perturb.
+  if (spec.perturbation) cfg["perturb"] = to_json(*spec.perturbation);
   info.config_hash = config_hash(cfg.dump());
   info.scenario = args.str("scenario");
   info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
@@ -106,6 +116,12 @@ int run_evaluate(const Args& args) {
             << " cm (q1 " << s.q1_cm << ", q3 " << s.q3_cm << ", min " << s.min_cm << ", max "
             << s.max_cm << "), " << s.finished << "/" << s.trials << " finished the "
             << spec.course_m << " m course; run " << run_id << " in " << db.string() << "\n";
+  if (spec.perturbation) {
+    std::cout << "perturbed " << joint_name(spec.perturbation->joint) << " by "
+              << spec.perturbation->delta_rad << " rad at " << spec.perturbation->time_s << " s in "
+              << extra["perturbation"]["applied_trials"].get<int>() << " of " << spec.trials
+              << " trials\n";
+  }
   long cycles = 0, corrected = 0;
   bool corrects = false;
   for (const auto& t : run.evaluation.trials) {
@@ -127,7 +143,7 @@ Command evaluate_command() {
   c.summary = "measure distance walked before falling over seeded trials";
   c.usage =
       "--cycle CYCLE_DIR --policy NAME [--trials 10] [--course 11.3] [--seed S] [--threads N] "
-      "--out DIR";
+      "[--perturb JOINT:DELTA_RAD@TIME_S] --out DIR";
   c.description =
       "Each trial plays the cycle with the policy until the robot falls or its torso has covered\n"
       "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
@@ -161,6 +177,11 @@ Command evaluate_command() {
        "sensor-joint: correct the joints every N timesteps of the cycle, none between (the AAMAS "
        "paper's correction interval)",
        "1"},
+      {"perturb", "JOINT:DELTA_RAD@TIME_S",
+       "add DELTA_RAD to the command of JOINT (a Nao joint name, e.g. LHipPitch) on the first "
+       "control cycle at or after TIME_S, in that cycle only, in every trial: how far a small "
+       "disturbance carries (e.g. LHipPitch:1e-9@1.0)",
+       ""},
       {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
       {"db", "PATH", "the results history", "gaitcoach.db"},
       {"scenario", "NAME", "label of the run in the history", "adhoc"},
