@@ -9,6 +9,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
+#include "controller/cli/uncertainty_spec.hpp"
 #include "controller/parallel.hpp"
 #include "controller/regress.hpp"
 #include "controller/regress_output.hpp"
@@ -113,7 +114,7 @@ int run_regress_command(const Args& args) {
       args.maybe("urdf").value_or("builtin") + "/" + args.str("collision");
   const CellSetupFunction setup = [&](const ScenarioCell& cell) {
     SimConfig config;
-    config.uncertainty = load_uncertainty(cell.uncertainty);
+    config.uncertainty = load_uncertainty_spec(cell.uncertainty);
     nlohmann::ordered_json canonical = {
         {"cycle", cell.cycle.string()},
         {"policy", cell.policy},

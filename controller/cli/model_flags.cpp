@@ -2,8 +2,8 @@
 
 #include <cmath>
 
+#include "controller/cli/uncertainty_spec.hpp"
 #include "robot/error.hpp"
-#include "sim/uncertainty.hpp"
 
 namespace gaitcoach::cli {
 
@@ -55,7 +55,7 @@ SimConfig sim_config(const Args& args) {
   if (ratio < 1 || std::abs(ratio - std::round(ratio)) > 1e-6) {
     throw InputError("--control-dt must be a whole multiple of --physics-dt");
   }
-  c.uncertainty = load_uncertainty(args.str("uncertainty"));
+  c.uncertainty = load_uncertainty_spec(args.str("uncertainty"));
   c.noise.enabled = !args.has("no-noise");
   return c;
 }

@@ -6,6 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "controller/cli/uncertainty_spec.hpp"
 #include "controller/evaluation.hpp"
 #include "controller/policy_factory.hpp"
 #include "controller/walk_cycle.hpp"
@@ -160,7 +161,7 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
     }
   }
   if (!evaluation.uncertainty.empty())
-    config.uncertainty = load_uncertainty(evaluation.uncertainty);
+    config.uncertainty = load_uncertainty_spec(evaluation.uncertainty);
 
   const fs::path cycle_dir = find_cycle_dir(evaluation_dir, evaluation.cycle);
   const CycleDirectory cycle = load_cycle_directory(cycle_dir);
