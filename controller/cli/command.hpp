@@ -32,6 +32,7 @@ Command pipeline_command();
 Command regress_command();
 Command sim_robot_command();
 Command run_command();
+Command sensitivity_command();
 Command uncertainty_command();
 
 // Every subcommand, in the order `gaitcoach --help` lists them.

@@ -135,5 +135,20 @@ TEST(UncertaintySources, AreTheSectionsOfTheUncertaintyJsonThatSwitch) {
   EXPECT_EQ(names, switched);
 }
 
+TEST(UncertaintySources, ScalingOneSourceLeavesTheOthersAsTheBaseHadThem) {
+  const UncertaintyConfig base = UncertaintyConfig::none();
+  for (const auto& source : cli::uncertainty_source_names()) {
+    const UncertaintyConfig c = cli::with_source_scaled(base, source, 2.0);
+    auto j = nlohmann::json::parse(uncertainty_json(c));
+    EXPECT_EQ(j[source]["enabled"], true) << source;
+    EXPECT_EQ(j[source]["scale"], 2.0) << source;
+    auto b = nlohmann::json::parse(uncertainty_json(base));
+    j.erase(source);
+    b.erase(source);
+    EXPECT_EQ(j, b) << source;
+  }
+  EXPECT_THROW(cli::with_source_scaled(base, "wind", 1.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace gaitcoach
