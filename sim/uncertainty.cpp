@@ -114,6 +114,47 @@ std::string type_name(const nlohmann::json& j) {
   return j.type_name();
 }
 
+constexpr const char* kSensorNoiseKey = "sensor_noise_sigmas";
+constexpr const char* kCarpetKey = "carpet";
+
+nlohmann::ordered_json sensor_noise_json(const SensorNoiseConfig& n) {
+  return {{"accelerometer_sigma_mps2", n.accelerometer_sigma_mps2},
+          {"accelerometer_bias_sigma_mps2", n.accelerometer_bias_sigma_mps2},
+          {"gyroscope_sigma_radps", n.gyroscope_sigma_radps},
+          {"gyroscope_bias_sigma_radps", n.gyroscope_bias_sigma_radps},
+          {"angle_sigma_rad", n.angle_sigma_rad},
+          {"angle_bias_sigma_rad", n.angle_bias_sigma_rad},
+          {"fsr_sigma_kg", n.fsr_sigma_kg},
+          {"encoder_bits", n.encoder_bits}};
+}
+
+nlohmann::ordered_json carpet_json(const FloorConfig& f) {
+  return {{"friction", f.friction},
+          {"rolling_friction", f.rolling_friction},
+          {"spinning_friction", f.spinning_friction},
+          {"stiffness_npm_per_m2", f.stiffness_npm_per_m2},
+          {"damping_nspm_per_m2", f.damping_nspm_per_m2},
+          {"sole_area_m2", f.sole_area_m2}};
+}
+
+// A read-only section of a shown file must hold the simulation's own values.
+void check_read_only(const std::string& spec, const std::string& key, const nlohmann::json& given,
+                     const nlohmann::json& actual) {
+  if (!given.is_object()) {
+    throw InputError(spec + ": '" + key + "' must be an object, not " + given.type_name());
+  }
+  for (const auto& [name, value] : given.items()) {
+    const auto it = actual.find(name);
+    if (it == actual.end()) throw InputError(spec + ": unknown key '" + key + "." + name + "'");
+    if (!value.is_number() || value != *it) {
+      throw InputError(spec + ": '" + key + "." + name + "' is " + value.dump() +
+                       " but the simulation's is " + it->dump() + "; '" + key +
+                       "' is printed by `gaitcoach uncertainty show` for reading and an "
+                       "uncertainty file cannot change it (remove the section)");
+    }
+  }
+}
+
 }  // namespace
 
 void validate_uncertainty(const UncertaintyConfig& config, const std::string& where) {
@@ -169,8 +210,17 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
       check_range(f, spec);
     }
   };
+  const SimConfig simulation;
   for (const auto& [key, value] : doc.items()) {
     if (key == "base") continue;
+    if (key == kSensorNoiseKey) {
+      check_read_only(spec, key, value, sensor_noise_json(simulation.noise));
+      continue;
+    }
+    if (key == kCarpetKey) {
+      check_read_only(spec, key, value, carpet_json(simulation.floor));
+      continue;
+    }
     if (Field* f = find("", key)) {
       assign(*f, value);
       continue;
@@ -201,6 +251,13 @@ std::string uncertainty_json(const UncertaintyConfig& config) {
       slot = *std::get<double*>(f.value);
     }
   }
+  return j.dump(2);
+}
+
+std::string uncertainty_show_json(const UncertaintyConfig& config, const SimConfig& simulation) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(uncertainty_json(config));
+  j[kSensorNoiseKey] = sensor_noise_json(simulation.noise);
+  j[kCarpetKey] = carpet_json(simulation.floor);
   return j.dump(2);
 }
 

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "sim/sim_config.hpp"
 #include "sim/uncertainty_config.hpp"
 
 namespace gaitcoach {
@@ -19,5 +20,12 @@ void validate_uncertainty(const UncertaintyConfig& config, const std::string& wh
 
 // Every parameter as a JSON document that load_uncertainty reads back to the same values.
 std::string uncertainty_json(const UncertaintyConfig& config);
+
+// What `gaitcoach uncertainty show` prints: uncertainty_json, and beside it, under
+// "sensor_noise_sigmas" and "carpet", the simulation's sensor noise (which the sensor_noise
+// source switches and scales) and its carpet, which the uncertainty model does not change.
+// load_uncertainty reads it back; those two sections are for reading only, and a value in them
+// other than the simulation's is refused, naming the key.
+std::string uncertainty_show_json(const UncertaintyConfig& config, const SimConfig& simulation);
 
 }  // namespace gaitcoach
