@@ -14,17 +14,19 @@ const char* sole_contact_name(SoleContact contact) {
       return "box-floor";
     case SoleContact::kPads:
       return "pads";
+    case SoleContact::kLegacy:
+      return "legacy";
   }
   return "pads";
 }
 
 SoleContact parse_sole_contact(const std::string& name, const std::string& where) {
   for (SoleContact c : {SoleContact::kCorners, SoleContact::kMultipoint, SoleContact::kBoxFloor,
-                        SoleContact::kPads}) {
+                        SoleContact::kPads, SoleContact::kLegacy}) {
     if (name == sole_contact_name(c)) return c;
   }
   throw InputError(where + ": unknown sole contact '" + name +
-                   "' (expected corners, multipoint, box-floor or pads)");
+                   "' (expected pads, multipoint, box-floor, corners or legacy)");
 }
 
 }  // namespace gaitcoach

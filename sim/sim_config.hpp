@@ -34,6 +34,10 @@ enum class SoleContact {
   kMultipoint,  // the sole box, with Bullet's perturbed multi-point plane test: four corners
   kBoxFloor,    // the sole box on a floor that is a large box (face against face clipping)
   kPads,        // a pad under each FSR carries the sole; the box above it catches the edges
+  // The contact before the soles were mended, for comparisons: corners, the robot's rolling
+  // and spinning coefficients 1 (0.8 m of rolling and spinning resistance per contact once
+  // Bullet has combined them) and the carpet shared over the two corners it stood on.
+  kLegacy,
 };
 
 struct SoleConfig {
@@ -46,7 +50,10 @@ struct SoleConfig {
   double pad_radius_m = 0.004;
   double edge_clearance_m = 0.001;
   // The points one sole stands on, over which its carpet area is shared.
-  int points_per_sole() const { return contact == SoleContact::kPads ? pad_rows * pad_columns : 4; }
+  int points_per_sole() const {
+    if (contact == SoleContact::kPads) return pad_rows * pad_columns;
+    return contact == SoleContact::kLegacy ? 2 : 4;
+  }
 };
 
 // The names of SoleContact on the command line and in JSON.

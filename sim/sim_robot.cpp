@@ -360,8 +360,9 @@ void SimRobot::Impl::build(const RobotModel& model) {
     // resistance, which carries a standing foot's moments without any pressure moving.
     collider->setFriction(1.0);  // the floor's coefficient is the combined one
     collider->setRestitution(0.0);
-    collider->setRollingFriction(0.0);
-    collider->setSpinningFriction(0.0);
+    const double rolling = config.sole.contact == SoleContact::kLegacy ? 1.0 : 0.0;
+    collider->setRollingFriction(rolling);
+    collider->setSpinningFriction(rolling);
     world->addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
                               btBroadphaseProxy::AllFilter);
     if (link < 0) {

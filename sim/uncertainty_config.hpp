@@ -11,17 +11,16 @@ namespace gaitcoach {
 // "scaled") are multiplied by its own scale and by UncertaintyConfig::scale. Rates, durations,
 // lengths and areas are not scaled.
 
-// 1. Servo tracking error and gear backlash, per joint. Off in the calibrated defaults: even a
-// tenth of these magnitudes halves the open-loop replay's distance (docs/uncertainty.md).
+// 1. Servo calibration error, gear play and gain scatter, per joint.
 struct ServoErrorConfig {
-  bool enabled = false;
+  bool enabled = true;
   double scale = 1.0;
   // Calibration: the encoder's zero is off by N(0, σ) (clipped at 3σ): the servo holds the
-  // joint there while reporting the command. Scaled.
-  double offset_sigma_rad = 0.002;
+  // joint there while reporting the command. 0.25°, a calibrated robot's (an estimate). Scaled.
+  double offset_sigma_rad = 0.0044;
   // Gear play: the joint moves freely within ±b of the motor's position, b drawn per joint
-  // uniformly in [b/2, b]. Scaled.
-  double backlash_rad = 0.003;
+  // uniformly in [b/2, b]: a play 2b of 0.7° to 1.4°, B-Human's "good robot". Scaled.
+  double backlash_rad = 0.012;
   // Position gain scatter: kp × (1 + U(−s, s)); kd keeps the damping ratio. Scaled.
   double kp_scatter = 0.05;
 };
@@ -52,11 +51,10 @@ struct PatchFrictionConfig {
 // 4. Millimetre-scale unevenness: a smooth random height field over the area (a Bullet
 // heightfield in place of the plane), Gaussian-correlated, normalised so that its largest
 // |height| is the amplitude. Outside the area a flat floor 1 cm below the field's lowest point.
-// Off in the calibrated defaults, for the same reason as the servo error.
 struct UnevenFloorConfig {
-  bool enabled = false;
+  bool enabled = true;
   double scale = 1.0;
-  double amplitude_m = 0.0025;        // scaled
+  double amplitude_m = 0.002;         // scaled
   double correlation_length_m = 0.2;  // distance at which the correlation falls to 1/e
   double grid_m = 0.05;               // heightfield sample spacing
 };
@@ -66,7 +64,7 @@ struct MassErrorConfig {
   bool enabled = true;
   double scale = 1.0;
   double mass_fraction = 0.05;  // mass and inertia × (1 + U(−f, f)); scaled
-  double com_offset_m = 0.003;  // each COM coordinate + U(−d, d); scaled
+  double com_offset_m = 0.005;  // each COM coordinate + U(−d, d); scaled
 };
 
 // 6. Occasional small pushes on the torso: horizontal, random direction, magnitude uniform in
@@ -89,8 +87,8 @@ struct UncertaintyConfig {
   MassErrorConfig mass;
   PushConfig pushes;
 
-  // The calibrated defaults, `--uncertainty default`: sensor noise and bias, patch friction, mass
-  // errors and pushes on; servo error and the uneven floor off (docs/uncertainty.md).
+  // The calibrated defaults, `--uncertainty default`: every source on, at the Nao's magnitudes
+  // where they are published and at stated estimates elsewhere (docs/uncertainty.md).
   static UncertaintyConfig defaults() { return {}; }
   // A perfect world: every source off, the sensor noise too: `--uncertainty none`.
   static UncertaintyConfig none() {

@@ -45,7 +45,8 @@ std::vector<FlagSpec> sim_flags() {
       {"sole", "MODE",
        "how a sole touches the floor: pads (one under each FSR, the sole box catching the "
        "edges), multipoint (the box's four corners), box-floor (the box on a box floor), corners "
-       "(Bullet's default: two diagonal corners) (docs/simulation.md)",
+       "(Bullet's default box on plane), legacy (the contact before the soles were mended: two "
+       "diagonal corners held by spurious rolling friction) (docs/simulation.md)",
        "pads"},
   };
 }
