@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -70,6 +71,42 @@ TEST(CliStand, JsonIsOneObjectWithTheDocumentedFields) {
   EXPECT_GT(j["steps_per_second"].get<double>(), 0.0);
 }
 
+// Each foot stands on its whole sole: every FSR carries a share of its foot, and the FSRs'
+// centre of pressure lies under the centre of mass, as statics demands.
+void expect_soles_stand(const nlohmann::json& j) {
+  ASSERT_TRUE(j["fsr_kg"].is_array());
+  ASSERT_EQ(j["fsr_kg"].size(), 8u);
+  for (int foot = 0; foot < 2; ++foot) {
+    double load = 0.0;
+    for (int k = 0; k < 4; ++k) load += j["fsr_kg"][4 * foot + k].get<double>();
+    ASSERT_GT(load, 0.0);
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_GE(j["fsr_kg"][4 * foot + k].get<double>() / load, 0.10) << "FSR " << 4 * foot + k;
+    }
+  }
+  for (const char* part : {"both", "left", "right"}) {
+    ASSERT_TRUE(j["cop_m"][part].is_array()) << part;
+    ASSERT_EQ(j["cop_m"][part].size(), 2u) << part;
+  }
+  ASSERT_EQ(j["com_ground_m"].size(), 2u);
+  const double dx = j["cop_m"]["both"][0].get<double>() - j["com_ground_m"][0].get<double>();
+  const double dy = j["cop_m"]["both"][1].get<double>() - j["com_ground_m"][1].get<double>();
+  EXPECT_LT(std::hypot(dx, dy), 0.005);
+  // The left foot's pressure is on the left.
+  EXPECT_GT(j["cop_m"]["left"][1].get<double>(), j["cop_m"]["right"][1].get<double>());
+}
+
+TEST(CliStand, EachFootStandsOnItsWholeSole) {
+  const auto r = testing::run_gaitcoach("stand --seconds 10 --json --uncertainty none");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_soles_stand(nlohmann::json::parse(r.out));
+}
+
+TEST(CliStand, BadSoleIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --sole stilts"),
+                        {"--sole", "stilts", "pads"});
+}
+
 TEST(CliStand, OfficialUrdfWithPrimitivesStands) {
   const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
   if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;
@@ -79,6 +116,16 @@ TEST(CliStand, OfficialUrdfWithPrimitivesStands) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["fallen"], false);
   EXPECT_NEAR(j["total_mass_kg"].get<double>(), 5.3054, 0.01);
+}
+
+TEST(CliStand, OfficialUrdfWithPrimitivesGetsTheSameSoles) {
+  const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
+  if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;
+  const auto r = testing::run_gaitcoach(
+      "stand --seconds 10 --json --uncertainty none --collision primitives --urdf '" +
+      official.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_soles_stand(nlohmann::json::parse(r.out));
 }
 
 TEST(CliStand, OfficialUrdfWithoutMeshesNamesThePackage) {
