@@ -14,6 +14,7 @@
 
 #include "reports/csv.hpp"
 #include "reports/history.hpp"
+#include "sim/uncertainty.hpp"
 #include "tests/controller/stepping_cycle.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -86,9 +87,13 @@ TEST_F(CliSensitivity, SameFilesAtOneAndTwoThreads) {
     const std::string source = cell["source"];
     EXPECT_EQ(cell["uncertainty"][source]["enabled"], true) << source;
     EXPECT_EQ(cell["uncertainty"][source]["scale"], cell["scale"]) << source;
-    // The others as the default world has them: servo error off, friction patches on.
-    EXPECT_EQ(cell["uncertainty"]["servo"]["enabled"], false);
-    EXPECT_EQ(cell["uncertainty"]["friction_patches"]["enabled"], true);
+    // The others as the default world has them.
+    const auto defaults = nlohmann::json::parse(uncertainty_json(UncertaintyConfig::defaults()));
+    for (const std::string other :
+         {"servo", "sensor_noise", "friction_patches", "floor", "mass", "pushes"}) {
+      if (other == source) continue;
+      EXPECT_EQ(cell["uncertainty"][other], defaults[other]) << source << " cell, " << other;
+    }
     EXPECT_EQ(cell["playback_trials"].size(), 2u);
     EXPECT_EQ(cell["engine_trials"].size(), 2u);
     EXPECT_TRUE(cell["engine_completed"].is_number());

@@ -62,13 +62,18 @@ class Regress : public ::testing::Test {
       return;
     }
     damage(r / "cycle", r / "damaged", kDamage);
+    // Six trials carry a verdict only if every good trial finishes: the cells play in a world
+    // of sensor noise alone, where the good cycle walks its metre on every seed (in the default
+    // world the servo and floor errors fell one of six).
+    std::ofstream(r / "sensors.json") << R"({"base": "none", "sensor_noise": {"enabled": true}})";
     for (const char* side : {"good", "damaged"}) {
       fs::create_directories(r / side);
       const std::string cycle = std::string(side) == "good" ? "../cycle" : "../damaged";
       // The same file name: both are the same scenario and cell in the history.
       std::ofstream(r / side / "nightly.yaml")
           << "cells:\n  - name: " << kCell << "\n    cycle: " << cycle
-          << "\n    policy: open-loop\n    uncertainty: default\n    trials: 6\n"
+          << "\n    policy: open-loop\n    uncertainty: " << (r / "sensors.json").string()
+          << "\n    trials: 6\n"
              "    course_m: 1.0\n    seed: 1\n";
     }
   }

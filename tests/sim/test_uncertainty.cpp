@@ -135,13 +135,13 @@ TEST(UncertaintyFile, PresetsAndSubsets) {
   EXPECT_FALSE(none.servo.enabled || none.sensor_noise.enabled || none.friction_patches.enabled ||
                none.floor.enabled || none.mass.enabled || none.pushes.enabled);
   const UncertaintyConfig d = load_uncertainty("default");
-  // The calibrated defaults (docs/uncertainty.md).
-  EXPECT_TRUE(d.sensor_noise.enabled && d.friction_patches.enabled && d.mass.enabled &&
-              d.pushes.enabled);
-  EXPECT_FALSE(d.servo.enabled || d.floor.enabled);
+  // The defaults have every source on (docs/uncertainty.md).
+  EXPECT_TRUE(d.servo.enabled && d.sensor_noise.enabled && d.friction_patches.enabled &&
+              d.floor.enabled && d.mass.enabled && d.pushes.enabled);
 
   const auto path = write_json("subset.json",
                                R"({"scale": 0.5, "pushes": {"enabled": false},
+                                   "floor": {"enabled": false},
                                    "servo": {"enabled": true, "backlash_rad": 0.004}})");
   const UncertaintyConfig u = load_uncertainty(path);
   EXPECT_EQ(u.scale, 0.5);
