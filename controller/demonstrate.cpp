@@ -29,11 +29,13 @@ void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
 // control cycle the teacher sees the robot; once the player has a cycle position, its correction
 // is applied to the cycle's command by apply(q, correction) and recorded in `out` as a Point
 // <t, S, C> with where it came from (time_to_fall_s filled in when the run falls). Sets
-// session_over when the run ended because the session's time ran out.
+// session_over when the run ended because the session's time ran out or the teacher ended the
+// session, recording_over when the teacher ended the recording.
 template <typename Point, typename AnyTeacher, typename Apply>
 DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeacher& teacher,
                           const Apply& apply, const DemonstrateSpec& spec, double remaining_s,
-                          DemonstrationRun run, std::vector<Point>& out, bool& session_over) {
+                          DemonstrationRun run, std::vector<Point>& out, bool& session_over,
+                          bool& recording_over, const DemonstrateObserver& observe) {
   CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
   SensorSmoother smoother(spec.smoothing_window);
   teacher.reset(run.seed);
@@ -69,6 +71,12 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeach
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player.next(frame);
     const auto correction = teacher.correct(seen, time_s);
+    if (const TeacherRequest request = teacher.request(); request != TeacherRequest::kNone) {
+      run.ended_by_teacher = true;
+      session_over = request != TeacherRequest::kEndRun;
+      recording_over = request == TeacherRequest::kEndRecording;
+      break;
+    }
     if (player.position() >= 0) {
       q = apply(q, correction);
       Point d;
@@ -81,6 +89,16 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeach
       out.push_back(d);
     }
     robot.write(full_stiffness(q));
+    if (observe) {
+      DemonstrateCycle c;
+      c.session = run.session;
+      c.run = run.run;
+      c.time_s = time_s;
+      c.t = player.position();
+      c.sensors = smoothed;
+      c.correction = correction.as_array();
+      observe(c);
+    }
   }
   run.points = static_cast<long>(out.size() - first_point);
   if (run.fell) {
@@ -99,12 +117,14 @@ std::vector<DemonstrationRun> record_sessions(const WalkCycle& cycle, const Robo
                                               AnyTeacher& teacher, const Apply& apply,
                                               const DemonstrateSpec& spec,
                                               const DemonstrateProgress& progress,
+                                              const DemonstrateObserver& observe,
                                               std::vector<Point>& points) {
   check_spec(cycle, spec);
   std::vector<DemonstrationRun> runs;
   const double budget_s = 60.0 * spec.minutes;
   std::uint64_t next_seed = spec.seed;
-  for (int session = 0; session < spec.sessions; ++session) {
+  bool recording_over = false;
+  for (int session = 0; session < spec.sessions && !recording_over; ++session) {
     double used_s = 0.0;
     bool session_over = false;
     for (int run = 0; !session_over && used_s < budget_s; ++run) {
@@ -113,7 +133,8 @@ std::vector<DemonstrationRun> record_sessions(const WalkCycle& cycle, const Robo
       r.run = run;
       r.seed = next_seed++;
       auto robot = factory(r.seed);
-      r = run_once(cycle, *robot, teacher, apply, spec, budget_s - used_s, r, points, session_over);
+      r = run_once(cycle, *robot, teacher, apply, spec, budget_s - used_s, r, points, session_over,
+                   recording_over, observe);
       // A robot that cannot take a single cycle would loop forever; count at least one.
       used_s += std::max(r.duration_s, robot->cycle_s());
       runs.push_back(r);
@@ -134,12 +155,13 @@ int falls(const std::vector<DemonstrationRun>& runs) {
 DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
                                              Teacher& teacher, const NaoKinematics& kinematics,
                                              const DemonstrateSpec& spec,
-                                             const DemonstrateProgress& progress) {
+                                             const DemonstrateProgress& progress,
+                                             const DemonstrateObserver& observe) {
   DemonstrationRecording recording;
   const auto through_feet = [&](const JointArray<double>& q, const FootCorrection& c) {
     return apply_foot_correction(kinematics, q, c);
   };
-  recording.runs = record_sessions(cycle, factory, teacher, through_feet, spec, progress,
+  recording.runs = record_sessions(cycle, factory, teacher, through_feet, spec, progress, observe,
                                    recording.demonstrations.points);
   return recording;
 }
@@ -148,10 +170,11 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
                                                         const RobotFactory& factory,
                                                         JointTeacher& teacher,
                                                         const DemonstrateSpec& spec,
-                                                        const DemonstrateProgress& progress) {
+                                                        const DemonstrateProgress& progress,
+                                                        const DemonstrateObserver& observe) {
   JointDemonstrationRecording recording;
   recording.runs = record_sessions(cycle, factory, teacher, apply_hip_correction, spec, progress,
-                                   recording.demonstrations);
+                                   observe, recording.demonstrations);
   return recording;
 }
 
@@ -189,6 +212,8 @@ nlohmann::ordered_json recording_info(const std::vector<DemonstrationRun>& recor
     j["distance_m"] = r.distance_m;
     j["fell"] = r.fell;
     j["reached_course_end"] = r.reached_course_end;
+    // Only when it happened: the synthetic teacher's logs stay as they were.
+    if (r.ended_by_teacher) j["ended_by_teacher"] = true;
     j["points"] = r.points;
     runs.push_back(j);
   }

@@ -39,6 +39,7 @@ struct DemonstrationRun {
   bool fell = false;
   double fall_time_s = kNoFall;  // since the run began
   bool reached_course_end = false;
+  bool ended_by_teacher = false;  // the teacher ended it (a person's A or Home, a replay's end)
   long points = 0;
 };
 
@@ -63,6 +64,18 @@ struct JointDemonstrationRecording {
 using DemonstrateProgress =
     std::function<void(int session, double used_s, double budget_s, std::size_t points)>;
 
+// One control cycle of a recording, as the person at the handles would want to see it.
+struct DemonstrateCycle {
+  int session = 0;
+  int run = 0;
+  double time_s = 0.0;                 // since the run began
+  int t = -1;                          // the cycle position, -1 while coming from standing
+  std::array<double, 2> sensors{};     // S, smoothed
+  std::array<double, 4> correction{};  // the teacher's, in its interface's units (mm or rad)
+};
+// Called after every control cycle's write. May be empty.
+using DemonstrateObserver = std::function<void(const DemonstrateCycle&)>;
+
 // The recording loop. Each session plays `cycle` with a CyclePlayer on robots from `factory`;
 // every control cycle it reads the sensors, smooths AccX/AccY, asks the teacher for a correction
 // given robot.observe(), applies it to the cycle's command through apply_foot_correction and
@@ -70,13 +83,16 @@ using DemonstrateProgress =
 // coming from standing (no cycle position yet) the teacher watches but nothing is applied or
 // recorded. A fall (or the end of the field) ends a run; the session goes on with a fresh robot
 // and a reset teacher on the next seed until its simulated minutes are used up. Points of a run
-// that fell carry their time to the fall. The teacher is reached only through Teacher.
+// that fell carry their time to the fall. The teacher is reached only through Teacher; its
+// request() after each correction can end the run (the next begins), the session or the whole
+// recording early.
 // Deterministic: same cycle, factory, teacher, spec give the same recording.
 // Throws InputError for an empty cycle or a spec out of range.
 DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
                                              Teacher& teacher, const NaoKinematics& kinematics,
                                              const DemonstrateSpec& spec,
-                                             const DemonstrateProgress& progress = {});
+                                             const DemonstrateProgress& progress = {},
+                                             const DemonstrateObserver& observe = {});
 
 // The same loop through the AAMAS paper's interface: the teacher's hip offsets are added to the
 // cycle's hip roll and hip pitch commands (apply_hip_correction) and recorded as
@@ -85,7 +101,8 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
                                                         const RobotFactory& factory,
                                                         JointTeacher& teacher,
                                                         const DemonstrateSpec& spec,
-                                                        const DemonstrateProgress& progress = {});
+                                                        const DemonstrateProgress& progress = {},
+                                                        const DemonstrateObserver& observe = {});
 
 // The DEMO_DIR of a recording: its points, `cycle_dir` as demo.json is to hold it, and demo.json's
 // description (the teacher and its parameters, the spec, the control period, T, the simulated

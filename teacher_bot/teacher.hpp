@@ -11,9 +11,20 @@
 
 namespace gaitcoach {
 
+// What a teacher asks of the recording loop besides its correction. A person presses a button
+// to end the run (picking the robot up) or the session; a replayed stream or a controller that
+// went away ends the recording. The synthetic teacher never asks.
+enum class TeacherRequest : std::uint8_t {
+  kNone,
+  kEndRun,        // this run ends here; the session goes on with a fresh robot
+  kEndSession,    // this session ends here; the next one, if any, begins
+  kEndRecording,  // no session goes on: the teacher's hands are gone
+};
+
 // Whoever gives real-time corrections during a demonstration (phase 3): the synthetic teacher
-// here, or later a person holding a real Wiimote. The recording loop hands it what a watcher
-// sees each control cycle and applies what it returns; it knows nothing else of the controller.
+// (bot_teacher.hpp), or a person holding a real Wiimote (person_teacher.hpp). The recording loop
+// hands it what a watcher sees each control cycle and applies what it returns; it knows nothing
+// else of the controller.
 class Teacher {
  public:
   virtual ~Teacher() = default;
@@ -27,6 +38,8 @@ class Teacher {
   virtual std::string name() const = 0;
   // Named numbers that describe the teacher, for the demonstration's log (units in the names).
   virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
+  // Asked after every correct(): what the teacher wants of the recording beyond the correction.
+  virtual TeacherRequest request() const { return TeacherRequest::kNone; }
 };
 
 // The same, through the AAMAS paper's interface: the teacher's corrections are angle offsets on
@@ -38,6 +51,7 @@ class JointTeacher {
   virtual HipCorrection correct(const Observation& seen, double time_s) = 0;
   virtual std::string name() const = 0;
   virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
+  virtual TeacherRequest request() const { return TeacherRequest::kNone; }
 };
 
 }  // namespace gaitcoach
