@@ -65,15 +65,16 @@ std::vector<std::string> person_option_names() {
 HandleAngles foot_handle_angles(const HandsTilt& t) {
   HandleAngles a;
   a.nunchuk_yaw_rad = t.nunchuk.pitch_rad;
-  a.nunchuk_pitch_rad = -t.nunchuk.roll_rad;
+  // 0.0 - x, not -x: no "-0" in the recordings of an unturned handle.
+  a.nunchuk_pitch_rad = 0.0 - t.nunchuk.roll_rad;
   a.wiimote_yaw_rad = t.wiimote.pitch_rad;
-  a.wiimote_pitch_rad = -t.wiimote.roll_rad;
+  a.wiimote_pitch_rad = 0.0 - t.wiimote.roll_rad;
   return a;
 }
 
 HipCorrection hip_correction(const HandsTilt& t, double k) {
-  return {-k * t.nunchuk.roll_rad, -k * t.nunchuk.pitch_rad, -k * t.wiimote.roll_rad,
-          -k * t.wiimote.pitch_rad};
+  return {0.0 - k * t.nunchuk.roll_rad, 0.0 - k * t.nunchuk.pitch_rad, 0.0 - k * t.wiimote.roll_rad,
+          0.0 - k * t.wiimote.pitch_rad};
 }
 
 PersonHands::PersonHands(HandSource& source, PersonOptions options)
