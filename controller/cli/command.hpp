@@ -35,6 +35,7 @@ Command sim_robot_command();
 Command run_command();
 Command sensitivity_command();
 Command uncertainty_command();
+Command record_hands_command();
 
 // Every subcommand, in the order `gaitcoach --help` lists them.
 std::vector<Command> all_commands();
