@@ -7,9 +7,12 @@
 
 #include "controller/advise.hpp"
 #include "controller/cli/command.hpp"
+#include "controller/cli/live_view.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/person_session.hpp"
 #include "controller/demonstrate.hpp"
 #include "controller/demonstration.hpp"
+#include "controller/paced_robot.hpp"
 #include "controller/parallel.hpp"
 #include "robot/error.hpp"
 #include "robot/kinematics.hpp"
@@ -27,7 +30,15 @@ int run_demonstrate(const Args& args) {
   if (cycle_path.empty()) throw InputError("--cycle is required: a cycle directory from capture");
   const std::filesystem::path out_dir = args.str("out");
   if (out_dir.empty()) throw InputError("--out is required: the demonstration directory to write");
-  args.choice("teacher", {"bot"});
+  if (args.str("teacher") != "bot") return run_person_demonstrate(args);
+  if (args.str("robot") != "sim") {
+    throw InputError("--robot " + args.str("robot") +
+                     ": the synthetic teacher (--teacher bot) watches the simulation's ground "
+                     "truth and teaches only --robot sim; on a real robot a person teaches "
+                     "(--teacher wiimote)");
+  }
+  if (args.has("read-timeout")) throw InputError("--read-timeout applies to --robot lola only");
+  const bool wall_clock = pace_is_wall(args, false);
   const bool joints = args.choice("interface", {"feet", "joints"}) == "joints";
   if (joints) {
     for (const char* flag : {"gamma", "teacher-gain", "teacher-deadband", "teacher-lookahead"}) {
@@ -83,6 +94,11 @@ int run_demonstrate(const Args& args) {
     c.seed = seed;
     return std::make_unique<SimRobot>(model, c);
   };
+  // Seen by a person (--view, --pace wall), the sessions' robots; the watch is not shown.
+  std::unique_ptr<LiveView> view = open_live_view(args, model);
+  WallClock wall;
+  const RobotFactory session_factory =
+      shown_robots(model, config, view.get(), wall_clock ? &wall : nullptr);
   // The teacher first watches the walk uncorrected, as the person did in phase 2, to know how it
   // looks going well; on seeds the sessions do not use.
   nlohmann::json watch_log = nullptr;
@@ -127,10 +143,12 @@ int run_demonstrate(const Args& args) {
   };
   if (joints) {
     BotJointTeacher teacher(teacher_options, spec.seed);
-    keep(record_joint_demonstrations(cycle.cycle, factory, teacher, spec, progress), teacher);
+    keep(record_joint_demonstrations(cycle.cycle, session_factory, teacher, spec, progress),
+         teacher);
   } else {
     BotTeacher teacher(teacher_options, spec.seed);
-    keep(record_demonstrations(cycle.cycle, factory, teacher, kinematics, spec, progress), teacher);
+    keep(record_demonstrations(cycle.cycle, session_factory, teacher, kinematics, spec, progress),
+         teacher);
   }
   if (tty) std::cerr << "\n";
   // What the teacher watched before the sessions (null: nothing; its lean reference is then
@@ -152,8 +170,9 @@ Command demonstrate_command() {
   c.name = "demonstrate";
   c.summary = "record the teacher's real-time corrections on a walk cycle (phase 3)";
   c.usage =
-      "--cycle DIR --teacher bot --minutes M --seed S --out DEMO_DIR [--sessions N] [--watch N] "
-      "[--interface feet|joints]";
+      "--cycle DIR --teacher bot|wiimote[:DEVICE]|replay:FILE --minutes M --seed S --out DEMO_DIR "
+      "[--sessions N] [--watch N] [--interface feet|joints] [--robot sim|lola[:PATH]] "
+      "[--pace none|wall] [--view PORT]";
   c.description =
       "The synthetic teacher first watches --watch runs of the cycle uncorrected, to know how\n"
       "the walk looks going well. Then the cycle plays on the simulated Nao while the teacher\n"
@@ -168,34 +187,65 @@ Command demonstrate_command() {
       "bends that half of the robot (the Nunchuk the left hip roll and pitch, the Wiimote the\n"
       "right), and the teacher's lean trim bends both hips against the lean. The offsets are\n"
       "added to the hip commands and recorded in DEMO_DIR/joint_demonstrations.csv, for\n"
-      "`gaitcoach train --joint-demos`.";
-  c.flags = {{"cycle", "DIR", "cycle directory to play (from capture, or advised)", ""},
-             {"teacher", "NAME", "who corrects: bot (the synthetic teacher)", "bot"},
-             {"interface", "NAME",
-              "what the handles move: feet (the RoboCup paper's foot displacements) or joints "
-              "(the AAMAS paper's hip roll and pitch offsets)",
-              "feet"},
-             {"sessions", "N", "demonstration sessions", "2"},
-             {"minutes", "M", "simulated minutes of each session", "18"},
-             {"course", "M", "metres of field: a run that gets there ends", "11.3"},
-             {"smoothing", "N", "control cycles of the accelerometer's running mean", "5"},
-             {"gamma", "MM", "mm of foot displacement per radian of handle rotation", "50"},
-             {"reaction-delay", "S", "the teacher's reaction delay in seconds", "0.25"},
-             {"hand-noise", "RAD", "standard deviation of the teacher's hand imprecision", "0.02"},
-             {"teacher-gain", "MM_PER_RAD",
-              "feet moved per radian of predicted tilt (the fast part of the rule; 0: off)", "0"},
-             {"teacher-deadband", "RAD", "predicted tilt the teacher lets pass", "0.04"},
-             {"teacher-lookahead", "S", "how far ahead the teacher predicts the tilt", "0.05"},
-             {"teacher-param", "NAME=VALUE",
-              "set any option of the teacher by the name demo.json logs (after the flags above)",
-              "", true},
-             {"watch", "N",
-              "runs the teacher first watches uncorrected (seeds S+1000000.., each at most a "
-              "session long), to know the walk's lean; 0: it judges the lean against each run's "
-              "first seconds",
-              "5"},
-             {"threads", "N", "watched runs played in parallel", std::to_string(default_threads())},
-             {"out", "DIR", "demonstration directory to write", ""}};
+      "`gaitcoach train --joint-demos`.\n"
+      "\n"
+      "With --teacher wiimote a person corrects through a real Wiimote and Nunchuk (hid-wiimote,\n"
+      "libxwiimote): tilting a handle forward moves its foot forward, rolling it moves the foot\n"
+      "sideways (joints: bends that hip). Hold B to correct (let go: the correction returns to\n"
+      "zero), press 1 holding the handles in their neutral pose, A to end a run (on the real\n"
+      "robot: to start the next), Home to end the session. --teacher replay:FILE plays a stream\n"
+      "recorded by `gaitcoach record-hands` through the same code. On --robot sim the robot runs\n"
+      "at wall-clock time (--pace wall, the default for wiimote) and --view PORT serves it as a\n"
+      "live picture on http://127.0.0.1:PORT/; on --robot lola it walks through the safety\n"
+      "layer of `gaitcoach run`. The line on stderr shows the cycle position, the correction, B\n"
+      "and Algorithm 1's gate (the smoothed S outside mu +- 3 sigma). docs/teacher.md.";
+  c.flags = {
+      {"cycle", "DIR", "cycle directory to play (from capture, or advised)", ""},
+      {"teacher", "NAME",
+       "who corrects: bot (the synthetic teacher), wiimote[:DEVICE] (a person with a real "
+       "Wiimote and Nunchuk; DEVICE a /sys/bus/hid/devices/... path, else the first "
+       "found) or replay:FILE (a record-hands stream)",
+       "bot"},
+      {"robot", "ROBOT",
+       "sim (the simulated Nao), lola (the real Nao's /tmp/robocup) or lola:PATH; lola "
+       "only with a person at the handles",
+       "sim"},
+      {"pace", "MODE",
+       "sim: wall keeps each control cycle at its real duration, none runs as fast as it "
+       "can (default: wall for wiimote, none otherwise)",
+       ""},
+      {"view", "PORT",
+       "sim: serve the robot's side and front views as a live Motion-JPEG page on "
+       "http://127.0.0.1:PORT/ (0: any free port)",
+       ""},
+      {"read-timeout", "S", "lola: a sensor stream silent this long is lost (safe state)", "0.1"},
+      {"interface", "NAME",
+       "what the handles move: feet (the RoboCup paper's foot displacements) or joints "
+       "(the AAMAS paper's hip roll and pitch offsets)",
+       "feet"},
+      {"sessions", "N", "demonstration sessions (a person at the handles: 1 unless given)", "2"},
+      {"minutes", "M", "simulated minutes of each session", "18"},
+      {"course", "M", "metres of field: a run that gets there ends", "11.3"},
+      {"smoothing", "N", "control cycles of the accelerometer's running mean", "5"},
+      {"gamma", "MM", "mm of foot displacement per radian of handle rotation", "50"},
+      {"reaction-delay", "S", "the teacher's reaction delay in seconds", "0.25"},
+      {"hand-noise", "RAD", "standard deviation of the teacher's hand imprecision", "0.02"},
+      {"teacher-gain", "MM_PER_RAD",
+       "feet moved per radian of predicted tilt (the fast part of the rule; 0: off)", "0"},
+      {"teacher-deadband", "RAD", "predicted tilt the teacher lets pass", "0.04"},
+      {"teacher-lookahead", "S", "how far ahead the teacher predicts the tilt", "0.05"},
+      {"teacher-param", "NAME=VALUE",
+       "set any option of the teacher by the name demo.json logs (after the flags above; "
+       "a person's: filter_s, max_rate_radps, range_rad, gamma_mm_per_rad, "
+       "joint_rad_per_handle_rad)",
+       "", true},
+      {"watch", "N",
+       "runs the teacher first watches uncorrected (seeds S+1000000.., each at most a "
+       "session long), to know the walk's lean; 0: it judges the lean against each run's "
+       "first seconds",
+       "5"},
+      {"threads", "N", "watched runs played in parallel", std::to_string(default_threads())},
+      {"out", "DIR", "demonstration directory to write", ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_demonstrate;
