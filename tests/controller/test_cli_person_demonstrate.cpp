@@ -251,3 +251,31 @@ TEST(CliPersonDemonstrate, OverLolaEachRunGoesThroughTheSafetyLayer) {
 
 }  // namespace
 }  // namespace gaitcoach
+
+namespace gaitcoach {
+namespace {
+
+// The synthetic teacher stays as it was: its demo.json has none of a person's entries, and the
+// wall clock only slows the same session down.
+TEST(CliPersonDemonstrate, TheSyntheticTeachersRecordingIsTheSameAtWallClockTime) {
+  const fs::path dir = testing::temp_dir("cli-person-bot-pace");
+  const fs::path cycle = write_cycle(dir / "cycle");
+  const std::string common = "demonstrate --cycle '" + cycle.string() +
+                             "' --minutes 0.05 --sessions 1 --seed 3 --watch 0 --out '";
+  const auto fast = testing::run_gaitcoach(common + (dir / "fast").string() + "'");
+  ASSERT_EQ(fast.status, 0) << fast.err;
+  const auto wall = testing::run_gaitcoach(common + (dir / "wall").string() + "' --pace wall");
+  ASSERT_EQ(wall.status, 0) << wall.err;
+  for (const char* file : {"demonstrations.csv", "demo.json"}) {
+    EXPECT_EQ(testing::read_file(dir / "fast" / file), testing::read_file(dir / "wall" / file))
+        << file;
+  }
+  const DemoDirectory demo = load_demo_directory(dir / "fast");
+  for (const char* key : {"robot", "pace", "teacher_hands"}) {
+    EXPECT_FALSE(demo.info.contains(key)) << key;
+  }
+  for (const auto& run : demo.info["run_log"]) EXPECT_FALSE(run.contains("ended_by_teacher"));
+}
+
+}  // namespace
+}  // namespace gaitcoach
