@@ -34,6 +34,24 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(gaitcoach_warnings INTERFACE -Wno-restrict)
 endif()
 
+# Sanitizers: AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer on every
+# target, compile and link; any report aborts the process, so the test fails (`make sanitize`).
+# -O1 keeps the stacks readable and the instrumented simulations fast enough to test.
+option(GAITCOACH_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+# Declared here (used in tests/) so that the two can be checked against each other.
+option(GAITCOACH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(GAITCOACH_SANITIZE)
+  if(GAITCOACH_FUZZ)
+    message(FATAL_ERROR "GAITCOACH_SANITIZE=ON and GAITCOACH_FUZZ=ON cannot be combined: the "
+                        "fuzzer build instruments only the decoder, with its own flags; use "
+                        "separate build directories (`make sanitize`, `make fuzz`).")
+  endif()
+  set(_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_compile_options(${_sanitize_flags} -O1 -g)
+  add_link_options(${_sanitize_flags})
+endif()
+
 # The commit of the binary, for reports and the results history: found at every build (not only
 # at configure time), so an incremental build after a commit names that commit.
 set(GAITCOACH_GIT_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/gaitcoach_git_commit.h)

@@ -36,8 +36,8 @@ endforeach()
 
 # libFuzzer target for the LoLA decoders, built only with clang and -DGAITCOACH_FUZZ=ON
 # (`make fuzz` configures build-fuzz that way). gaitcoach_robot is instrumented for coverage
-# and AddressSanitizer; only the fuzzer itself links libFuzzer's main.
-option(GAITCOACH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# and AddressSanitizer; only the fuzzer itself links libFuzzer's main. The option is declared in
+# the top-level CMakeLists.txt.
 if(GAITCOACH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "GAITCOACH_FUZZ=ON needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}; "
