@@ -33,6 +33,12 @@ target_compile_options(gaitcoach_warnings INTERFACE -Wall -Wextra -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(gaitcoach_warnings INTERFACE -Wno-restrict)
 endif()
+# With -fsanitize=address GCC 12 to 14 report a false -Wmaybe-uninitialized inside libstdc++'s
+# std::regex compiler (GCC bug 105616; GCC's manual warns that sanitizers raise the rate of
+# these); four of our files use std::regex. Only the sanitizer build turns it off.
+if(GAITCOACH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(gaitcoach_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 # Sanitizers: AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer on every
 # target, compile and link; any report aborts the process, so the test fails (`make sanitize`).
