@@ -4,8 +4,12 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 RUN_DIR ?= runs/pipeline
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 20
+SANITIZE_DIR ?= build-sanitize
+# ctest's timeout for one test under the sanitizers (ctest's own default is 1500 s too; stated so
+# that a slow instrumented end-to-end test is given the time, not taken for a hang).
+SANITIZE_TIMEOUT ?= 1500
 
-.PHONY: deps configure build pipeline test bench fuzz clean format
+.PHONY: deps configure build pipeline test sanitize bench fuzz clean format
 
 deps:
 	./scripts/install-deps
@@ -23,6 +27,20 @@ pipeline: build
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# Everything built with AddressSanitizer (and LeakSanitizer) and UndefinedBehaviorSanitizer in its
+# own build directory, then every test. Any report aborts the process, so the test fails. The
+# options are exported for the build too: gtest_discover_tests runs the test binaries.
+SANITIZER_ENV = \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:strict_string_checks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
+  LSAN_OPTIONS=report_objects=1
+
+sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DGAITCOACH_SANITIZE=ON
+	$(SANITIZER_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) \
+	  --timeout $(SANITIZE_TIMEOUT)
+
 bench: build
 	./scripts/run-benchmarks $(BUILD_DIR)
 
@@ -39,4 +57,4 @@ format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

@@ -1,5 +1,6 @@
 #include "tests/support/test_support.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,6 +48,14 @@ RunResult run_gaitcoach(const std::string& args) {
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   r.out = read_file(out);
   r.err = read_file(err);
+  // Under `make sanitize` the binary is instrumented too and aborts on a report; a test that
+  // expects a failing exit status would still pass, so a report on stderr fails it here.
+  for (const char* report : {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:"}) {
+    if (r.err.find(report) != std::string::npos) {
+      ADD_FAILURE() << "gaitcoach " << args << ": sanitizer report\n" << r.err;
+      break;
+    }
+  }
   std::error_code ignored;
   std::filesystem::remove_all(dir, ignored);
   return r;
