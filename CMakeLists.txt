@@ -33,6 +33,30 @@ target_compile_options(gaitcoach_warnings INTERFACE -Wall -Wextra -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(gaitcoach_warnings INTERFACE -Wno-restrict)
 endif()
+# With -fsanitize=address GCC 12 to 14 report a false -Wmaybe-uninitialized inside libstdc++'s
+# std::regex compiler (GCC bug 105616; GCC's manual warns that sanitizers raise the rate of
+# these); four of our files use std::regex. Only the sanitizer build turns it off.
+if(GAITCOACH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(gaitcoach_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
+
+# Sanitizers: AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer on every
+# target, compile and link; any report aborts the process, so the test fails (`make sanitize`).
+# -O1 keeps the stacks readable and the instrumented simulations fast enough to test.
+option(GAITCOACH_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+# Declared here (used in tests/) so that the two can be checked against each other.
+option(GAITCOACH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(GAITCOACH_SANITIZE)
+  if(GAITCOACH_FUZZ)
+    message(FATAL_ERROR "GAITCOACH_SANITIZE=ON and GAITCOACH_FUZZ=ON cannot be combined: the "
+                        "fuzzer build instruments only the decoder, with its own flags; use "
+                        "separate build directories (`make sanitize`, `make fuzz`).")
+  endif()
+  set(_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_compile_options(${_sanitize_flags} -O1 -g)
+  add_link_options(${_sanitize_flags})
+endif()
 
 # The commit of the binary, for reports and the results history: found at every build (not only
 # at configure time), so an incremental build after a commit names that commit.
