@@ -32,10 +32,12 @@ JointCommand standing_command() {
 // One iteration = one 20 ms control cycle (read, then write) of a robot standing on carpet.
 // Counters: physics steps per wall second, and simulated seconds per wall second.
 // The sole contacts in the benchmarks' `sole` argument: 0 pads (the default), 1 multipoint,
-// 2 box-floor, 3 corners (Bullet's default box on plane).
+// 2 box-floor, 3 corners (Bullet's default box on plane), 4 legacy (the contact before the soles
+// were mended).
 SoleContact sole_contact(long index) {
   constexpr SoleContact kSoles[] = {SoleContact::kPads, SoleContact::kMultipoint,
-                                    SoleContact::kBoxFloor, SoleContact::kCorners};
+                                    SoleContact::kBoxFloor, SoleContact::kCorners,
+                                    SoleContact::kLegacy};
   return kSoles[index];
 }
 
@@ -78,6 +80,7 @@ BENCHMARK(BM_StandControlCycle)
     ->Args({1000, 1})
     ->Args({1000, 2})
     ->Args({1000, 3})
+    ->Args({1000, 4})
     ->Args({2000, 0})
     ->Unit(benchmark::kMicrosecond);
 

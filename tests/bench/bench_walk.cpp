@@ -14,12 +14,12 @@
 namespace gaitcoach {
 namespace {
 
-// The benchmark's argument: 0 pads (the default sole contact), 3 corners (Bullet's default box
-// on plane), as in bench_sim.
+// The benchmark's argument: 0 pads (the default sole contact), 4 legacy (the contact before the
+// soles were mended), as in bench_sim.
 void run_walking(benchmark::State& state, const std::string& engine_name) {
   SimConfig config;
   config.seed = 1;
-  config.sole.contact = state.range(0) == 0 ? SoleContact::kPads : SoleContact::kCorners;
+  config.sole.contact = state.range(0) == 0 ? SoleContact::kPads : SoleContact::kLegacy;
   state.SetLabel(sole_contact_name(config.sole.contact));
   SimRobot robot(builtin_nao_model(), config);
   WalkEngineOptions options;
@@ -57,8 +57,8 @@ void BM_WalkControlCycle_Zmp(benchmark::State& state) {
 void BM_WalkControlCycle_Sine(benchmark::State& state) {
   run_walking(state, "sine");
 }
-BENCHMARK(BM_WalkControlCycle_Zmp)->ArgName("sole")->Arg(0)->Arg(3)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_WalkControlCycle_Sine)->ArgName("sole")->Arg(0)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkControlCycle_Zmp)->ArgName("sole")->Arg(0)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkControlCycle_Sine)->ArgName("sole")->Arg(0)->Arg(4)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace gaitcoach
