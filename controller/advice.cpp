@@ -5,8 +5,8 @@
 
 #include "controller/foot_correction.hpp"
 #include "controller/walk/gait_common.hpp"
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 namespace {

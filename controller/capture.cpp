@@ -9,6 +9,7 @@
 #include "controller/trial_record.hpp"
 #include "reports/results.hpp"
 #include "robot/error.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -295,14 +296,7 @@ std::vector<RecordedTrial> load_completed_trials(const std::filesystem::path& di
                                                  nlohmann::json& summary,
                                                  std::vector<std::string>& skipped) {
   const auto path = dir / "summary.json";
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(path.string() + ": missing (is " + dir.string() + " a walk recording?)");
-  try {
-    summary = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  summary = read_json_file(path, "is " + dir.string() + " a walk recording?");
   if (!summary.contains("trials") || !summary["trials"].is_array()) {
     throw InputError(path.string() + ": has no \"trials\" array");
   }

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "controller/walk_cycle.hpp"
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 

@@ -8,9 +8,10 @@
 #include <utility>
 
 #include "controller/sensor_smoother.hpp"
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -277,15 +278,7 @@ DemoDirectory load_demo_directory(const std::filesystem::path& dir) {
   }
   DemoDirectory demo;
   const auto info_path = dir / "demo.json";
-  {
-    std::ifstream in(info_path);
-    if (!in) throw InputError(info_path.string() + ": missing");
-    try {
-      demo.info = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(info_path.string() + ": not valid JSON: " + e.what());
-    }
-  }
+  demo.info = read_json_file(info_path);
   if (!demo.info.is_object() || !demo.info.contains("cycle_dir") ||
       !demo.info["cycle_dir"].is_string()) {
     throw InputError(info_path.string() + ": needs a string \"cycle_dir\" (the cycle directory)");

@@ -7,8 +7,8 @@
 
 #include "controller/joint_perturbation.hpp"
 #include "controller/policy.hpp"
-#include "reports/csv.hpp"
 #include "reports/results.hpp"
+#include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 
 namespace gaitcoach {

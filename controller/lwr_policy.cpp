@@ -7,8 +7,9 @@
 #include <fstream>
 
 #include "controller/sensor_smoother.hpp"
-#include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -208,14 +209,7 @@ nlohmann::json load_policy_info(const std::filesystem::path& dir) {
     throw InputError(dir.string() + ": not a policy directory (missing folder)");
   }
   const auto path = dir / "policy.json";
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": missing");
-  nlohmann::json info;
-  try {
-    info = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  nlohmann::json info = read_json_file(path);
   if (!info.is_object() || info.value("policy", std::string()) != "lwr" || !info.contains("T") ||
       !info["T"].is_number_integer()) {
     throw InputError(path.string() + ": expected {\"policy\": \"lwr\", \"T\": integer, ...}");

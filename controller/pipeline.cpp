@@ -13,10 +13,10 @@
 #include "controller/train.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "controller/walk_recording.hpp"
-#include "reports/atomic_write.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 #include "robot/kinematics.hpp"
 #include "teacher_bot/bot_teacher.hpp"
 

@@ -5,6 +5,7 @@
 #include "controller/build_info.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -128,14 +129,7 @@ RegressFileCells read_regress_json(const std::filesystem::path& given) {
   RegressFileCells out;
   out.path = std::filesystem::is_directory(given) ? given / "regress.json" : given;
   const std::string source = "baseline file '" + out.path.string() + "'";
-  std::ifstream in(out.path);
-  if (!in) throw InputError("cannot read " + source);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(source + " is not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = read_json_file(out.path, "the baseline regress.json");
   if (!j.is_object() || !j.contains("format") || j["format"] != kRegressFormat) {
     throw InputError(source +
                      " is not a regress.json written by gaitcoach regress (field "

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "controller/regress_json.hpp"
-#include "reports/atomic_write.hpp"
 #include "reports/trend_figure.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach {
 namespace {

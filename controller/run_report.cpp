@@ -17,24 +17,15 @@
 #include "reports/paired.hpp"
 #include "reports/report_page.hpp"
 #include "reports/run_figures.hpp"
-#include "reports/staging_dir.hpp"
 #include "robot/error.hpp"
+#include "robot/io/json_file.hpp"
+#include "robot/io/staging_dir.hpp"
 #include "robot/joints.hpp"
 
 namespace gaitcoach {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": missing");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-}
 
 std::string text_of(const nlohmann::json& j, const char* key, const std::string& fallback = "") {
   return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : fallback;
@@ -151,7 +142,7 @@ std::vector<WalkTrial> walk_trials(const fs::path& dir) {
   std::vector<WalkTrial> out;
   const fs::path summary = dir / "summary.json";
   if (!fs::is_regular_file(summary)) return out;
-  const nlohmann::json j = read_json(summary);
+  const nlohmann::json j = read_json_file(summary);
   if (!j.contains("trials") || !j["trials"].is_array()) return out;
   for (const auto& t : j["trials"]) {
     WalkTrial w;
@@ -443,7 +434,7 @@ int cycle_length_for_demos(const fs::path& run_dir, const CsvTable& demos) {
   const fs::path demo_json = run_dir / "demos" / "zmp" / "demo.json";
   std::vector<fs::path> candidates;
   if (fs::is_regular_file(demo_json)) {
-    const nlohmann::json j = read_json(demo_json);
+    const nlohmann::json j = read_json_file(demo_json);
     const std::string c = text_of(j, "cycle_dir");
     if (!c.empty()) {
       candidates.push_back(fs::path(c).is_absolute() ? fs::path(c) : run_dir / "demos" / "zmp" / c);
@@ -454,7 +445,7 @@ int cycle_length_for_demos(const fs::path& run_dir, const CsvTable& demos) {
   candidates.push_back(run_dir / "cycles" / "zmp");
   for (const auto& c : candidates) {
     if (fs::is_regular_file(c / "cycle.json")) {
-      const nlohmann::json j = read_json(c / "cycle.json");
+      const nlohmann::json j = read_json_file(c / "cycle.json");
       if (j.contains("T") && j["T"].is_number_integer() && j["T"].get<int>() > 0) return j["T"];
     }
   }
@@ -503,15 +494,15 @@ void advice_rounds(ReportBuilder& b, double course_cm) {
     b.note("Advice rounds: the run has no advice/advice.json yet.");
     return;
   }
-  const nlohmann::json j = read_json(file);
+  const nlohmann::json j = read_json_file(file);
   const nlohmann::json& list = j.is_object() && j.contains("rounds") ? j["rounds"] : j;
   if (!list.is_array()) throw InputError(file.string() + ": expected an array of rounds");
-  std::vector<AdviceRound> rounds;
+  std::vector<AdviceRoundPoint> rounds;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const auto& r = list[i];
     const std::string where = file.string() + ": round " + std::to_string(i);
     if (!r.is_object()) throw InputError(where + " is not an object");
-    AdviceRound a;
+    AdviceRoundPoint a;
     a.round =
         r.contains("round") && r["round"].is_number() ? r["round"].get<int>() : static_cast<int>(i);
     const nlohmann::json& advice =
@@ -758,7 +749,7 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
       !(options.joint_window_s > 0.0) || !std::isfinite(options.joint_window_s)) {
     throw InputError("report: the window of the time-series figures must be positive");
   }
-  const nlohmann::json summary = read_json(run_dir / "summary.json");
+  const nlohmann::json summary = read_json_file(run_dir / "summary.json");
   const std::vector<RunPolicy> policies = read_policies(run_dir, summary);
   const double course_cm = summary.value("course_cm", policies.front().evaluation.course_cm);
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 

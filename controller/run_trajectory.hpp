@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "controller/run_loop.hpp"
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 

@@ -11,10 +11,10 @@
 #include "controller/evaluation.hpp"
 #include "controller/parallel.hpp"
 #include "controller/walk/walk_engine.hpp"
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
+#include "reports/png_write.hpp"
 #include "reports/sensitivity_figure.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -5,8 +5,9 @@
 #include <fstream>
 
 #include "controller/foot_correction.hpp"
-#include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -271,15 +272,7 @@ void save_sensor_joint_model(const std::filesystem::path& path, const SensorJoin
 }
 
 SensorJointModel load_sensor_joint_model(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": missing");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
-  return sensor_joint_model_from_json(j, path.string());
+  return sensor_joint_model_from_json(read_json_file(path), path.string());
 }
 
 SensorJointPolicy::SensorJointPolicy(WalkCycle cycle, SensorJointModel model,

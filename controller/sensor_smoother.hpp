@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "controller/sensor_channels.hpp"
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 

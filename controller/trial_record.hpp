@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 #include "robot/robot_interface.hpp"
 

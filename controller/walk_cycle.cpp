@@ -4,9 +4,10 @@
 #include <fstream>
 
 #include "controller/sensor_smoother.hpp"
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 
@@ -114,15 +115,7 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
   }
   CycleDirectory c;
   const auto info_path = dir / "cycle.json";
-  {
-    std::ifstream in(info_path);
-    if (!in) throw InputError(info_path.string() + ": missing");
-    try {
-      c.info = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(info_path.string() + ": not valid JSON: " + e.what());
-    }
-  }
+  c.info = read_json_file(info_path);
   if (!c.info.is_object() || !c.info.contains("T") || !c.info["T"].is_number_integer() ||
       !c.info.contains("timestep_s") || !c.info["timestep_s"].is_number()) {
     throw InputError(info_path.string() + ": needs integer T and number timestep_s");

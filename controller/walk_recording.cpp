@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "reports/atomic_write.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "controller/walk/walk_engine.hpp"
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 
 namespace gaitcoach {

@@ -3,9 +3,10 @@
 #include <cmath>
 #include <fstream>
 
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 
@@ -121,14 +122,7 @@ std::filesystem::path evaluation_json_path(const std::filesystem::path& dir) {
 }
 
 nlohmann::json read_evaluation_json(const std::filesystem::path& dir) {
-  const auto path = evaluation_json_path(dir);
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": missing (not an evaluation directory?)");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& ex) {
-    throw InputError(path.string() + ": not valid JSON: " + ex.what());
-  }
+  return read_json_file(evaluation_json_path(dir), "not an evaluation directory?");
 }
 
 Evaluation read_evaluation(const std::filesystem::path& dir) {

@@ -9,9 +9,10 @@
 #include <optional>
 #include <set>
 
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
+#include "reports/png_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 namespace {

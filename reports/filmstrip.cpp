@@ -11,7 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "reports/atomic_write.hpp"
+#include "reports/png_write.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::film {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "reports/atomic_write.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach {
 namespace {

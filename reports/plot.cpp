@@ -10,6 +10,7 @@
 
 #include "reports/results.hpp"
 #include "robot/error.hpp"
+#include "robot/io/fnv1a.hpp"
 
 namespace gaitcoach::plot {
 namespace {
@@ -126,15 +127,6 @@ std::vector<std::string> wrap(const std::string& s, int font, double scale, int 
 
 bool same_color(const Color& a, const Color& b) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-}
-
-std::uint64_t fnv1a(std::string_view s) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 long first_multiple(double lo, double step) {
@@ -308,7 +300,7 @@ Color policy_color(std::string_view name) {
   for (const auto& p : kPolicyColors) {
     if (p.name == name) return p.color;
   }
-  return kFallbackPalette[fnv1a(name) % kFallbackPalette.size()];
+  return kFallbackPalette[fnv1a(name, kFnv1aOffsetBasis) % kFallbackPalette.size()];
 }
 
 bool has_policy_color(std::string_view name) {

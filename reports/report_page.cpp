@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach {
 namespace {

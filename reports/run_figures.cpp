@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -219,8 +219,8 @@ FigureData demonstration_figure(const DemonstrationPoints& p, const std::string&
   return data;
 }
 
-FigureData advice_rounds_figure(const std::vector<AdviceRound>& rounds, const std::string& title,
-                                double course_cm) {
+FigureData advice_rounds_figure(const std::vector<AdviceRoundPoint>& rounds,
+                                const std::string& title, double course_cm) {
   const std::string where = where_of(title);
   if (rounds.empty()) throw InputError(where + ": no advice rounds");
   std::vector<double> kept_x, kept_y, rejected_x, rejected_y;

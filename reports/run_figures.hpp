@@ -63,7 +63,7 @@ FigureData demonstration_figure(const DemonstrationPoints& points, const std::st
 // The advice rounds of phase 2: the median distance of each round, the advice tried beside its
 // point, kept advice as filled circles joined by the walk's progress, rejected as crosses.
 // CSV: round,operator,value,unit,median_cm,kept.
-struct AdviceRound {
+struct AdviceRoundPoint {
   int round = 0;
   std::string op;  // "ScaleSwing"; empty for the initial cycle
   double value = 0.0;
@@ -71,8 +71,8 @@ struct AdviceRound {
   double median_cm = 0.0;
   bool kept = false;
 };
-FigureData advice_rounds_figure(const std::vector<AdviceRound>& rounds, const std::string& title,
-                                double course_cm = 0.0);
+FigureData advice_rounds_figure(const std::vector<AdviceRoundPoint>& rounds,
+                                const std::string& title, double course_cm = 0.0);
 
 // Per trial of one evaluation, the torso's path on the floor (forward along the course against
 // lateral), all trials overlaid in the policy's colour; a fall point as a cross labelled with the

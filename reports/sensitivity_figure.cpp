@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <map>
 
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach {
 namespace {}  // namespace

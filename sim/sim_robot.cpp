@@ -21,6 +21,7 @@
 #include <random>
 
 #include "robot/error.hpp"
+#include "robot/io/fnv1a.hpp"
 #include "sim/articulation.hpp"
 #include "sim/floor.hpp"
 #include "sim/mass_error.hpp"
@@ -848,15 +849,8 @@ long SimRobot::physics_steps() const {
 
 std::uint64_t SimRobot::state_hash() const {
   const Impl& s = *impl_;
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    for (int k = 0; k < 8; ++k) {
-      h ^= (bits >> (8 * k)) & 0xffu;
-      h *= 1099511628211ull;
-    }
-  };
+  Fnv1a h;
+  auto mix = [&h](double v) { h.add(v); };
   const btTransform base = s.body->getBaseWorldTransform();
   for (int k = 0; k < 3; ++k) {
     mix(base.getOrigin()[k]);
@@ -869,7 +863,7 @@ std::uint64_t SimRobot::state_hash() const {
     mix(s.body->getJointPos(l));
     mix(s.body->getJointVel(l));
   }
-  return h;
+  return h.value();
 }
 
 }  // namespace gaitcoach

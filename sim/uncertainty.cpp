@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -167,12 +168,7 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
   if (spec == "default") return UncertaintyConfig::defaults();
   if (spec == "none") return UncertaintyConfig::none();
   const std::string text = read_text(spec);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(spec + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json doc = parse_json(text, spec);
   if (!doc.is_object())
     throw InputError(spec + ": expected a JSON object of uncertainty parameters");
 

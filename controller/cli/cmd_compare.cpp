@@ -6,10 +6,10 @@
 #include <sstream>
 
 #include "controller/cli/command.hpp"
-#include "reports/atomic_write.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/paired.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach::cli {
 namespace {

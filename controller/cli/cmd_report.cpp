@@ -5,10 +5,10 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/trial_film.hpp"
 #include "controller/run_report.hpp"
-#include "reports/atomic_write.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/figures.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach::cli {
 namespace {

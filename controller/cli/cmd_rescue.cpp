@@ -9,8 +9,8 @@
 #include "controller/cli/sim_factory.hpp"
 #include "controller/parallel.hpp"
 #include "controller/rescue.hpp"
-#include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach::cli {
 namespace {

@@ -14,11 +14,11 @@
 #include "controller/policy_factory.hpp"
 #include "controller/sensitivity.hpp"
 #include "controller/walk/walk_engine.hpp"
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
 #include "reports/history.hpp"
-#include "reports/staging_dir.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/staging_dir.hpp"
 #include "sim/uncertainty.hpp"
 
 namespace gaitcoach::cli {

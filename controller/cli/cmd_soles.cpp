@@ -10,10 +10,10 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "controller/walk_trials.hpp"
-#include "reports/atomic_write.hpp"
 #include "reports/figures.hpp"
-#include "reports/staging_dir.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/staging_dir.hpp"
 #include "sim/sim_robot.hpp"
 
 namespace gaitcoach::cli {

@@ -9,8 +9,8 @@
 #include "controller/cli/sim_factory.hpp"
 #include "controller/parallel.hpp"
 #include "controller/walk_recording.hpp"
-#include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 #include "sim/sim_robot.hpp"
 
 namespace gaitcoach::cli {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "robot/io/fnv1a.hpp"
 #include "sim/sim_robot.hpp"
 
 namespace gaitcoach::cli {
@@ -26,11 +27,7 @@ std::string iso_now() {
 }
 
 std::string config_hash(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
+  const std::uint64_t h = fnv1a(text);
   char buffer[17];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
   return buffer;

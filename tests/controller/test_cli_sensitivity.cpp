@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "reports/csv.hpp"
 #include "reports/history.hpp"
+#include "robot/io/csv_table.hpp"
 #include "sim/uncertainty.hpp"
 #include "tests/controller/stepping_cycle.hpp"
 #include "tests/support/test_support.hpp"

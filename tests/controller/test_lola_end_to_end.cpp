@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "controller/walk_cycle.hpp"
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 #include "robot/unix_socket.hpp"
 #include "tests/controller/stepping_cycle.hpp"
 #include "tests/support/test_support.hpp"

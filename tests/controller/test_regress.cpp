@@ -14,7 +14,7 @@
 
 #include "controller/regress.hpp"
 #include "controller/walk_cycle.hpp"
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 #include "robot/joints.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/xml_parse.hpp"
@@ -249,7 +249,7 @@ TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
 
   std::ofstream(dir / "garbage.json") << "{ this is not json";
   expect_one_line_error(regress("good", db + " --baseline " + q(dir / "garbage.json")),
-                        {"garbage.json", "is not valid JSON"});
+                        {"garbage.json", "not valid JSON"});
   std::ofstream(dir / "other.json") << R"({"policy": "open-loop"})";
   expect_one_line_error(regress("good", db + " --baseline " + q(dir / "other.json")),
                         {"other.json", "is not a regress.json"});

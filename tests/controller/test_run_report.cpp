@@ -17,9 +17,9 @@
 
 #include "controller/trial_record.hpp"
 #include "controller/walk_cycle.hpp"
-#include "reports/csv.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
 

@@ -5,8 +5,8 @@
 #include "controller/trial_record.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "controller/walk_trials.hpp"
-#include "reports/csv.hpp"
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
 #include "sim/sim_robot.hpp"
 #include "tests/support/test_support.hpp"
 

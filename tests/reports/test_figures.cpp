@@ -13,8 +13,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "reports/atomic_write.hpp"
+#include "reports/png_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace gaitcoach {

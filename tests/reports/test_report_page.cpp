@@ -11,8 +11,8 @@
 
 #include "reports/paired.hpp"
 #include "reports/run_figures.hpp"
-#include "reports/staging_dir.hpp"
 #include "robot/error.hpp"
+#include "robot/io/staging_dir.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace gaitcoach {
@@ -40,8 +40,8 @@ ReportPage page_with_figures(const fs::path& dir) {
   page.version = "0.1.0";
   page.commit = "abc123";
   page.policies = {row("zmp-open-loop", "open-loop"), row("advised", "advised")};
-  AdviceRound r0{0, "", 0.0, "", 100.0, true};
-  AdviceRound r1{1, "ScaleSwing", 0.8, "", 150.0, true};
+  AdviceRoundPoint r0{0, "", 0.0, "", 100.0, true};
+  AdviceRoundPoint r1{1, "ScaleSwing", 0.8, "", 150.0, true};
   FigureData a = advice_rounds_figure({r0, r1}, "Advice rounds");
   write_figure(a, dir / "advice_rounds.png");
   TorsoPath p{0, 7, true, {0.0, 1.0}, {0.0, 50.0}, {0.0, 2.0}};

@@ -89,9 +89,9 @@ TEST(TorsoPathFigure, TheFallPointIsMarkedWhereTheTrialEnded) {
 }
 
 TEST(AdviceRoundsFigure, CsvIsTheRoundsAndEachAdviceIsWrittenBesideItsPoint) {
-  std::vector<AdviceRound> rounds{{0, "", 0.0, "", 120.0, true},
-                                  {1, "ScaleSwing", 0.8, "", 180.5, true},
-                                  {2, "ChangeFeetDistance", 10.0, "mm", 150.0, false}};
+  std::vector<AdviceRoundPoint> rounds{{0, "", 0.0, "", 120.0, true},
+                                       {1, "ScaleSwing", 0.8, "", 180.5, true},
+                                       {2, "ChangeFeetDistance", 10.0, "mm", 150.0, false}};
   FigureData d = advice_rounds_figure(rounds, "rounds", 200.0);
   EXPECT_EQ(header_of(d.csv), "round,operator,value,unit,median_cm,kept");
   const auto rows = rows_of(d.csv);
@@ -110,7 +110,7 @@ TEST(AdviceRoundsFigure, CsvIsTheRoundsAndEachAdviceIsWrittenBesideItsPoint) {
 }
 
 TEST(AdviceRoundsFigure, ANaNMedianIsAnError) {
-  std::vector<AdviceRound> rounds{{0, "", 0.0, "", std::nan(""), true}};
+  std::vector<AdviceRoundPoint> rounds{{0, "", 0.0, "", std::nan(""), true}};
   EXPECT_THAT(message_of([&] { advice_rounds_figure(rounds, "rounds"); }),
               HasSubstr("round 0: the median distance is not finite"));
 }

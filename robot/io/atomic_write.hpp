@@ -4,8 +4,6 @@
 #include <string>
 #include <string_view>
 
-#include <opencv2/core.hpp>
-
 namespace gaitcoach {
 
 // Writes bytes to a temporary file beside `path`, flushes it to disk and renames it over `path`,
@@ -13,13 +11,5 @@ namespace gaitcoach {
 // Throws InputError naming the path when the directory is missing or not writable; the
 // temporary file is removed on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
-
-// Encodes `image` (8-bit, 1, 3 or 4 channels) as PNG with cv::imencode and writes it with
-// write_file_atomic. Throws InputError on an empty image or one PNG cannot hold.
-void write_png_atomic(const std::filesystem::path& path, const cv::Mat& image);
-
-// The PNG bytes write_png_atomic would write, for callers that encode everything before
-// writing anything.
-std::string encode_png(const cv::Mat& image, const std::filesystem::path& path_for_messages);
 
 }  // namespace gaitcoach

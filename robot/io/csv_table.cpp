@@ -1,12 +1,12 @@
-#include "reports/csv.hpp"
+#include "robot/io/csv_table.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "reports/atomic_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 
 namespace gaitcoach {
 

@@ -1,4 +1,4 @@
-#include "reports/staging_dir.hpp"
+#include "robot/io/staging_dir.hpp"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "reports/atomic_write.hpp"
+#include "robot/io/atomic_write.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -7,9 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
-#include <vector>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "robot/error.hpp"
 
@@ -61,27 +58,6 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
     ::unlink(tmp.c_str());
     fail(path, "rename failed", err);
   }
-}
-
-std::string encode_png(const cv::Mat& image, const std::filesystem::path& path_for_messages) {
-  const std::string where = "'" + path_for_messages.string() + "'";
-  if (image.empty()) throw InputError("cannot write PNG " + where + ": the image is empty");
-  if (image.depth() != CV_8U && image.depth() != CV_16U) {
-    throw InputError("cannot write PNG " + where + ": the image is not 8- or 16-bit");
-  }
-  std::vector<unsigned char> png;
-  try {
-    if (!cv::imencode(".png", image, png)) {
-      throw InputError("cannot write PNG " + where + ": encoding failed");
-    }
-  } catch (const cv::Exception& e) {
-    throw InputError("cannot write PNG " + where + ": " + e.err);
-  }
-  return std::string(png.begin(), png.end());
-}
-
-void write_png_atomic(const std::filesystem::path& path, const cv::Mat& image) {
-  write_file_atomic(path, encode_png(image, path));
 }
 
 }  // namespace gaitcoach
