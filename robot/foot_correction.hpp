@@ -2,6 +2,9 @@
 
 #include <array>
 
+#include "robot/joints.hpp"
+#include "robot/kinematics.hpp"
+
 namespace gaitcoach {
 
 // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}: displacements of the feet along the torso's X
@@ -20,5 +23,13 @@ struct FootCorrection {
     return {a[0], a[1], a[2], a[3]};
   }
 };
+
+// Section 2.5 of the RoboCup paper: forward kinematics of the commanded legs, the feet moved by
+// the correction, inverse kinematics back to joint commands (HipYawPitch held at its commanded
+// value, the papers' simplification). Joints other than the legs pass through unchanged.
+// Targets beyond the legs' reach are met as closely as the joint limits allow.
+JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
+                                         const JointArray<double>& joints,
+                                         const FootCorrection& correction);
 
 }  // namespace gaitcoach

@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "robot/joints.hpp"
+
 namespace gaitcoach {
 
 // The AAMAS paper's corrections: angle offsets in radians added to the hip roll and hip pitch
@@ -23,5 +25,10 @@ struct HipCorrection {
     return {a[0], a[1], a[2], a[3]};
   }
 };
+
+// The AAMAS paper's joint corrections: the offsets added to the hip roll and hip pitch
+// commands, the results clamped to those joints' limits. Other joints pass through unchanged.
+JointArray<double> apply_hip_correction(const JointArray<double>& joints,
+                                        const HipCorrection& correction);
 
 }  // namespace gaitcoach

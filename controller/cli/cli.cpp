@@ -3,8 +3,8 @@
 #include <exception>
 #include <iostream>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
+#include "controller/study/build_info.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::cli {

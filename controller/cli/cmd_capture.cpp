@@ -1,6 +1,6 @@
 #include <iostream>
 
-#include "controller/capture.hpp"
+#include "controller/capture/capture.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "robot/error.hpp"

@@ -5,15 +5,15 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "controller/advise.hpp"
+#include "controller/advice/advice_session.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/live_view.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/person_session.hpp"
-#include "controller/demonstrate.hpp"
-#include "controller/demonstration.hpp"
-#include "controller/paced_robot.hpp"
-#include "controller/parallel.hpp"
+#include "controller/demonstration/demonstration_session.hpp"
+#include "controller/demonstration/demonstration_set.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/runtime/paced_robot.hpp"
 #include "robot/error.hpp"
 #include "robot/kinematics.hpp"
 #include "sim/sim_robot.hpp"

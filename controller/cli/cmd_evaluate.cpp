@@ -3,13 +3,13 @@
 #include <cmath>
 #include <iostream>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
-#include "controller/evaluation.hpp"
-#include "controller/parallel.hpp"
-#include "controller/policy_factory.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/study/build_info.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"

@@ -6,8 +6,8 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
-#include "controller/parallel.hpp"
-#include "controller/pipeline.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/study/pipeline.hpp"
 
 namespace gaitcoach::cli {
 namespace {

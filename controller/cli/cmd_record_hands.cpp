@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "controller/cli/command.hpp"
-#include "controller/safety.hpp"
+#include "controller/runtime/safety.hpp"
 #include "robot/error.hpp"
 #include "teacher_bot/handle_tilt.hpp"
 #include "teacher_bot/person_teacher.hpp"

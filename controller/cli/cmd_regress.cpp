@@ -5,13 +5,13 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
-#include "controller/parallel.hpp"
-#include "controller/regress.hpp"
-#include "controller/regress_output.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/regress/regress.hpp"
+#include "controller/regress/regress_output.hpp"
+#include "controller/study/build_info.hpp"
 #include "reports/detection_power.hpp"
 #include "reports/junit_xml.hpp"
 #include "robot/error.hpp"

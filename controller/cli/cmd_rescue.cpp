@@ -7,8 +7,8 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
-#include "controller/parallel.hpp"
-#include "controller/rescue.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/evaluation/rescue.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 

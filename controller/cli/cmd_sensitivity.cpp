@@ -5,14 +5,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uncertainty_spec.hpp"
-#include "controller/parallel.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/sensitivity.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/evaluation/sensitivity.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/study/build_info.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "controller/capture/walk_trials.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/walk/walk_engine.hpp"
-#include "controller/walk_trials.hpp"
 #include "reports/figures.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"

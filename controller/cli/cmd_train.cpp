@@ -4,8 +4,8 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
-#include "controller/demonstration.hpp"
-#include "controller/train.hpp"
+#include "controller/demonstration/demonstration_set.hpp"
+#include "controller/policy/train.hpp"
 #include "robot/error.hpp"
 #include "robot/kinematics.hpp"
 
@@ -81,7 +81,8 @@ Command train_command() {
       "Reads DEMO_DIR (demonstrations.csv and demo.json, which names the cycle directory whose\n"
       "sensor model mu(t), sigma(t) the demonstrations were recorded against), keeps the points\n"
       "whose correction was followed by the accelerometer coming back toward mu(t) without a\n"
-      "fall (docs in controller/demonstration.hpp), and fits locally weighted regression with a\n"
+      "fall (docs in controller/demonstration/demonstration_set.hpp), and fits locally weighted "
+      "regression with a\n"
       "Gaussian kernel over them. Writes POLICY_DIR/policy.json (covariance, counts, selection)\n"
       "and POLICY_DIR/demonstrations.csv (the points kept), and the AAMAS paper's sensor-joint\n"
       "model fitted on every point in joint space (POLICY_DIR/sensor_joint.json): on the\n"

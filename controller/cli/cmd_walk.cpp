@@ -4,11 +4,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "controller/capture/walk_recording.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
-#include "controller/parallel.hpp"
-#include "controller/walk_recording.hpp"
+#include "controller/evaluation/parallel.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "sim/sim_robot.hpp"

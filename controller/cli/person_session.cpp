@@ -9,13 +9,13 @@
 #include <iostream>
 #include <optional>
 
-#include "controller/anomaly_gate.hpp"
 #include "controller/cli/model_flags.hpp"
-#include "controller/demonstrate.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/safety.hpp"
-#include "controller/safety_leds.hpp"
-#include "controller/teach_on_robot.hpp"
+#include "controller/demonstration/demonstration_session.hpp"
+#include "controller/demonstration/teach_on_robot.hpp"
+#include "controller/policy/anomaly_gate.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/runtime/safety.hpp"
+#include "controller/runtime/safety_leds.hpp"
 #include "robot/error.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/lola_client.hpp"

@@ -4,7 +4,7 @@
 
 #include "controller/cli/args.hpp"
 #include "controller/cli/live_view.hpp"
-#include "controller/paced_robot.hpp"
+#include "controller/runtime/paced_robot.hpp"
 #include "robot/model.hpp"
 #include "robot/observation.hpp"
 #include "sim/sim_config.hpp"

@@ -6,9 +6,9 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "controller/evaluation.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/walk_cycle.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/policy/policy_factory.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"

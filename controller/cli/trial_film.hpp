@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/run_report.hpp"
+#include "controller/study/run_report.hpp"
 #include "reports/filmstrip.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_config.hpp"

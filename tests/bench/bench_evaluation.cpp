@@ -6,10 +6,10 @@
 
 #include <memory>
 
-#include "controller/capture.hpp"
-#include "controller/evaluation.hpp"
-#include "controller/playback.hpp"
-#include "controller/walk_trials.hpp"
+#include "controller/capture/capture.hpp"
+#include "controller/capture/walk_trials.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/playback/playback.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
 

@@ -22,12 +22,12 @@
 #include <random>
 #include <string>
 
-#include "controller/closed_loop.hpp"
-#include "controller/lwr_policy.hpp"
-#include "controller/playback.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/safety.hpp"
-#include "controller/safety_leds.hpp"
+#include "controller/playback/playback.hpp"
+#include "controller/policy/closed_loop.hpp"
+#include "controller/policy/lwr_policy.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/runtime/safety.hpp"
+#include "controller/runtime/safety_leds.hpp"
 #include "robot/lola_convert.hpp"
 #include "robot/lola_leds.hpp"
 #include "tests/controller/stepping_cycle.hpp"

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "controller/lwr_policy.hpp"
+#include "controller/policy/lwr_policy.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/walk_cycle.hpp"
 #include "sim/sim_robot.hpp"
 
 namespace gaitcoach::testing {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
+#include "controller/cycle/walk_cycle.hpp"
 #include "controller/walk/gait_common.hpp"
-#include "controller/walk_cycle.hpp"
 
 namespace gaitcoach::testing {
 

@@ -1,10 +1,10 @@
-#include "controller/advice.hpp"
+#include "controller/advice/advice_operators.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "controller/closed_loop.hpp"
+#include "controller/policy/closed_loop.hpp"
 #include "robot/error.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 

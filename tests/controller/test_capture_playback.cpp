@@ -5,10 +5,10 @@
 #include <fstream>
 #include <random>
 
-#include "controller/capture.hpp"
-#include "controller/evaluation.hpp"
-#include "controller/playback.hpp"
-#include "controller/trial_record.hpp"
+#include "controller/capture/capture.hpp"
+#include "controller/cycle/trial_record.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/playback/playback.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"

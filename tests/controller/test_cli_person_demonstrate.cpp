@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "controller/demonstration.hpp"
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/walk_cycle.hpp"
+#include "controller/demonstration/demonstration_set.hpp"
 #include "robot/unix_socket.hpp"
 #include "teacher_bot/hand_events.hpp"
 #include "teacher_bot/wiimote_device.hpp"

@@ -2,10 +2,10 @@
 
 #include <fstream>
 
-#include "controller/demonstration.hpp"
-#include "controller/lwr_policy.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/sensor_joint_policy.hpp"
+#include "controller/demonstration/demonstration_set.hpp"
+#include "controller/policy/lwr_policy.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/policy/sensor_joint_policy.hpp"
 #include "robot/error.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"

@@ -1,13 +1,13 @@
-#include "controller/closed_loop.hpp"
+#include "controller/policy/closed_loop.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <mutex>
 
-#include "controller/foot_correction.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "robot/error.hpp"
+#include "robot/foot_correction.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 
 namespace gaitcoach {

@@ -1,4 +1,4 @@
-#include "controller/demonstrate.hpp"
+#include "controller/demonstration/demonstration_session.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,8 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "controller/foot_correction.hpp"
 #include "robot/error.hpp"
+#include "robot/foot_correction.hpp"
+#include "robot/hip_correction.hpp"
 #include "robot/model.hpp"
 #include "teacher_bot/bot_teacher.hpp"
 #include "tests/support/test_support.hpp"

@@ -1,4 +1,4 @@
-#include "controller/demonstration.hpp"
+#include "controller/demonstration/demonstration_set.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
-#include "controller/playback.hpp"
+#include "controller/playback/playback.hpp"
 #include "robot/model.hpp"
 #include "tests/support/http_get.hpp"
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/walk_cycle.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/unix_socket.hpp"
 #include "tests/controller/stepping_cycle.hpp"

@@ -1,7 +1,7 @@
 // LolaWireRobot: an in-process robot seen exactly as over LoLA's socket, so that `gaitcoach run
 // --robot sim` and `gaitcoach run --robot lola:S` against `sim-robot --lockstep` agree bit for
 // bit.
-#include "controller/lola_wire.hpp"
+#include "controller/runtime/lola_wire.hpp"
 
 #include <gtest/gtest.h>
 

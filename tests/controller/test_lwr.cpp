@@ -1,4 +1,4 @@
-#include "controller/lwr_policy.hpp"
+#include "controller/policy/lwr_policy.hpp"
 
 #include <gtest/gtest.h>
 

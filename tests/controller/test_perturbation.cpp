@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "controller/evaluation.hpp"
-#include "controller/joint_perturbation.hpp"
-#include "controller/playback.hpp"
-#include "controller/trial_record.hpp"
+#include "controller/cycle/trial_record.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/evaluation/joint_perturbation.hpp"
+#include "controller/playback/playback.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 #include "tests/controller/stepping_cycle.hpp"

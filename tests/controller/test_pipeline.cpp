@@ -4,10 +4,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "controller/advice.hpp"
-#include "controller/demonstration.hpp"
-#include "controller/sensor_joint_policy.hpp"
-#include "controller/walk_cycle.hpp"
+#include "controller/advice/advice_operators.hpp"
+#include "controller/cycle/walk_cycle.hpp"
+#include "controller/demonstration/demonstration_set.hpp"
+#include "controller/policy/sensor_joint_policy.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace gaitcoach {

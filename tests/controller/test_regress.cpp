@@ -12,8 +12,8 @@
 #include <string>
 #include <system_error>
 
-#include "controller/regress.hpp"
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/walk_cycle.hpp"
+#include "controller/regress/regress.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/joints.hpp"
 #include "tests/support/test_support.hpp"

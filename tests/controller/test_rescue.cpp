@@ -1,4 +1,4 @@
-#include "controller/rescue.hpp"
+#include "controller/evaluation/rescue.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

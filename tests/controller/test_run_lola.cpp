@@ -5,9 +5,9 @@
 #include <optional>
 #include <thread>
 
-#include "controller/playback.hpp"
-#include "controller/run_loop.hpp"
-#include "controller/safety_leds.hpp"
+#include "controller/playback/playback.hpp"
+#include "controller/runtime/run_loop.hpp"
+#include "controller/runtime/safety_leds.hpp"
 #include "robot/lola_client.hpp"
 #include "robot/lola_convert.hpp"
 #include "tests/controller/stepping_cycle.hpp"

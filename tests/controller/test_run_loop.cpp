@@ -1,7 +1,7 @@
 // The run loop of `gaitcoach run` against a fake robot: how a run ends for each reason, what it
 // shows on the LEDs, and what it records. The safety layer's own rules (limits, ramps, each
 // trigger's detection) are tested in test_safety.cpp.
-#include "controller/run_loop.hpp"
+#include "controller/runtime/run_loop.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <memory>
 #include <vector>
 
-#include "controller/run_trajectory.hpp"
-#include "controller/safety_leds.hpp"
+#include "controller/runtime/run_trajectory.hpp"
+#include "controller/runtime/safety_leds.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach {

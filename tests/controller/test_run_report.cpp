@@ -1,6 +1,6 @@
 // The report of a pipeline run, over a small synthetic run folder: what the page lists is what
 // the folder holds, each figure's CSV is its data, and bad runs leave no report behind.
-#include "controller/run_report.hpp"
+#include "controller/study/run_report.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,8 +15,8 @@
 #include <set>
 #include <string>
 
-#include "controller/trial_record.hpp"
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/trial_record.hpp"
+#include "controller/cycle/walk_cycle.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"

@@ -1,4 +1,4 @@
-#include "controller/safety.hpp"
+#include "controller/runtime/safety.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Scenario files as a user writes them: the YAML, the same in JSON, and every mistake
 // named by file, line, cell and field.
-#include "controller/scenario.hpp"
+#include "controller/regress/scenario.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

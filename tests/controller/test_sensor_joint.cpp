@@ -1,11 +1,11 @@
-#include "controller/sensor_joint_policy.hpp"
+#include "controller/policy/sensor_joint_policy.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "controller/foot_correction.hpp"
 #include "robot/error.hpp"
+#include "robot/foot_correction.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
 

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <functional>
 
-#include "controller/advise.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/sensor_channels.hpp"
-#include "controller/sensor_smoother.hpp"
+#include "controller/advice/advice_session.hpp"
+#include "controller/cycle/sensor_channels.hpp"
+#include "controller/cycle/sensor_smoother.hpp"
+#include "controller/policy/policy_factory.hpp"
 #include "robot/error.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"

@@ -2,9 +2,9 @@
 
 #include <fstream>
 
-#include "controller/trial_record.hpp"
+#include "controller/capture/walk_trials.hpp"
+#include "controller/cycle/trial_record.hpp"
 #include "controller/walk/walk_engine.hpp"
-#include "controller/walk_trials.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 #include "sim/sim_robot.hpp"

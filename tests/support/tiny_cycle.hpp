@@ -1,6 +1,6 @@
 #pragma once
 
-#include "controller/walk_cycle.hpp"
+#include "controller/cycle/walk_cycle.hpp"
 #include "robot/joints.hpp"
 
 namespace gaitcoach::testing {

@@ -1,0 +1,319 @@
+#include "controller/capture/capture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "controller/cycle/sensor_smoother.hpp"
+#include "controller/cycle/trial_record.hpp"
+#include "reports/results.hpp"
+#include "robot/error.hpp"
+#include "robot/io/json_file.hpp"
+
+namespace gaitcoach {
+namespace {
+
+struct Segment {
+  std::size_t trial;
+  double begin;  // fractional row index where the cycle starts
+  double end;    // and where the next one starts
+};
+
+// Linear interpolation of a column at a fractional row.
+double sample(const CsvTable& t, std::size_t column, double row) {
+  const double clamped = std::clamp(row, 0.0, static_cast<double>(t.rows.size() - 1));
+  const auto lo = static_cast<std::size_t>(std::floor(clamped));
+  const auto hi = std::min(lo + 1, t.rows.size() - 1);
+  const double w = clamped - static_cast<double>(lo);
+  return (1.0 - w) * t.rows[lo][column] + w * t.rows[hi][column];
+}
+
+// Cycle boundaries where the phase wraps from near 1 back to near 0, at the fractional row
+// where the phase, unwrapped, crosses a whole number.
+std::vector<double> phase_boundaries(const CsvTable& t) {
+  const std::size_t c = t.column("phase");
+  std::vector<double> out;
+  for (std::size_t i = 1; i < t.rows.size(); ++i) {
+    const double a = t.rows[i - 1][c];
+    const double b = t.rows[i][c];
+    if (a < 0 || b < 0) continue;
+    if (b < a - 0.5) {  // wrapped
+      const double span = (1.0 - a) + b;
+      const double w = span > 0 ? (1.0 - a) / span : 0.0;
+      out.push_back(static_cast<double>(i - 1) + w);
+    }
+  }
+  return out;
+}
+
+std::vector<std::size_t> paper_joint_columns(const CsvTable& t) {
+  std::vector<std::size_t> cols;
+  for (Joint j : paper_joints()) cols.push_back(t.column(command_column(j)));
+  return cols;
+}
+
+// The rows where the engine is stepping: commands not constant. Periodicity needs no phase.
+std::pair<std::size_t, std::size_t> active_range(const CsvTable& t,
+                                                 const std::vector<std::size_t>& cols) {
+  auto moving = [&](std::size_t i) {
+    for (std::size_t c : cols) {
+      if (std::abs(t.rows[i][c] - t.rows[i - 1][c]) > 1e-6) return true;
+    }
+    return false;
+  };
+  std::size_t first = 1, last = t.rows.size() - 1;
+  while (first < t.rows.size() && !moving(first)) ++first;
+  while (last > first && !moving(last)) --last;
+  return {first, last};
+}
+
+// Period in rows from the autocorrelation of the mean-removed commands, refined to a fraction
+// of a row by a parabola through the peak.
+double autocorrelation_period(const CsvTable& t, const std::vector<std::size_t>& cols,
+                              std::size_t begin, std::size_t end) {
+  const std::size_t n = end - begin;
+  std::vector<double> mean(cols.size(), 0.0);
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    for (std::size_t i = begin; i < end; ++i) mean[k] += t.rows[i][cols[k]];
+    mean[k] /= static_cast<double>(n);
+  }
+  auto corr = [&](std::size_t lag) {
+    double s = 0.0, e0 = 0.0, e1 = 0.0;
+    for (std::size_t i = begin; i + lag < end; ++i) {
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        const double a = t.rows[i][cols[k]] - mean[k];
+        const double b = t.rows[i + lag][cols[k]] - mean[k];
+        s += a * b;
+        e0 += a * a;
+        e1 += b * b;
+      }
+    }
+    return e0 > 0 && e1 > 0 ? s / std::sqrt(e0 * e1) : 0.0;
+  };
+  const std::size_t max_lag = n / 2;
+  std::vector<double> r(max_lag + 1, 0.0);
+  for (std::size_t lag = 1; lag <= max_lag; ++lag) r[lag] = corr(lag);
+  // The first peak after the correlation has gone negative: the fundamental, not a harmonic
+  // (a later multiple of a period that is not a whole number of rows can correlate a little
+  // better, so take the first local maximum that comes close to the best one).
+  std::size_t lag = 1;
+  while (lag < max_lag && r[lag] > 0) ++lag;
+  double top = 0.0;
+  for (std::size_t l = lag; l < max_lag; ++l) top = std::max(top, r[l]);
+  if (top < 0.5) return 0.0;
+  std::size_t best = 0;
+  for (std::size_t l = std::max<std::size_t>(lag, 1); l + 1 < max_lag; ++l) {
+    if (r[l] >= 0.9 * top && r[l] >= r[l - 1] && r[l] >= r[l + 1]) {
+      best = l;
+      break;
+    }
+  }
+  if (best == 0) return 0.0;
+  const double y0 = r[best - 1], y1 = r[best], y2 = r[best + 1];
+  const double denom = y0 - 2 * y1 + y2;
+  return static_cast<double>(best) + (std::abs(denom) > 1e-12 ? 0.5 * (y0 - y2) / denom : 0.0);
+}
+
+std::vector<double> periodicity_boundaries(const CsvTable& t, double& period_rows) {
+  const auto cols = paper_joint_columns(t);
+  const auto [begin, end] = active_range(t, cols);
+  if (end <= begin + 4) return {};
+  period_rows = autocorrelation_period(t, cols, begin, end);
+  if (period_rows < 4) return {};
+  auto distance = [&](double a, double b) {
+    double s = 0.0;
+    for (std::size_t c : cols) {
+      const double d = sample(t, c, a) - sample(t, c, b);
+      s += d * d;
+    }
+    return s;
+  };
+  // Start one period in, away from the start from standing; each next boundary is where the
+  // configuration comes back closest to the first boundary's, within a third of a period of
+  // where the period puts it.
+  std::vector<double> out{static_cast<double>(begin) + period_rows};
+  while (true) {
+    const double guess = out.back() + period_rows;
+    if (guess + period_rows / 3 >= static_cast<double>(end)) break;
+    double best = guess, best_d = 1e300;
+    for (double x = guess - period_rows / 3; x <= guess + period_rows / 3; x += 0.25) {
+      const double d = distance(out.front(), x);
+      if (d < best_d) {
+        best_d = d;
+        best = x;
+      }
+    }
+    out.push_back(best);
+  }
+  return out;
+}
+
+}  // namespace
+
+CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
+                            const CaptureOptions& options) {
+  if (trials.empty()) throw InputError("capture: no completed trials to capture a cycle from");
+  CaptureResult result;
+  std::vector<Segment> segments;
+  std::vector<double> lengths;
+  bool all_phase = options.use_phase;
+  for (const auto& trial : trials) {
+    if (!trial.table.find_column("phase"))
+      all_phase = false;
+    else {
+      const std::size_t c = trial.table.column("phase");
+      bool any = false;
+      for (const auto& row : trial.table.rows) any = any || row[c] >= 0;
+      all_phase = all_phase && any;
+    }
+  }
+  result.method = all_phase ? "phase" : "periodicity";
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const CsvTable& t = trials[i].table;
+    if (t.rows.size() < 8) throw InputError("capture: " + trials[i].name + " has too few rows");
+    double period_rows = 0.0;
+    const std::vector<double> bounds =
+        all_phase ? phase_boundaries(t) : periodicity_boundaries(t, period_rows);
+    // Phase boundaries begin with the first wrap, which ends the first cycle from standing;
+    // the periodicity method already starts one period in.
+    // Both therefore leave out one cycle fewer than skip_cycles here.
+    const std::size_t skip = static_cast<std::size_t>(std::max(0, options.skip_cycles - 1));
+    const std::size_t skip_last = static_cast<std::size_t>(std::max(0, options.skip_last_cycles));
+    for (std::size_t b = skip; b + 1 + skip_last < bounds.size(); ++b) {
+      segments.push_back({i, bounds[b], bounds[b + 1]});
+      lengths.push_back(bounds[b + 1] - bounds[b]);
+    }
+  }
+  if (segments.empty()) {
+    throw InputError("capture: found no complete walk cycle in " + std::to_string(trials.size()) +
+                     " trial(s) (" + result.method + " method)");
+  }
+  // Cycles far from the typical length are the start and the stop, or a stumble: leave them out.
+  const double median_len = quantile(lengths, 0.5);
+  std::vector<Segment> kept;
+  for (const auto& s : segments) {
+    if (std::abs((s.end - s.begin) - median_len) <= 0.1 * median_len) kept.push_back(s);
+  }
+  const int T = options.T > 0 ? options.T : static_cast<int>(std::lround(median_len));
+  if (T < 4) throw InputError("capture: the cycle is shorter than 4 timesteps");
+  result.cycles_averaged = static_cast<int>(kept.size());
+
+  const CsvTable& first = trials.front().table;
+  const std::size_t time_col = first.column("time_s");
+  const double dt =
+      first.rows.size() > 1 ? first.rows[1][time_col] - first.rows[0][time_col] : 0.02;
+  result.period_s = median_len * dt;
+
+  // Columns by trial (every recording has the same header, but do not assume its order).
+  WalkCycle cycle;
+  cycle.timestep_s = result.period_s / T;
+  cycle.commands.assign(static_cast<std::size_t>(T), JointArray<double>{});
+  SensorModel model;
+  model.mean.assign(static_cast<std::size_t>(T), {});
+  model.sigma.assign(static_cast<std::size_t>(T), {});
+  std::vector<std::array<double, kSensorChannelCount>> sum_sq(static_cast<std::size_t>(T));
+  const double n = static_cast<double>(kept.size());
+  // The readings smoothed as Algorithm 1 smooths them, trial by trial from the first row.
+  const bool smooth = options.smoothing_window > 1;
+  std::vector<CsvTable> smoothed_trials;
+  if (smooth) {
+    for (const auto& trial : trials) {
+      smoothed_trials.push_back(smoothed_sensor_rows(trial.table, options.smoothing_window));
+    }
+  }
+  SensorModel smoothed_model;
+  smoothed_model.mean.assign(static_cast<std::size_t>(T), {});
+  smoothed_model.sigma.assign(static_cast<std::size_t>(T), {});
+  std::vector<std::array<double, kSensorChannelCount>> smoothed_sum_sq(static_cast<std::size_t>(T));
+  JointArray<double> overall{};
+  for (const auto& s : kept) {
+    const CsvTable& t = trials[s.trial].table;
+    std::array<std::size_t, kJointCount> jc{};
+    for (const auto& info : joint_table()) jc[info.joint] = t.column(command_column(info.joint));
+    std::array<std::size_t, kSensorChannelCount> sc{};
+    for (std::size_t k = 0; k < sc.size(); ++k) sc[k] = t.column(sensor_channel_names()[k]);
+    for (int k = 0; k < T; ++k) {
+      const double row = s.begin + (s.end - s.begin) * k / T;
+      auto& q = cycle.commands[static_cast<std::size_t>(k)];
+      for (std::size_t j = 0; j < jc.size(); ++j) {
+        const double v = sample(t, jc[j], row);
+        q[j] += v / n;
+        overall[j] += v / (n * T);
+      }
+      for (std::size_t c = 0; c < sc.size(); ++c) {
+        const double v = sample(t, sc[c], row);
+        model.mean[static_cast<std::size_t>(k)][c] += v / n;
+        sum_sq[static_cast<std::size_t>(k)][c] += v * v;
+        if (smooth) {
+          const double m = sample(smoothed_trials[s.trial], c, row);
+          smoothed_model.mean[static_cast<std::size_t>(k)][c] += m / n;
+          smoothed_sum_sq[static_cast<std::size_t>(k)][c] += m * m;
+        }
+      }
+    }
+  }
+  const auto& paper = paper_joints();
+  for (auto& q : cycle.commands) {
+    for (const auto& info : joint_table()) {
+      if (std::find(paper.begin(), paper.end(), info.joint) == paper.end())
+        q[info.joint] = overall[info.joint];
+    }
+    q[RHipYawPitch] = q[LHipYawPitch];
+  }
+  auto finish_sigma = [&](SensorModel& m,
+                          const std::vector<std::array<double, kSensorChannelCount>>& sq) {
+    for (int k = 0; k < T; ++k) {
+      for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
+        const double mean = m.mean[static_cast<std::size_t>(k)][c];
+        const double var =
+            n > 1 ? (sq[static_cast<std::size_t>(k)][c] - n * mean * mean) / (n - 1) : 0.0;
+        m.sigma[static_cast<std::size_t>(k)][c] = std::sqrt(std::max(0.0, var));
+      }
+    }
+  };
+  finish_sigma(model, sum_sq);
+  result.cycle.cycle = std::move(cycle);
+  result.cycle.sensors = std::move(model);
+  if (smooth) {
+    finish_sigma(smoothed_model, smoothed_sum_sq);
+    result.cycle.smoothed =
+        SmoothedSensorModel{options.smoothing_window, std::move(smoothed_model)};
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& t : trials) names.push_back(t.name);
+  result.cycle.info = {{"method", result.method},
+                       {"cycles_averaged", result.cycles_averaged},
+                       {"cycles_found", segments.size()},
+                       {"skip_cycles", options.skip_cycles},
+                       {"skip_last_cycles", options.skip_last_cycles},
+                       {"period_s", result.period_s},
+                       {"source_trials", names}};
+  return result;
+}
+
+std::vector<RecordedTrial> load_completed_trials(const std::filesystem::path& dir,
+                                                 nlohmann::json& summary,
+                                                 std::vector<std::string>& skipped) {
+  const auto path = dir / "summary.json";
+  summary = read_json_file(path, "is " + dir.string() + " a walk recording?");
+  if (!summary.contains("trials") || !summary["trials"].is_array()) {
+    throw InputError(path.string() + ": has no \"trials\" array");
+  }
+  std::vector<RecordedTrial> out;
+  for (const auto& t : summary["trials"]) {
+    if (!t.is_object() || !t.contains("file") || !t["file"].is_string()) {
+      throw InputError(path.string() + ": a trial without a \"file\"");
+    }
+    const std::string name = (dir / t["file"].get<std::string>()).string();
+    const bool completed = t.value("completed", false) && !t.value("fell", true);
+    if (!completed) {
+      skipped.push_back(name + " (did not complete its distance)");
+      continue;
+    }
+    out.push_back({name, read_trial(name)});
+  }
+  return out;
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,126 @@
+#include "controller/capture/walk_trials.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "controller/cycle/trial_record.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "reports/results.hpp"
+
+namespace gaitcoach {
+namespace {
+
+// Tracks how far a planted sole moves while it stays in contact.
+class SlipMeter {
+ public:
+  void update(bool contact, const Eigen::Vector3d& sole) {
+    if (contact) {
+      if (cycles_ == 0) anchor_ = sole.head<2>();
+      // Touch-down and lift-off cycles roll the sole; judge the planted part only.
+      if (cycles_ >= 2) current_max_ = std::max(current_max_, (sole.head<2>() - anchor_).norm());
+      ++cycles_;
+    } else {
+      finish();
+    }
+  }
+  void finish() {
+    if (cycles_ >= 5) phases_mm_.push_back(1000.0 * current_max_);
+    cycles_ = 0;
+    current_max_ = 0.0;
+  }
+  const std::vector<double>& phases_mm() const { return phases_mm_; }
+
+ private:
+  int cycles_ = 0;
+  Eigen::Vector2d anchor_ = Eigen::Vector2d::Zero();
+  double current_max_ = 0.0;
+  std::vector<double> phases_mm_;
+};
+
+}  // namespace
+
+WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const WalkTrialSpec& spec,
+                                std::uint64_t seed) {
+  WalkTrialOutcome out;
+  out.seed = seed;
+  TrialRecorder recorder;
+  SlipMeter slip[2];
+  const Observation start = robot.observe();
+  double stop_requested_at = -1.0;
+  double first_step_at = -1.0;
+  double z_min = 1e9, z_max = -1e9;
+  bool previous_single_support = false;
+  Observation truth = start;
+  while (true) {
+    const SensorFrame frame = robot.read();
+    truth = robot.observe();
+    if (truth.fallen) {
+      out.fell = true;
+      break;
+    }
+    const double covered = truth.torso_position_m.x() - start.torso_position_m.x();
+    if (stop_requested_at < 0 && (covered >= spec.distance_m || frame.time_s >= spec.max_time_s)) {
+      engine.request_stop();
+      stop_requested_at = frame.time_s;
+    }
+    const JointCommand command = engine.step(frame);
+    robot.write(command);
+    const auto phase = engine.phase();
+    if (phase && first_step_at < 0) first_step_at = frame.time_s;
+    if (spec.record) recorder.add(frame, command, phase, truth);
+    if (phase && stop_requested_at < 0) {
+      z_min = std::min(z_min, truth.torso_position_m.z());
+      z_max = std::max(z_max, truth.torso_position_m.z());
+      slip[0].update(truth.left_contact, truth.left_sole_m);
+      slip[1].update(truth.right_contact, truth.right_sole_m);
+      const bool single_support = truth.left_contact != truth.right_contact;
+      if (single_support && !previous_single_support) ++out.single_support_phases;
+      previous_single_support = single_support;
+    }
+    if (stop_requested_at >= 0 &&
+        (engine.stopped() || frame.time_s - stop_requested_at > spec.stop_time_s)) {
+      break;
+    }
+  }
+  slip[0].finish();
+  slip[1].finish();
+  out.duration_s = truth.time_s;
+  out.distance_m = truth.torso_position_m.x() - start.torso_position_m.x();
+  out.lateral_drift_m = truth.torso_position_m.y() - start.torso_position_m.y();
+  out.completed = !out.fell && stop_requested_at >= 0 && out.distance_m >= spec.distance_m - 1e-9 &&
+                  engine.stopped();
+  if (first_step_at >= 0) {
+    const double end = stop_requested_at >= 0 ? stop_requested_at : truth.time_s;
+    out.walking_time_s = std::max(0.0, end - first_step_at);
+    if (out.walking_time_s > 0) out.mean_speed_mps = out.distance_m / out.walking_time_s;
+  }
+  std::vector<double> phases = slip[0].phases_mm();
+  phases.insert(phases.end(), slip[1].phases_mm().begin(), slip[1].phases_mm().end());
+  if (!phases.empty()) {
+    out.median_foot_slip_mm = quantile(phases, 0.5);
+    out.p95_foot_slip_mm = quantile(phases, 0.95);
+  }
+  out.torso_height_range_m = z_max > z_min ? z_max - z_min : 0.0;
+  if (spec.record) out.record = recorder.table();
+  return out;
+}
+
+std::vector<WalkTrialOutcome> run_walk_trials(
+    const RobotFactory& factory, const WalkTrialSpec& spec, const std::vector<std::uint64_t>& seeds,
+    int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  return parallel_map<WalkTrialOutcome>(seeds.size(), threads, [&](std::size_t i) {
+    auto robot = factory(seeds[i]);
+    auto engine = make_walk_engine(spec.engine);
+    WalkTrialOutcome outcome = run_walk_trial(*robot, *engine, spec, seeds[i]);
+    if (progress) {
+      std::lock_guard lock(progress_mutex);
+      progress(++done, seeds.size());
+    }
+    return outcome;
+  });
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,158 @@
+#include "controller/cycle/walk_cycle.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "controller/cycle/sensor_smoother.hpp"
+#include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/json_file.hpp"
+
+namespace gaitcoach {
+
+const JointArray<double>& WalkCycle::at(int t) const {
+  const int n = T();
+  return commands[static_cast<std::size_t>(((t % n) + n) % n)];
+}
+
+std::string cycle_joint_column(Joint j) {
+  return std::string(joint_name(j)) + "_rad";
+}
+
+namespace {
+
+void write_sensor_model(const std::filesystem::path& file, const SensorModel& model) {
+  CsvTable sensors;
+  sensors.columns.push_back("t");
+  for (const auto& name : sensor_channel_names()) sensors.columns.push_back("mean_" + name);
+  for (const auto& name : sensor_channel_names()) sensors.columns.push_back("sigma_" + name);
+  for (int t = 0; t < model.T(); ++t) {
+    std::vector<double> row{static_cast<double>(t)};
+    for (double v : model.mean[static_cast<std::size_t>(t)]) row.push_back(v);
+    for (double v : model.sigma[static_cast<std::size_t>(t)]) row.push_back(v);
+    sensors.rows.push_back(std::move(row));
+  }
+  write_csv(file, sensors);
+}
+
+SensorModel read_sensor_model(const std::filesystem::path& file, int T) {
+  const CsvTable sensors = read_csv(file);
+  if (static_cast<int>(sensors.rows.size()) != T) {
+    throw InputError(file.string() + ": " + std::to_string(sensors.rows.size()) +
+                     " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
+  }
+  std::vector<std::size_t> mean_cols, sigma_cols;
+  for (const auto& name : sensor_channel_names()) {
+    mean_cols.push_back(sensors.column("mean_" + name));
+    sigma_cols.push_back(sensors.column("sigma_" + name));
+  }
+  SensorModel model;
+  for (int t = 0; t < T; ++t) {
+    std::array<double, kSensorChannelCount> m{}, s{};
+    for (std::size_t k = 0; k < mean_cols.size(); ++k) {
+      m[k] = sensors.rows[static_cast<std::size_t>(t)][mean_cols[k]];
+      s[k] = sensors.rows[static_cast<std::size_t>(t)][sigma_cols[k]];
+      if (s[k] < 0) {
+        throw InputError(file.string() + ":" + std::to_string(t + 2) + ": sigma of " +
+                         sensor_channel_names()[k] + " is negative");
+      }
+    }
+    model.mean.push_back(m);
+    model.sigma.push_back(s);
+  }
+  return model;
+}
+
+constexpr const char* kSmoothedFile = "smoothed_sensor_model.csv";
+
+}  // namespace
+
+void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory& c) {
+  if (c.cycle.T() == 0) throw InputError(dir.string() + ": refusing to write an empty walk cycle");
+  if (c.sensors.T() != c.cycle.T() || (c.smoothed && c.smoothed->model.T() != c.cycle.T())) {
+    throw InputError(dir.string() + ": the sensor model and the walk cycle differ in length");
+  }
+  if (c.smoothed && c.smoothed->window < 1) {
+    throw InputError(dir.string() + ": the smoothed sensor model's window must be at least 1");
+  }
+  const std::filesystem::path tmp = dir.string() + ".tmp";
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+
+  CsvTable cycle;
+  cycle.columns.push_back("t");
+  for (const auto& info : joint_table()) cycle.columns.push_back(cycle_joint_column(info.joint));
+  for (int t = 0; t < c.cycle.T(); ++t) {
+    std::vector<double> row{static_cast<double>(t)};
+    for (const auto& info : joint_table()) row.push_back(c.cycle.at(t)[info.joint]);
+    cycle.rows.push_back(std::move(row));
+  }
+  write_csv(tmp / "walk_cycle.csv", cycle);
+
+  write_sensor_model(tmp / "sensor_model.csv", c.sensors);
+
+  nlohmann::ordered_json info = c.info;
+  info.erase("smoothed_sensor_model");
+  if (c.smoothed) {
+    write_sensor_model(tmp / kSmoothedFile, c.smoothed->model);
+    info["smoothed_sensor_model"] = {{"file", kSmoothedFile}, {"window", c.smoothed->window}};
+  }
+  info["T"] = c.cycle.T();
+  info["timestep_s"] = c.cycle.timestep_s;
+  write_file_atomic(tmp / "cycle.json", info.dump(2) + "\n");
+
+  const std::filesystem::path old = dir.string() + ".old";
+  std::filesystem::remove_all(old);
+  if (std::filesystem::exists(dir)) std::filesystem::rename(dir, old);
+  std::filesystem::rename(tmp, dir);
+  std::filesystem::remove_all(old);
+}
+
+CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir)) {
+    throw InputError(dir.string() + ": not a cycle directory (missing folder)");
+  }
+  CycleDirectory c;
+  const auto info_path = dir / "cycle.json";
+  c.info = read_json_file(info_path);
+  if (!c.info.is_object() || !c.info.contains("T") || !c.info["T"].is_number_integer() ||
+      !c.info.contains("timestep_s") || !c.info["timestep_s"].is_number()) {
+    throw InputError(info_path.string() + ": needs integer T and number timestep_s");
+  }
+  const int T = c.info["T"].get<int>();
+  c.cycle.timestep_s = c.info["timestep_s"].get<double>();
+  if (T <= 0 || !(c.cycle.timestep_s > 0)) {
+    throw InputError(info_path.string() + ": T and timestep_s must be positive");
+  }
+
+  const CsvTable cycle = read_csv(dir / "walk_cycle.csv");
+  if (static_cast<int>(cycle.rows.size()) != T) {
+    throw InputError((dir / "walk_cycle.csv").string() + ": " + std::to_string(cycle.rows.size()) +
+                     " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
+  }
+  std::vector<std::size_t> columns;
+  for (const auto& info : joint_table())
+    columns.push_back(cycle.column(cycle_joint_column(info.joint)));
+  for (int t = 0; t < T; ++t) {
+    JointArray<double> q{};
+    for (std::size_t j = 0; j < columns.size(); ++j)
+      q[j] = cycle.rows[static_cast<std::size_t>(t)][columns[j]];
+    c.cycle.commands.push_back(q);
+  }
+
+  c.sensors = read_sensor_model(dir / "sensor_model.csv", T);
+  if (c.info.contains("smoothed_sensor_model")) {
+    const auto& m = c.info["smoothed_sensor_model"];
+    if (!m.is_object() || !m.contains("window")) {
+      throw InputError(info_path.string() + ": smoothed_sensor_model needs a window, got " +
+                       m.dump());
+    }
+    c.smoothed = SmoothedSensorModel{
+        smoothing_window_value(m["window"], info_path.string() + ": smoothed_sensor_model.window"),
+        read_sensor_model(dir / kSmoothedFile, T)};
+  }
+  return c;
+}
+
+}  // namespace gaitcoach

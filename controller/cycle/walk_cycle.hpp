@@ -1,0 +1,64 @@
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "controller/cycle/sensor_channels.hpp"
+#include "robot/joints.hpp"
+
+namespace gaitcoach {
+
+// A walk cycle wc_j(t), t in [0, T): the joint commands of one cycle of walking, played back in
+// a loop. Every joint is present; the papers' 12 Joints vary over the cycle, the others hold
+// their mean.
+struct WalkCycle {
+  double timestep_s = 0.02;                  // the control period the cycle was captured at
+  std::vector<JointArray<double>> commands;  // T entries
+
+  int T() const { return static_cast<int>(commands.size()); }
+  const JointArray<double>& at(int t) const;  // t taken mod T
+  double duration_s() const { return timestep_s * T(); }
+};
+
+// μ_s(t), σ_s(t): a normal distribution of each sensor at each timestep of the cycle, fitted on
+// stable walking.
+struct SensorModel {
+  std::vector<std::array<double, kSensorChannelCount>> mean;
+  std::vector<std::array<double, kSensorChannelCount>> sigma;
+  int T() const { return static_cast<int>(mean.size()); }
+};
+
+// The same model of the readings smoothed by a running mean over `window` control cycles, as
+// Algorithm 1 smooths them: the anomaly gate of a policy that smooths S over that window compares
+// it with this model.
+struct SmoothedSensorModel {
+  int window = 1;
+  SensorModel model;
+};
+
+// A cycle directory, the unit every command after capture takes:
+//   walk_cycle.csv    t, <Joint>_rad for every joint
+//   sensor_model.csv  t, mean_<channel>, sigma_<channel> for every sensor channel
+//   cycle.json        T, timestep_s, source engine and parameters, cycles averaged, trials;
+//                     "smoothed_sensor_model": {"file", "window"} when there is one
+//   smoothed_sensor_model.csv  (optional) the same columns, of the smoothed readings
+struct CycleDirectory {
+  WalkCycle cycle;
+  SensorModel sensors;
+  std::optional<SmoothedSensorModel> smoothed;
+  nlohmann::json info = nlohmann::json::object();
+};
+
+// Writes into a temporary directory beside `dir` and renames it into place; an existing cycle
+// directory is replaced only once the new one is complete.
+void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory& cycle);
+// Throws InputError naming the file, line and column for a missing or truncated file, a wrong
+// or missing column, a non-number or NaN, or files that disagree on T.
+CycleDirectory load_cycle_directory(const std::filesystem::path& dir);
+
+std::string cycle_joint_column(Joint j);  // "LHipRoll_rad"
+
+}  // namespace gaitcoach

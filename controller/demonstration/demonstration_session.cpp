@@ -1,0 +1,259 @@
+#include "controller/demonstration/demonstration_session.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "controller/cycle/sensor_channels.hpp"
+#include "controller/cycle/sensor_smoother.hpp"
+#include "robot/error.hpp"
+#include "robot/foot_correction.hpp"
+#include "robot/hip_correction.hpp"
+
+namespace gaitcoach {
+
+namespace {
+
+void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
+  if (cycle.T() == 0) throw InputError("demonstrate: the walk cycle is empty");
+  if (spec.sessions < 1) throw InputError("demonstrate: need at least one session");
+  if (!(std::isfinite(spec.minutes) && spec.minutes > 0)) {
+    throw InputError("demonstrate: a session must last a positive number of minutes");
+  }
+  if (!(spec.course_m > 0)) throw InputError("demonstrate: the field must be longer than 0 m");
+  if (spec.smoothing_window < 1) {
+    throw InputError("demonstrate: the smoothing window must be at least one control cycle");
+  }
+}
+
+// One run: until the robot falls, reaches the end of the field or the session runs out. Every
+// control cycle the teacher sees the robot; once the player has a cycle position, its correction
+// is applied to the cycle's command by apply(q, correction) and recorded in `out` as a Point
+// <t, S, C> with where it came from (time_to_fall_s filled in when the run falls). Sets
+// session_over when the run ended because the session's time ran out or the teacher ended the
+// session, recording_over when the teacher ended the recording.
+template <typename Point, typename AnyTeacher, typename Apply>
+DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeacher& teacher,
+                          const Apply& apply, const DemonstrateSpec& spec, double remaining_s,
+                          DemonstrationRun run, std::vector<Point>& out, bool& session_over,
+                          bool& recording_over, const DemonstrateObserver& observe) {
+  CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
+  SensorSmoother smoother(spec.smoothing_window);
+  teacher.reset(run.seed);
+  const std::size_t first_point = out.size();
+  const Observation start = robot.observe();
+  bool started = false;
+  double start_time_s = 0.0;
+  while (true) {
+    const SensorFrame frame = robot.read();
+    const Observation seen = robot.observe();
+    if (!started) start_time_s = frame.time_s;
+    started = true;
+    const double time_s = frame.time_s - start_time_s;
+    run.duration_s = time_s;
+    run.distance_m = seen.torso_position_m.x() - start.torso_position_m.x();
+    if (seen.fallen) {
+      run.fell = true;
+      run.fall_time_s = time_s;
+      break;
+    }
+    if (run.distance_m >= spec.course_m) {
+      run.reached_course_end = true;
+      break;
+    }
+    if (time_s >= remaining_s) {
+      session_over = true;
+      break;
+    }
+    if (frame.status != FrameStatus::kOk) break;
+
+    // S as Algorithm 1 smooths it when the policy runs: the same smoother, the same numbers.
+    const auto& mean = smoother.add(sensor_channels(frame));
+    const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
+    JointArray<double> q = player.next(frame);
+    const auto correction = teacher.correct(seen, time_s);
+    if (const TeacherRequest request = teacher.request(); request != TeacherRequest::kNone) {
+      run.ended_by_teacher = true;
+      session_over = request != TeacherRequest::kEndRun;
+      recording_over = request == TeacherRequest::kEndRecording;
+      break;
+    }
+    if (player.position() >= 0) {
+      q = apply(q, correction);
+      Point d;
+      d.t = player.position();
+      d.sensors = smoothed;
+      d.correction = correction;
+      d.session = run.session;
+      d.run = run.run;
+      d.time_s = time_s;
+      out.push_back(d);
+    }
+    robot.write(full_stiffness(q));
+    if (observe) {
+      DemonstrateCycle c;
+      c.session = run.session;
+      c.run = run.run;
+      c.time_s = time_s;
+      c.t = player.position();
+      c.sensors = smoothed;
+      c.correction = correction.as_array();
+      observe(c);
+    }
+  }
+  run.points = static_cast<long>(out.size() - first_point);
+  if (run.fell) {
+    for (std::size_t i = first_point; i < out.size(); ++i) {
+      auto& d = out[i];
+      d.time_to_fall_s = std::max(0.0, run.fall_time_s - d.time_s);
+    }
+  }
+  return run;
+}
+
+// Both interfaces' recordings: sessions of runs on seeds spec.seed onward until each session's
+// minutes are used, the points appended to `points`.
+template <typename Point, typename AnyTeacher, typename Apply>
+std::vector<DemonstrationRun> record_sessions(const WalkCycle& cycle, const RobotFactory& factory,
+                                              AnyTeacher& teacher, const Apply& apply,
+                                              const DemonstrateSpec& spec,
+                                              const DemonstrateProgress& progress,
+                                              const DemonstrateObserver& observe,
+                                              std::vector<Point>& points) {
+  check_spec(cycle, spec);
+  std::vector<DemonstrationRun> runs;
+  const double budget_s = 60.0 * spec.minutes;
+  std::uint64_t next_seed = spec.seed;
+  bool recording_over = false;
+  for (int session = 0; session < spec.sessions && !recording_over; ++session) {
+    double used_s = 0.0;
+    bool session_over = false;
+    for (int run = 0; !session_over && used_s < budget_s; ++run) {
+      DemonstrationRun r;
+      r.session = session;
+      r.run = run;
+      r.seed = next_seed++;
+      auto robot = factory(r.seed);
+      r = run_once(cycle, *robot, teacher, apply, spec, budget_s - used_s, r, points, session_over,
+                   recording_over, observe);
+      // A robot that cannot take a single cycle would loop forever; count at least one.
+      used_s += std::max(r.duration_s, robot->cycle_s());
+      runs.push_back(r);
+      if (progress) progress(session, std::min(used_s, budget_s), budget_s, points.size());
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
+int falls(const std::vector<DemonstrationRun>& runs) {
+  int n = 0;
+  for (const auto& r : runs) n += r.fell ? 1 : 0;
+  return n;
+}
+
+DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
+                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             const DemonstrateSpec& spec,
+                                             const DemonstrateProgress& progress,
+                                             const DemonstrateObserver& observe) {
+  DemonstrationRecording recording;
+  const auto through_feet = [&](const JointArray<double>& q, const FootCorrection& c) {
+    return apply_foot_correction(kinematics, q, c);
+  };
+  recording.runs = record_sessions(cycle, factory, teacher, through_feet, spec, progress, observe,
+                                   recording.demonstrations.points);
+  return recording;
+}
+
+JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
+                                                        const RobotFactory& factory,
+                                                        JointTeacher& teacher,
+                                                        const DemonstrateSpec& spec,
+                                                        const DemonstrateProgress& progress,
+                                                        const DemonstrateObserver& observe) {
+  JointDemonstrationRecording recording;
+  recording.runs = record_sessions(cycle, factory, teacher, apply_hip_correction, spec, progress,
+                                   observe, recording.demonstrations);
+  return recording;
+}
+
+nlohmann::json teacher_watch_info(std::size_t runs, std::uint64_t first_seed,
+                                  const std::optional<WalkingTilt>& tilt) {
+  return {{"runs", runs}, {"first_seed", first_seed}, {"walking_s", tilt ? tilt->seconds : 0.0}};
+}
+
+namespace {
+
+nlohmann::ordered_json recording_info(const std::vector<DemonstrationRun>& recorded,
+                                      const std::string& teacher_name,
+                                      const std::vector<std::pair<std::string, double>>& params,
+                                      const DemonstrateSpec& spec, double control_dt_s, int T) {
+  nlohmann::ordered_json info;
+  info["teacher"] = teacher_name;
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : params) parameters[name] = value;
+  info["teacher_parameters"] = parameters;
+  info["minutes"] = spec.minutes;
+  info["seed"] = spec.seed;
+  info["course_m"] = spec.course_m;
+  info["smoothing_window"] = spec.smoothing_window;
+  info["control_dt_s"] = control_dt_s;
+  info["cycle_T"] = T;
+  double simulated_s = 0.0;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const auto& r : recorded) {
+    simulated_s += r.duration_s;
+    nlohmann::ordered_json j;
+    j["session"] = r.session;
+    j["run"] = r.run;
+    j["seed"] = r.seed;
+    j["duration_s"] = r.duration_s;
+    j["distance_m"] = r.distance_m;
+    j["fell"] = r.fell;
+    j["reached_course_end"] = r.reached_course_end;
+    // Only when it happened: the synthetic teacher's logs stay as they were.
+    if (r.ended_by_teacher) j["ended_by_teacher"] = true;
+    j["points"] = r.points;
+    runs.push_back(j);
+  }
+  info["simulated_s"] = simulated_s;
+  info["run_log"] = runs;
+  return info;
+}
+
+}  // namespace
+
+DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
+                             const DemonstrateSpec& spec, double control_dt_s, int T,
+                             const std::filesystem::path& cycle_dir) {
+  DemoDirectory demo;
+  demo.demonstrations = recording.demonstrations;
+  demo.cycle_dir = cycle_dir;
+  demo.info =
+      recording_info(recording.runs, teacher.name(), teacher.parameters(), spec, control_dt_s, T);
+  return demo;
+}
+
+DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
+                             const JointTeacher& teacher, const DemonstrateSpec& spec,
+                             double control_dt_s, int T, const std::filesystem::path& cycle_dir) {
+  DemoDirectory demo;
+  demo.interface = DemoInterface::kJoints;
+  demo.joint_demonstrations = recording.demonstrations;
+  demo.cycle_dir = cycle_dir;
+  demo.info =
+      recording_info(recording.runs, teacher.name(), teacher.parameters(), spec, control_dt_s, T);
+  return demo;
+}
+
+std::filesystem::path relative_cycle_dir(const std::filesystem::path& demo_dir,
+                                         const std::filesystem::path& cycle_dir) {
+  const auto cycle = std::filesystem::absolute(cycle_dir).lexically_normal();
+  const auto demo = std::filesystem::absolute(demo_dir).lexically_normal();
+  const auto relative = cycle.lexically_relative(demo);
+  return relative.empty() ? cycle : relative;
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,167 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "controller/cycle/walk_cycle.hpp"
+#include "robot/foot_correction.hpp"
+#include "robot/hip_correction.hpp"
+
+namespace gaitcoach {
+
+// A run that did not end in a fall: its points are infinitely far from a fall.
+inline constexpr double kNoFall = std::numeric_limits<double>::infinity();
+
+// One point of phase 3's demonstration data, the RoboCup paper's tuple <t, S, C> (Section 2.5),
+// with what the selection of good examples needs to know about where it came from.
+struct Demonstration {
+  int t = 0;                        // position in the walk cycle when C was received
+  std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
+  FootCorrection correction;        // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}, mm
+  int session = 0;                  // demonstration session
+  int run = 0;                      // a fall ends a run; the session goes on with a new one
+  double time_s = 0.0;              // since the run began
+  double time_to_fall_s = kNoFall;  // from this point to the fall that ended its run
+};
+
+// One point of a demonstration through the AAMAS paper's interface: the teacher's offsets on the
+// hip roll and hip pitch joints of each leg, with the same S and provenance as Demonstration.
+struct HipDemonstration {
+  int t = 0;
+  std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
+  HipCorrection correction;         // rad
+  int session = 0;
+  int run = 0;
+  double time_s = 0.0;
+  double time_to_fall_s = kNoFall;
+};
+
+// What the sensor-joint model is fitted on: a joint correction per joint group (hip roll and
+// hip pitch, the same offset on both legs), with the smoothed accelerometer.
+struct JointDemonstration {
+  int t = 0;
+  double acc_x = 0.0;  // smoothed AccX, m/s^2
+  double acc_y = 0.0;  // smoothed AccY, m/s^2
+  double hip_roll_correction_rad = 0.0;
+  double hip_pitch_correction_rad = 0.0;
+};
+
+struct DemonstrationSet {
+  std::vector<Demonstration> points;  // in recording order
+  std::size_t size() const { return points.size(); }
+};
+
+// How fast the teacher's correction typically moved when it moved: the median over every pair of
+// consecutive points of the same run of |C_k(i+1) - C_k(i)| / (time_s(i+1) - time_s(i)), the
+// four axes pooled, leaving out the axes that did not move (mm/s). NaN when nothing moved.
+double median_correction_speed_mm_per_s(const DemonstrationSet& set);
+
+// Fills time_to_fall_s of every point of (session, run) from the time the run fell.
+void mark_fall(DemonstrationSet& set, int session, int run, double fall_time_s);
+
+// demonstrations.csv: t, acc_x_mps2, acc_y_mps2, left_x_mm, left_y_mm, right_x_mm, right_y_mm,
+// session, run, time_s, time_to_fall_s ("inf" for a run that did not fall). Written atomically.
+void write_demonstrations_csv(const std::filesystem::path& path, const DemonstrationSet& set);
+// Throws InputError naming the file, line and column for a missing file or column, a cell that
+// is not a number, a non-finite value (but time_to_fall_s may be inf), a t, session or run that
+// is not a non-negative whole number, or a negative time. With T > 0, t must also be < T.
+DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int T = 0);
+
+// A point through the AAMAS interface as the sensor-joint model takes it: each joint group's
+// offset averaged over the two legs.
+JointDemonstration joint_demonstration(const HipDemonstration& d);
+
+// joint_demonstrations.csv: t, acc_x_mps2, acc_y_mps2, left_hip_roll_rad, left_hip_pitch_rad,
+// right_hip_roll_rad, right_hip_pitch_rad, session, run, time_s, time_to_fall_s; written
+// atomically, read with the same checks as demonstrations.csv.
+void write_joint_demonstrations_csv(const std::filesystem::path& path,
+                                    const std::vector<HipDemonstration>& points);
+std::vector<HipDemonstration> read_joint_demonstrations_csv(const std::filesystem::path& path,
+                                                            int T = 0);
+
+// Which handles the teacher corrected through: the RoboCup paper's foot displacements or the
+// AAMAS paper's hip joint offsets.
+enum class DemoInterface { kFeet, kJoints };
+std::string to_string(DemoInterface interface);  // "feet", "joints"
+
+// A DEMO_DIR, what `gaitcoach demonstrate` writes and `gaitcoach train` reads:
+//   demonstrations.csv        every recorded point, in recording order (feet)
+//   joint_demonstrations.csv  the same, for a demonstration through the joints
+//   demo.json                 {"cycle_dir": the cycle directory played (relative paths are
+//                              taken from DEMO_DIR), "interface": "feet" or "joints" (no
+//                              "interface": feet), "points", "sessions", "runs", "falls", plus
+//                              whatever the recorder adds (teacher, seed, minutes, ...)}
+struct DemoDirectory {
+  DemoInterface interface = DemoInterface::kFeet;
+  DemonstrationSet demonstrations;                     // feet
+  std::vector<HipDemonstration> joint_demonstrations;  // joints
+  std::filesystem::path cycle_dir;                     // as written in demo.json
+  nlohmann::json info = nlohmann::json::object();
+};
+
+// Writes into a temporary directory beside `dir` and renames it into place. The counts in
+// demo.json are computed from the points.
+void save_demo_directory(const std::filesystem::path& dir, const DemoDirectory& demo);
+// Throws InputError for a missing folder or file, demo.json without a string cycle_dir, with an
+// unknown "interface" or whose "points" disagrees with the CSV (a truncated file), and every
+// error of the CSV reader.
+DemoDirectory load_demo_directory(const std::filesystem::path& dir);
+// The running mean's window (control cycles) the demonstrations' S was smoothed with: demo.json's
+// smoothing_window, SensorSmoother::kDefaultWindow when an older demo.json has none. Throws
+// InputError naming the file for one that is not a positive integer.
+int demonstration_smoothing_window(const DemoDirectory& demo, const std::filesystem::path& dir);
+// cycle_dir resolved against the demo directory when relative.
+std::filesystem::path resolved_cycle_dir(const std::filesystem::path& demo_dir,
+                                         const DemoDirectory& demo);
+
+// The RoboCup paper kept 19 428 of 53 014 points, chosen by eye "based on the changes in the
+// sensory readings towards the recovery of the balance". The automatic criterion here: with the
+// deviation of a point D = |(S - mu(t)) / sigma(t)| (the Euclidean norm over AccX and AccY of
+// each reading's distance from the stable walk's mean in its own standard deviations, sigma
+// floored at sigma_floor), a point k of a run is kept when
+//   1. its correction is not zero (zero corrections teach nothing; keep_zero_corrections),
+//   2. D(k) >= min_deviation_sigma: the robot was off its stable walk when corrected,
+//   3. at the first point k' of the same run at least horizon_cycles of a cycle later,
+//      D(k') <= (1 - min_recovery) D(k): the readings came back toward mu(t),
+//   4. the run does not fall within no_fall_s of point k.
+// A point whose run ends (or whose session stops) before its horizon cannot be judged and is
+// dropped. mu and sigma are of the stable walk's readings smoothed as S was (gate_model): a model
+// of the raw readings would measure each point's cycle position more than its deviation.
+struct SelectionOptions {
+  double horizon_cycles = 0.25;
+  double min_recovery = 0.25;
+  double min_deviation_sigma = 1.0;
+  double no_fall_s = 1.0;
+  double sigma_floor = 0.02;  // m/s^2, the simulated accelerometer's noise sigma
+  bool keep_zero_corrections = false;
+};
+
+struct SelectionReport {
+  std::size_t total = 0;
+  std::size_t kept = 0;
+  std::size_t zero_correction = 0;  // dropped by rule 1
+  std::size_t near_mean = 0;        // dropped by rule 2
+  std::size_t no_recovery = 0;      // dropped by rule 3
+  std::size_t before_fall = 0;      // dropped by rule 4
+  std::size_t unjudged = 0;         // the run ended before the horizon
+  nlohmann::json to_json() const;
+};
+
+struct Selection {
+  DemonstrationSet kept;  // in recording order
+  SelectionReport report;
+};
+
+// Works on a recorded sequence in recording order (points of one run in time order; runs may
+// follow one another). `timestep_s` is the walk cycle's, for the horizon in seconds. Throws
+// InputError when a point's t is outside the sensor model or the options are out of range.
+Selection select_good_examples(const DemonstrationSet& recorded, const SensorModel& model,
+                               double timestep_s, const SelectionOptions& options = {});
+
+nlohmann::json to_json(const SelectionOptions& options);
+
+}  // namespace gaitcoach

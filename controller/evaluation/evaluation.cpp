@@ -1,0 +1,141 @@
+#include "controller/evaluation/evaluation.hpp"
+
+#include <cmath>
+#include <mutex>
+
+#include "controller/cycle/sensor_channels.hpp"
+#include "controller/cycle/trial_record.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "robot/error.hpp"
+
+namespace gaitcoach {
+namespace {
+
+std::vector<std::string> record_columns(const std::string& mode) {
+  std::vector<std::string> c{"time_s",          "t",
+                             "torso_x_m",       "torso_y_m",
+                             "torso_z_m",       "torso_roll_rad",
+                             "torso_pitch_rad", "torso_yaw_rad"};
+  if (mode == "full") {
+    for (Joint j : paper_joints()) c.push_back(command_column(j));
+    for (Joint j : paper_joints()) c.push_back(position_column(j));
+    for (const auto& name : sensor_channel_names()) c.push_back(name);
+    // What the policy did with the command (empty where a policy does not do it).
+    for (const char* name :
+         {"corrected", "gate_open", "correction_left_x_mm", "correction_left_y_mm",
+          "correction_right_x_mm", "correction_right_y_mm"}) {
+      c.push_back(name);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+FallDirection fall_direction(const Observation& o) {
+  // The torso's z axis in the world, seen in the robot's heading frame.
+  const Eigen::Vector3d up = o.torso_orientation * Eigen::Vector3d::UnitZ();
+  const double c = std::cos(o.torso_yaw_rad), s = std::sin(o.torso_yaw_rad);
+  const double forward = c * up.x() + s * up.y();
+  const double left = -s * up.x() + c * up.y();
+  if (std::abs(forward) >= std::abs(left)) {
+    return forward >= 0 ? FallDirection::kForward : FallDirection::kBackward;
+  }
+  return left >= 0 ? FallDirection::kLeft : FallDirection::kRight;
+}
+
+EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& robot,
+                                    const EvaluationSpec& spec, std::uint64_t seed,
+                                    const TrialWatch& watch) {
+  if (spec.record != "none" && spec.record != "path" && spec.record != "full") {
+    throw InputError("evaluation: record must be none, path or full");
+  }
+  EvaluatedTrial out;
+  out.result.seed = seed;
+  if (spec.record != "none") out.record.columns = record_columns(spec.record);
+  const Observation start = robot.observe();
+  const double course_cm = 100.0 * spec.course_m;
+  long cycle = 0;
+  long corrected_before = 0;
+  while (true) {
+    const SensorFrame frame = robot.read();
+    const Observation o = robot.observe();
+    if (watch) watch(o);
+    const double distance_cm = 100.0 * (o.torso_position_m.x() - start.torso_position_m.x());
+    out.result.distance_cm = std::min(distance_cm, course_cm);
+    out.result.time_s = o.time_s;
+    if (o.fallen) {
+      out.result.fell = true;
+      out.result.fall_direction = fall_direction(o);
+    }
+    const bool finished = distance_cm >= course_cm;
+    out.timed_out = !o.fallen && !finished && o.time_s >= spec.max_time_s;
+    const bool done = o.fallen || finished || out.timed_out;
+    JointCommand command = done ? JointCommand{} : controller.step(frame);
+    const auto& perturbation = spec.perturbation;
+    if (!done && perturbation && !out.perturbed_at_s && o.time_s >= perturbation->time_s) {
+      command.position_rad[perturbation->joint] += perturbation->delta_rad;
+      out.perturbed_at_s = o.time_s;
+    }
+    if (!done) robot.write(command);
+    if (spec.record == "full" || (spec.record == "path" && (cycle % 5 == 0 || done))) {
+      std::vector<double> row{o.time_s,
+                              static_cast<double>(controller.cycle_position()),
+                              o.torso_position_m.x(),
+                              o.torso_position_m.y(),
+                              o.torso_position_m.z(),
+                              o.torso_roll_rad,
+                              o.torso_pitch_rad,
+                              o.torso_yaw_rad};
+      if (spec.record == "full") {
+        for (Joint j : paper_joints()) row.push_back(done ? NAN : command.position_rad[j]);
+        for (Joint j : paper_joints()) row.push_back(frame.joint_position_rad[j]);
+        for (double v : sensor_channels(frame)) row.push_back(v);
+        const auto corrected = controller.corrected_cycles();
+        row.push_back(corrected ? static_cast<double>(*corrected > corrected_before) : NAN);
+        corrected_before = corrected.value_or(0);
+        const auto gate = controller.gate_open();
+        row.push_back(gate ? static_cast<double>(*gate) : NAN);
+        const auto C = controller.foot_correction();
+        for (double mm : C ? C->as_array() : std::array<double, 4>{NAN, NAN, NAN, NAN}) {
+          row.push_back(mm);
+        }
+      }
+      if (!done || spec.record == "path") out.record.rows.push_back(std::move(row));
+    }
+    if (done) break;
+    ++cycle;
+  }
+  out.result.control_cycles = cycle;
+  out.result.corrected_cycles = controller.corrected_cycles();
+  return out;
+}
+
+EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
+                       const EvaluationSpec& spec,
+                       const std::function<void(std::size_t, std::size_t)>& progress) {
+  if (spec.trials < 1) throw InputError("evaluation: need at least one trial");
+  if (!(spec.course_m > 0)) throw InputError("evaluation: the course must be longer than 0 m");
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  EvaluationRun run;
+  run.trials = parallel_map<EvaluatedTrial>(
+      static_cast<std::size_t>(spec.trials), spec.threads, [&](std::size_t i) {
+        const std::uint64_t seed = spec.seed + i;
+        auto robot = factory(seed);
+        auto controller = policy.start(robot->cycle_s());
+        EvaluatedTrial t = run_evaluation_trial(*controller, *robot, spec, seed);
+        if (progress) {
+          std::lock_guard lock(progress_mutex);
+          progress(++done, static_cast<std::size_t>(spec.trials));
+        }
+        return t;
+      });
+  run.evaluation.policy = policy.name();
+  run.evaluation.course_cm = 100.0 * spec.course_m;
+  run.evaluation.seed = spec.seed;
+  for (const auto& t : run.trials) run.evaluation.trials.push_back(t.result);
+  return run;
+}
+
+}  // namespace gaitcoach

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "controller/cycle/policy.hpp"
+#include "controller/evaluation/joint_perturbation.hpp"
+#include "reports/results.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/observation.hpp"
+
+namespace gaitcoach {
+
+// The papers' yardstick: distance walked before falling, over seeded trials.
+struct EvaluationSpec {
+  double course_m = 11.3;  // the longest distance of the papers' field
+  int trials = 10;
+  std::uint64_t seed = 1;  // trial i runs with seed + i
+  int threads = 1;
+  double max_time_s = 600.0;  // a trial that neither falls nor finishes stops here
+  // Recording of each trial: "path" keeps the torso's path (every 5th cycle); "full" every
+  // cycle with the 12 Joints' commands and positions and the sensors; "none" nothing.
+  std::string record = "path";
+  // One joint command changed once in every trial (`evaluate --perturb`); none: the commands
+  // as the policy gives them.
+  std::optional<JointPerturbation> perturbation;
+};
+
+struct EvaluatedTrial {
+  TrialResult result;
+  bool timed_out = false;
+  // When the spec's perturbation was applied: the time of that control cycle; nullopt when
+  // there is none or the trial ended before its time.
+  std::optional<double> perturbed_at_s;
+  CsvTable record;
+};
+
+struct EvaluationRun {
+  Evaluation evaluation;
+  std::vector<EvaluatedTrial> trials;
+};
+
+// Runs policy on robots made by factory. Trials run in parallel; the results are identical at
+// any thread count (each trial depends on its seed alone).
+EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
+                       const EvaluationSpec& spec,
+                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// One trial, for callers that want the controller and the robot in hand. `watch`, when given,
+// sees the observation of every control cycle (the synthetic teacher's eyes).
+using TrialWatch = std::function<void(const Observation&)>;
+EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& robot,
+                                    const EvaluationSpec& spec, std::uint64_t seed,
+                                    const TrialWatch& watch = {});
+
+FallDirection fall_direction(const Observation& at_fall);
+
+}  // namespace gaitcoach
