@@ -53,3 +53,16 @@ if(GAITCOACH_FUZZ)
   set_target_properties(lola_decoder_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                      ${PROJECT_BINARY_DIR}/fuzz)
 endif()
+
+# The include-direction check (docs/architecture.md): every room's #include lines against the
+# arrows; and the same script on a tree with deliberate violations, where it must fail.
+set(_include_check ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_direction.cmake)
+add_test(NAME architecture.include_direction
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${_include_check})
+add_test(NAME architecture.include_direction_fails_on_a_violation
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/architecture/bad_tree
+                 -P ${_include_check})
+set_tests_properties(architecture.include_direction_fails_on_a_violation PROPERTIES
+  PASS_REGULAR_EXPRESSION "3 include\\(s\\) against the arrows")
+set_tests_properties(architecture.include_direction
+                     architecture.include_direction_fails_on_a_violation PROPERTIES LABELS fast)
