@@ -58,6 +58,23 @@ if(GAITCOACH_SANITIZE)
   add_link_options(${_sanitize_flags})
 endif()
 
+# ODR check: everything compiled for link-time optimisation, and every link fails on a One
+# Definition Rule violation GCC finds across translation units (-Wodr, as an error): two rooms
+# defining one name differently in one binary is undefined behaviour no test sees. Its own build
+# directory (`make odr-check`, run by `make test`); unoptimised, as it only has to link.
+option(GAITCOACH_ODR_CHECK "Link everything with -flto -Werror=odr to find ODR violations" OFF)
+if(GAITCOACH_ODR_CHECK)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    message(FATAL_ERROR "GAITCOACH_ODR_CHECK=ON needs GCC (-Wodr is GCC's), not "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Static libraries of LTO objects need GCC's archiver plugin.
+  set(CMAKE_AR ${CMAKE_CXX_COMPILER_AR})
+  set(CMAKE_RANLIB ${CMAKE_CXX_COMPILER_RANLIB})
+  add_compile_options(-flto -fno-fat-lto-objects -Wodr)
+  add_link_options(-flto=2 -Wodr -Werror=odr -Werror=lto-type-mismatch)
+endif()
+
 # The commit of the binary, for reports and the results history: found at every build (not only
 # at configure time), so an incremental build after a commit names that commit.
 set(GAITCOACH_GIT_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/gaitcoach_git_commit.h)

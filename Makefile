@@ -5,11 +5,12 @@ RUN_DIR ?= runs/pipeline
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 20
 SANITIZE_DIR ?= build-sanitize
+ODR_DIR ?= build-odr
 # ctest's timeout for one test under the sanitizers (ctest's own default is 1500 s too; stated so
 # that a slow instrumented end-to-end test is given the time, not taken for a hang).
 SANITIZE_TIMEOUT ?= 1500
 
-.PHONY: deps configure build pipeline test sanitize bench fuzz clean format
+.PHONY: deps configure build pipeline test odr-check sanitize bench fuzz clean format
 
 deps:
 	./scripts/install-deps
@@ -24,8 +25,15 @@ pipeline: build
 	./$(BUILD_DIR)/gaitcoach pipeline --out $(RUN_DIR)
 	./$(BUILD_DIR)/gaitcoach report --run $(RUN_DIR) --out $(RUN_DIR)/report
 
-test: build
+test: build odr-check
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The One Definition Rule check (docs/architecture.md): the binary and the test programs linked
+# with -flto and -Werror=odr, unoptimised, in their own build directory; a type or function that
+# two rooms define differently fails the link.
+odr-check: deps
+	cmake -S . -B $(ODR_DIR) -DCMAKE_BUILD_TYPE=None -DGAITCOACH_ODR_CHECK=ON
+	cmake --build $(ODR_DIR) -j $(JOBS)
 
 # Everything built with AddressSanitizer (and LeakSanitizer) and UndefinedBehaviorSanitizer in its
 # own build directory, then every test. Any report aborts the process, so the test fails. The
@@ -57,4 +65,4 @@ format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(ODR_DIR)

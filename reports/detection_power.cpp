@@ -4,9 +4,10 @@
 #include <cmath>
 #include <random>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 struct Draws {
@@ -125,4 +126,4 @@ PowerCurve detection_power(const StabilitySample& reference, const PowerOptions&
   return curve;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

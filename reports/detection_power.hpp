@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "reports/stats.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // How large a drop in distance before falling the nightly comparison (compare_stability) flags,
 // estimated by simulation over the statistics: both the baseline and the current sample are
@@ -44,4 +45,4 @@ struct PowerCurve {
 // alpha or target outside (0, 1), or a step that is not positive.
 PowerCurve detection_power(const StabilitySample& reference, const PowerOptions& options = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

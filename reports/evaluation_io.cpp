@@ -3,12 +3,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 nlohmann::ordered_json trial_to_json(const TrialResult& t) {
   nlohmann::ordered_json trial{{"seed", t.seed},
@@ -129,4 +130,4 @@ Evaluation read_evaluation(const std::filesystem::path& dir) {
   return evaluation_from_json(read_evaluation_json(dir), evaluation_json_path(dir).string());
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

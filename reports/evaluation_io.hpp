@@ -4,8 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // evaluation.json: {"policy", "engine", "trained_on", "cycle", "course_cm", "seed",
 // "uncertainty", "trials": [{"seed", "distance_cm", "fell", "time_s", "fall_direction"}...],
@@ -29,4 +30,4 @@ Evaluation read_evaluation(const std::filesystem::path& dir);
 std::filesystem::path evaluation_json_path(const std::filesystem::path& dir);
 nlohmann::json read_evaluation_json(const std::filesystem::path& dir);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

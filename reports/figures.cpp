@@ -10,11 +10,12 @@
 #include <set>
 
 #include "reports/png_write.hpp"
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 std::string figure_where(const std::string& title) {
@@ -334,4 +335,4 @@ FigureFiles write_time_series_figure(const std::vector<TimeSeriesPanel>& panels,
   return write_figure(data, png_path);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -8,8 +8,9 @@
 
 #include "reports/plot.hpp"
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // The report's figures, composed from plot primitives. Each comes as a drawing plus the CSV of
 // exactly the numbers it draws; write_figure writes both. Bad input (nothing to plot, a NaN or
@@ -107,4 +108,4 @@ FigureFiles write_time_series_figure(const std::vector<TimeSeriesPanel>& panels,
 // A number as the CSVs write it: the shortest text that reads back as the same double.
 std::string csv_number(double value);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

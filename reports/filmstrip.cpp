@@ -12,9 +12,10 @@
 #include <opencv2/videoio.hpp>
 
 #include "reports/png_write.hpp"
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach::film {
+namespace gaitcoach::reports::film {
 namespace {
 
 const cv::Scalar kText(40, 40, 40);
@@ -219,4 +220,4 @@ void VideoFile::finish() {
   impl_->finished = true;
 }
 
-}  // namespace gaitcoach::film
+}  // namespace gaitcoach::reports::film

@@ -9,8 +9,9 @@
 #include <opencv2/core.hpp>
 
 #include "reports/ortho_render.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach::film {
+namespace gaitcoach::reports::film {
 
 // One moment of a trial as the film shows it: the robot's shapes in the world, where the torso
 // is, and the numbers overlaid on the picture.
@@ -71,4 +72,4 @@ class VideoFile {
   long frames_ = 0;
 };
 
-}  // namespace gaitcoach::film
+}  // namespace gaitcoach::reports::film

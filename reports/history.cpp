@@ -9,9 +9,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 std::string quoted(const std::filesystem::path& path) {
@@ -543,4 +544,4 @@ std::string History::integrity_check() const {
   return findings;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -7,10 +7,11 @@
 #include <vector>
 
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 
 struct sqlite3;
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // Where and from what an evaluation came. The caller supplies the time: nothing in the history
 // reads the clock, so the same inputs give the same file.
@@ -104,4 +105,4 @@ class History {
   sqlite3* db_ = nullptr;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -4,9 +4,10 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "reports/uses.hpp"
 #include "robot/io/atomic_write.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 // Length of the valid UTF-8 sequence starting at s[i] that XML 1.0 allows, or 0.
@@ -150,4 +151,4 @@ void write_junit(const std::filesystem::path& path, const JUnitSuite& suite) {
   write_file_atomic(path, junit_xml(suite));
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

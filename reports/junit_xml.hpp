@@ -6,7 +6,9 @@
 #include <string_view>
 #include <vector>
 
-namespace gaitcoach {
+#include "reports/uses.hpp"
+
+namespace gaitcoach::reports {
 
 // JUnit XML as the report views of Jenkins and GitLab read it: one <testsuite> with the usual
 // counts, one <testcase> per check.
@@ -46,4 +48,4 @@ void write_junit(const std::filesystem::path& path, const JUnitSuite& suite);
 // breaks and tabs as character references, the characters XML cannot hold as '?'.
 std::string xml_escape(std::string_view text);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

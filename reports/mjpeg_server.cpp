@@ -13,9 +13,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 constexpr int kMaxClients = 8;
@@ -218,4 +219,4 @@ void MjpegServer::serve(int fd) {
   ::close(fd);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -12,7 +12,9 @@
 
 #include <opencv2/core.hpp>
 
-namespace gaitcoach {
+#include "reports/uses.hpp"
+
+namespace gaitcoach::reports {
 
 // A small HTTP server of our own for a live picture: it listens on 127.0.0.1 only and serves
 //   GET /             `page_html`
@@ -63,4 +65,4 @@ class MjpegServer {
   std::thread accept_thread_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -8,9 +8,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach::render {
+namespace gaitcoach::reports::render {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -289,4 +290,4 @@ cv::Mat render(const std::vector<Shape>& shapes, const Camera& camera, const Ren
   return out;
 }
 
-}  // namespace gaitcoach::render
+}  // namespace gaitcoach::reports::render

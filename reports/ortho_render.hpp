@@ -5,7 +5,9 @@
 
 #include <opencv2/core.hpp>
 
-namespace gaitcoach::render {
+#include "reports/uses.hpp"
+
+namespace gaitcoach::reports::render {
 
 // A small software renderer for filmstrips of trials: solid shapes in world poses, seen through
 // an orthographic camera, ray-cast per pixel into a depth buffer and shaded by their surface
@@ -68,4 +70,4 @@ struct RenderStyle {
 cv::Mat render(const std::vector<Shape>& shapes, const Camera& camera,
                const RenderStyle& style = {});
 
-}  // namespace gaitcoach::render
+}  // namespace gaitcoach::reports::render

@@ -5,9 +5,10 @@
 #include <cstdio>
 #include <map>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 // log C(n, k) - n log 2: the log-probability of k under Binomial(n, 1/2).
@@ -159,4 +160,4 @@ std::string format_p(double p) {
   return buf;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -8,8 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // Paired comparison of two policies evaluated with the same trial seeds. A trial's seed fixes
 // its world (the uncertainty sample: friction, masses, latencies, the noise streams), so the
@@ -70,4 +71,4 @@ std::optional<std::string> pairing_mismatch(const std::vector<nlohmann::json>& d
 // "0.024", "< 0.001": a p-value as the report and the command print it.
 std::string format_p(double p);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -9,10 +9,11 @@
 #include <stdexcept>
 
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/fnv1a.hpp"
 
-namespace gaitcoach::plot {
+namespace gaitcoach::reports::plot {
 namespace {
 
 // Okabe-Ito colours: distinguishable with the common colour-vision deficiencies.
@@ -1165,4 +1166,4 @@ std::vector<TextBox> Figure::texts() const {
   return all;
 }
 
-}  // namespace gaitcoach::plot
+}  // namespace gaitcoach::reports::plot

@@ -11,7 +11,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace gaitcoach::plot {
+#include "reports/uses.hpp"
+
+namespace gaitcoach::reports::plot {
 
 // Drawing primitives over cv::Mat for gaitcoach's reports: a Figure holds a grid of Axes; each
 // Axes maps data to pixels, draws its ticks, labels and series, and keeps that mapping so
@@ -316,4 +318,4 @@ class Figure {
   std::vector<TextBox> texts_;
 };
 
-}  // namespace gaitcoach::plot
+}  // namespace gaitcoach::reports::plot

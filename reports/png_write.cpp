@@ -5,10 +5,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 std::string encode_png(const cv::Mat& image, const std::filesystem::path& path_for_messages) {
   const std::string where = "'" + path_for_messages.string() + "'";
   if (image.empty()) throw InputError("cannot write PNG " + where + ": the image is empty");
@@ -30,4 +31,4 @@ void write_png_atomic(const std::filesystem::path& path, const cv::Mat& image) {
   write_file_atomic(path, encode_png(image, path));
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -5,7 +5,9 @@
 
 #include <opencv2/core.hpp>
 
-namespace gaitcoach {
+#include "reports/uses.hpp"
+
+namespace gaitcoach::reports {
 
 // Encodes `image` (8-bit, 1, 3 or 4 channels) as PNG with cv::imencode and writes it with
 // write_file_atomic. Throws InputError on an empty image or one PNG cannot hold.
@@ -15,4 +17,4 @@ void write_png_atomic(const std::filesystem::path& path, const cv::Mat& image);
 // writing anything.
 std::string encode_png(const cv::Mat& image, const std::filesystem::path& path_for_messages);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

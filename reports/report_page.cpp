@@ -5,10 +5,11 @@
 #include <cstdio>
 #include <sstream>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 std::string html_escape(const std::string& s) {
@@ -322,4 +323,4 @@ void write_report_page(const std::filesystem::path& dir, const ReportPage& page)
   write_file_atomic(dir / "summary.md", report_markdown(page));
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -7,8 +7,9 @@
 
 #include "reports/paired.hpp"
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // The report page of a run as plain data, and the two documents made from it: index.html
 // (self-contained: inline style, no scripts, nothing fetched, figures linked by relative path)
@@ -72,4 +73,4 @@ std::vector<std::filesystem::path> referenced_files(const ReportPage& page);
 // missing file, or for a page without policies.
 void write_report_page(const std::filesystem::path& dir, const ReportPage& page);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

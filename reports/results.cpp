@@ -4,9 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 std::string to_string(FallDirection d) {
   switch (d) {
@@ -63,4 +64,4 @@ DistanceSummary summarize(const Evaluation& evaluation) {
   return s;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

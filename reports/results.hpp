@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
-namespace gaitcoach {
+#include "reports/uses.hpp"
+
+namespace gaitcoach::reports {
 
 // Plain result data, produced by the evaluation harness and read by reports and the history.
 // Nothing here knows about the simulation or the controller.
@@ -53,4 +55,4 @@ struct DistanceSummary {
 DistanceSummary summarize(const Evaluation& evaluation);
 double quantile(std::vector<double> values, double q);  // throws on empty or NaN input
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 std::string where_of(const std::string& title) {
@@ -331,4 +332,4 @@ FigureData torso_path_figure(const std::string& policy, const std::vector<TorsoP
   return data;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "reports/figures.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // The figures of a pipeline run beyond the distance box plot and the sensor model (figures.hpp),
 // composed from the same primitives over plain data. Each returns the drawing and the CSV of
@@ -89,4 +90,4 @@ struct TorsoPath {
 FigureData torso_path_figure(const std::string& policy, const std::vector<TorsoPath>& paths,
                              double course_cm, const std::string& title);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <numeric>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 FigureData sensitivity_figure(const std::vector<SensitivitySeries>& series,
                               const SensitivityFigureOptions& options) {
@@ -90,4 +91,4 @@ FigureData sensitivity_figure(const std::vector<SensitivitySeries>& series,
   return data;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -6,8 +6,9 @@
 #include <vector>
 
 #include "reports/figures.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // `gaitcoach sensitivity`'s figure: the median distance before falling against the scale of
 // each uncertainty source, one line per source, with error bars from the first to the third
@@ -39,4 +40,4 @@ struct SensitivityFigureOptions {
 FigureData sensitivity_figure(const std::vector<SensitivitySeries>& series,
                               const SensitivityFigureOptions& options = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

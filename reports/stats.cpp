@@ -5,9 +5,10 @@
 #include <cstddef>
 #include <utility>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {
 
 void check_sample(const std::vector<double>& values, const std::string& what) {
@@ -285,4 +286,4 @@ StabilityComparison compare_stability(const Evaluation& baseline, const Evaluati
   return compare_stability(stability_sample(baseline), stability_sample(current), alpha);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "reports/results.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // Statistics behind the nightly stability regression: did the distances before falling, or the
 // share of trials that finish the course, change between a baseline and the current build beyond
@@ -104,4 +105,4 @@ StabilityComparison compare_stability(const StabilitySample& baseline,
 StabilityComparison compare_stability(const Evaluation& baseline, const Evaluation& current,
                                       double alpha = 0.01);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

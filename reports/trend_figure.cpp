@@ -4,10 +4,11 @@
 #include <cmath>
 #include <map>
 
+#include "reports/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 namespace {}  // namespace
 
 FigureData trend_figure(const std::vector<TrendPoint>& points, const std::vector<TrendMark>& marks,
@@ -116,4 +117,4 @@ FigureFiles write_trend_figure(const std::vector<TrendPoint>& points,
   return write_figure(data, png_path);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

@@ -8,8 +8,9 @@
 
 #include "reports/figures.hpp"
 #include "reports/history.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // A cell's trend over the nights: median distance before falling (top panel) and the share of
 // trials that finished the course (bottom panel) per run, oldest first at run 1, with marked
@@ -38,4 +39,4 @@ FigureFiles write_trend_figure(const std::vector<TrendPoint>& points,
                                const std::filesystem::path& png_path,
                                const TrendFigureOptions& options = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

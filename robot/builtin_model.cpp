@@ -1,6 +1,6 @@
 #include "robot/model.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace embedded {
 extern const char* const kNaoUrdf;
 }
@@ -16,4 +16,4 @@ const RobotModel& builtin_nao_model() {
   return model;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

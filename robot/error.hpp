@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // Bad input from a user or a peer (a file, a flag, a socket message). The message is one
 // sentence naming what and where; the command line prints it and exits non-zero.
@@ -12,4 +12,4 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

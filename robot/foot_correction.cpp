@@ -1,6 +1,6 @@
 #include "robot/foot_correction.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
                                          const JointArray<double>& joints,
@@ -21,4 +21,4 @@ JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

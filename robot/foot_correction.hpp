@@ -5,7 +5,7 @@
 #include "robot/joints.hpp"
 #include "robot/kinematics.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}: displacements of the feet along the torso's X
 // and Y, in millimetres, as the teacher's Wiimote gives them and a learned policy returns them.
@@ -32,4 +32,4 @@ JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
                                          const JointArray<double>& joints,
                                          const FootCorrection& correction);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

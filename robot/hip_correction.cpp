@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <utility>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 JointArray<double> apply_hip_correction(const JointArray<double>& joints, const HipCorrection& c) {
   if (c.is_zero()) return joints;
@@ -19,4 +19,4 @@ JointArray<double> apply_hip_correction(const JointArray<double>& joints, const 
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -4,7 +4,7 @@
 
 #include "robot/joints.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // The AAMAS paper's corrections: angle offsets in radians added to the hip roll and hip pitch
 // commands of each leg, as a teacher gives them with the handles (the Nunchuk bends the left
@@ -31,4 +31,4 @@ struct HipCorrection {
 JointArray<double> apply_hip_correction(const JointArray<double>& joints,
                                         const HipCorrection& correction);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 constexpr std::array<JointInfo, kJointCount> kTable{{
@@ -101,4 +101,4 @@ const std::array<Joint, 12>& paper_joints() {
   return kPaperJoints;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

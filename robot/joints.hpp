@@ -4,7 +4,7 @@
 #include <optional>
 #include <string_view>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // The Nao H25's joints in NAOqi order. Every array of per-joint values in gaitcoach is indexed
 // by this enum. RHipYawPitch is mechanically coupled to LHipYawPitch (one motor): it appears in
@@ -75,4 +75,4 @@ Joint mirror(Joint j);
 // roll, left and right.
 const std::array<Joint, 12>& paper_joints();
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

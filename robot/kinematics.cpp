@@ -8,7 +8,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 namespace {
 
@@ -425,4 +425,4 @@ void NaoKinematics::finish(Side side, const Eigen::Isometry3d& sole_in_torso,
                      result.orientation_error_rad <= kIkOrientationTolerance_rad;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

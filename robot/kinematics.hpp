@@ -6,7 +6,7 @@
 #include "robot/joints.hpp"
 #include "robot/model.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 enum class Side { kLeft, kRight };
 
@@ -150,4 +150,4 @@ class NaoKinematics {
   double tibia_length_m_ = 0.0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -10,7 +10,7 @@
 #include "robot/error.hpp"
 #include "robot/lola_convert.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 namespace {
 
@@ -175,4 +175,4 @@ void LolaClient::io_loop() {
   }
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -19,7 +19,7 @@
 #include "robot/robot_interface.hpp"
 #include "robot/unix_socket.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 struct LolaClientOptions {
   std::filesystem::path socket_path = "/tmp/robocup";
@@ -100,4 +100,4 @@ class LolaClient final : public RobotInterface {
   std::thread io_thread_;  // last: starts once everything above exists
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

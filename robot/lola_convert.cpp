@@ -1,6 +1,6 @@
 #include "robot/lola_convert.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 JointArray<double> joints_from_lola(const LolaJointArray<float>& lola) {
   JointArray<double> out{};
@@ -69,4 +69,4 @@ JointCommand command_from_lola(const LolaActuatorMessage& m) {
   return c;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

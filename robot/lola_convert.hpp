@@ -4,7 +4,7 @@
 #include "robot/lola_protocol.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // Between LoLA's messages and gaitcoach's SensorFrame / JointCommand: LoLA joint order <-> the
 // joint table (RHipYawPitch is LHipYawPitch's value, as the single motor drives both), and the
@@ -28,4 +28,4 @@ LolaSensorMessage lola_sensor_from_frame(const SensorFrame& frame,
                                          const LolaRobotConfig& config);
 JointCommand command_from_lola(const LolaActuatorMessage& message);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

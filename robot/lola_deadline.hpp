@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // When the answer to a LoLA sensor message is due. The robot sends one sensor message per cycle
 // and expects one actuator message back; nothing public says what it does with a late one, so
@@ -43,4 +43,4 @@ class LolaAnswerDeadline {
   std::uint64_t unsent_writes_ = 0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 // Red, green, blue.
@@ -42,4 +42,4 @@ LolaLeds lola_leds(LolaLedState state, double battery_charge) {
   return leds;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -9,7 +9,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 // Writes into a byte vector; msgpack::packer only needs write().
@@ -544,4 +544,4 @@ std::optional<LolaDecoded<LolaActuatorMessage>> LolaActuatorStream::next() {
   return decoded;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

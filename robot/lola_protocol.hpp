@@ -11,7 +11,7 @@
 
 #include "robot/joints.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // The Nao V6's LoLA wire format (nao-facts.md): one MessagePack map per cycle each way, string
 // keys, array values, floats as float32. These are pure functions over bytes; the sockets live in
@@ -154,4 +154,4 @@ class LolaActuatorStream {
   bool resyncing_ = false;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

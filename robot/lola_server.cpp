@@ -13,7 +13,7 @@
 #include "robot/error.hpp"
 #include "robot/lola_convert.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -188,4 +188,4 @@ LolaServeSummary LolaServer::serve(std::uint64_t max_cycles) {
   }
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -12,7 +12,7 @@
 #include "robot/robot_interface.hpp"
 #include "robot/unix_socket.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 struct LolaServerOptions {
   std::filesystem::path socket_path = "/tmp/robocup";
@@ -77,4 +77,4 @@ class LolaServer {
   std::set<std::pair<LolaErrorKind, std::string>> logged_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

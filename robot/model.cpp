@@ -4,7 +4,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 std::optional<int> RobotModel::find_link(const std::string& link_name) const {
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -67,4 +67,4 @@ Eigen::Isometry3d RobotModel::link_pose(const std::string& link_name,
   return pose;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

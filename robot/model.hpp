@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // A collision shape in its link's frame. Boxes give full extents; capsules and cylinders lie
 // along their local z axis; meshes arrive as the points of their convex hull, already scaled.
@@ -96,4 +96,4 @@ const RobotModel& builtin_nao_model();
 // Parses "NAME=DIR" as given to --package-path.
 std::pair<std::string, std::filesystem::path> parse_package_path(const std::string& spec);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -7,7 +7,7 @@
 
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // What a person watching the robot sees: the torso's pose and motion, the feet, whether it
 // lies on the floor. In simulation it is ground truth; it stands for the eyes of the teacher and
@@ -39,4 +39,4 @@ class ObservedRobot : public RobotInterface {
 // Makes the robot of one seeded trial.
 using RobotFactory = std::function<std::unique_ptr<ObservedRobot>(std::uint64_t seed)>;
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -5,7 +5,7 @@
 
 #include "robot/joints.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 inline constexpr int kFsrCount = 8;
 // FSR order, as LoLA sends them: left FL, FR, RL, RR, then right FL, FR, RL, RR.
@@ -51,4 +51,4 @@ class RobotInterface {
   virtual double cycle_s() const = 0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -13,7 +13,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 std::string describe(const std::filesystem::path& path, const std::string& what) {
@@ -168,4 +168,4 @@ IoResult receive_some(int fd, std::span<std::uint8_t> out, std::size_t* received
   }
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

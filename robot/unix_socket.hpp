@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <span>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // An owned file descriptor, closed on destruction.
 class UniqueFd {
@@ -56,4 +56,4 @@ IoResult send_some(int fd, std::span<const std::uint8_t> bytes, std::size_t* sen
 // Receives what is there into `out`; `received` says how much.
 IoResult receive_some(int fd, std::span<std::uint8_t> out, std::size_t* received);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -15,7 +15,7 @@
 #include "robot/error.hpp"
 #include "robot/model.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 // urdfdom reports its parse errors through console_bridge; collect them so that the error we
@@ -342,4 +342,4 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
   return model;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

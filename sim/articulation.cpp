@@ -4,8 +4,9 @@
 #include <functional>
 
 #include "robot/error.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 constexpr double kNegligibleMassKg = 1e-3;
@@ -175,4 +176,4 @@ Articulation build_articulation(const RobotModel& model, const JointArray<double
   return art;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

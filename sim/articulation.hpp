@@ -6,8 +6,9 @@
 
 #include "robot/joints.hpp"
 #include "robot/model.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // A RobotModel reduced to what Featherstone simulates: rigid bodies joined by actuated joints.
 // Fixed joints are merged into their parent body (the official model's 36 sensor frames and its
@@ -41,4 +42,4 @@ struct Articulation {
 // armature(joint) is the reflected rotor inertia added about each joint's axis.
 Articulation build_articulation(const RobotModel& model, const JointArray<double>& armature_kgm2);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

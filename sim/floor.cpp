@@ -9,8 +9,9 @@
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 
 #include "sim/random_streams.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 // Below the heightfield by more than any contact-breaking threshold (a few millimetres for
@@ -152,4 +153,4 @@ void Floor::apply_patch_friction(btDispatcher& dispatcher) const {
   }
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

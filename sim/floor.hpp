@@ -8,13 +8,14 @@
 #include "sim/friction_patches.hpp"
 #include "sim/height_field.hpp"
 #include "sim/sim_config.hpp"
+#include "sim/uses.hpp"
 
 class btCollisionObject;
 class btCollisionShape;
 class btCollisionWorld;
 class btDispatcher;
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // What the robot stands on: the carpet as an infinite plane, or (uneven floor on) a Bullet
 // heightfield over the floor area with a flat floor 1 cm below its lowest point outside it;
@@ -60,4 +61,4 @@ class Floor {
   std::vector<std::unique_ptr<btCollisionObject>> objects_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

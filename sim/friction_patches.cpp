@@ -1,9 +1,10 @@
 #include "sim/friction_patches.hpp"
+#include "sim/uses.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 FrictionPatches FrictionPatches::generate(const PatchFrictionConfig& config,
                                           const FloorAreaConfig& area, double variation,
@@ -29,4 +30,4 @@ double FrictionPatches::factor_at(double x_m, double y_m) const {
                   static_cast<std::size_t>(u)];
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

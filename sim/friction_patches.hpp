@@ -4,8 +4,9 @@
 #include <vector>
 
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // Source 3 of the uncertainty model as data: a friction factor per square carpet patch over
 // the floor area; 1 outside it.
@@ -29,4 +30,4 @@ class FrictionPatches {
   std::vector<double> factors_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -1,9 +1,10 @@
 #include "sim/height_field.hpp"
+#include "sim/uses.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 std::vector<double> gaussian_kernel(double sigma_cells) {
@@ -107,4 +108,4 @@ double HeightField::highest_m(double x_lo_m, double x_hi_m, double y_lo_m, doubl
   return best;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -4,8 +4,9 @@
 #include <vector>
 
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // Source 4 of the uncertainty model as data: floor heights on a regular grid over the floor
 // area, row-major with x fastest (Bullet's heightfield layout).
@@ -46,4 +47,4 @@ class HeightField {
   std::vector<double> heights_m_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

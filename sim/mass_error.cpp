@@ -1,6 +1,7 @@
 #include "sim/mass_error.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 RobotModel perturb_masses(const RobotModel& model, const MassErrorConfig& config, double factor,
                           std::mt19937_64& rng) {
@@ -18,4 +19,4 @@ RobotModel perturb_masses(const RobotModel& model, const MassErrorConfig& config
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

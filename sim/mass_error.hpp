@@ -4,8 +4,9 @@
 
 #include "robot/model.hpp"
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // Source 5 of the uncertainty model: the model with every link's mass (and inertia with it)
 // and centre of mass a little off, as a real robot differs from its URDF. Draws four numbers
@@ -14,4 +15,4 @@ namespace gaitcoach {
 RobotModel perturb_masses(const RobotModel& model, const MassErrorConfig& config, double factor,
                           std::mt19937_64& rng);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

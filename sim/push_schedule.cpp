@@ -1,8 +1,9 @@
 #include "sim/push_schedule.hpp"
+#include "sim/uses.hpp"
 
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 PushSchedule::PushSchedule(const PushConfig& config, double force_scale, std::mt19937_64 rng)
     : config_(config), force_scale_(force_scale), rng_(std::move(rng)) {
@@ -31,4 +32,4 @@ Eigen::Vector3d PushSchedule::force_at(double t_s) {
   return next_.force_n;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

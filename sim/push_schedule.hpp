@@ -4,8 +4,9 @@
 #include <random>
 
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 struct Push {
   double start_s = 0.0;
@@ -37,4 +38,4 @@ class PushSchedule {
   bool counted_ = false;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -1,8 +1,9 @@
 #include "sim/random_streams.hpp"
 
 #include "robot/io/fnv1a.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 // SplitMix64's finaliser: nearby inputs (seeds 1, 2, 3 ...) give unrelated outputs.
@@ -19,4 +20,4 @@ std::mt19937_64 source_stream(std::uint64_t seed, std::string_view source) {
   return std::mt19937_64(mix(mix(seed) ^ fnv1a(source)));
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -1,9 +1,10 @@
 #include "sim/servo_error.hpp"
+#include "sim/uses.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 ServoError draw_servo_error(const ServoErrorConfig& config, double factor, std::mt19937_64& rng) {
   ServoError e;
@@ -21,4 +22,4 @@ ServoError draw_servo_error(const ServoErrorConfig& config, double factor, std::
   return e;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -4,8 +4,9 @@
 
 #include "robot/joints.hpp"
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // One trial's servo imperfections (source 1 of the uncertainty model), per joint.
 struct ServoError {
@@ -18,4 +19,4 @@ struct ServoError {
 // magnitudes), scaled by `factor` (UncertaintyConfig::factor). factor 0 gives a perfect servo.
 ServoError draw_servo_error(const ServoErrorConfig& config, double factor, std::mt19937_64& rng);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

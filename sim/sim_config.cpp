@@ -1,8 +1,9 @@
 #include "sim/sim_config.hpp"
 
 #include "robot/error.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 const char* sole_contact_name(SoleContact contact) {
   switch (contact) {
@@ -29,4 +30,4 @@ SoleContact parse_sole_contact(const std::string& name, const std::string& where
                    "' (expected pads, multipoint, box-floor, corners or legacy)");
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

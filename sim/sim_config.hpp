@@ -4,8 +4,9 @@
 #include <string>
 
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // The floor is SPL field carpet. Bullet multiplies the two bodies' friction coefficients; the
 // robot's links carry 1.0, so `friction` here is the combined coefficient foot-on-carpet.
@@ -109,4 +110,4 @@ struct SimConfig {
   std::uint64_t seed = 1;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

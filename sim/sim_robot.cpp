@@ -29,8 +29,9 @@
 #include "sim/random_streams.hpp"
 #include "sim/servo_error.hpp"
 #include "sim/uncertainty.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 constexpr double kGravity = 9.81;
@@ -866,4 +867,4 @@ std::uint64_t SimRobot::state_hash() const {
   return h.value();
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -10,8 +10,9 @@
 #include "robot/model.hpp"
 #include "robot/observation.hpp"
 #include "sim/sim_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // The simulation's ground truth: what a person watching the robot sees.
 using GroundTruth = Observation;
@@ -73,4 +74,4 @@ class SimRobot : public ObservedRobot {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

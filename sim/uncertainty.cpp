@@ -10,8 +10,9 @@
 
 #include "robot/error.hpp"
 #include "robot/io/json_file.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 // One parameter: where it lives in the JSON and in the struct, and its range.
@@ -257,4 +258,4 @@ std::string uncertainty_show_json(const UncertaintyConfig& config, const SimConf
   return j.dump(2);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

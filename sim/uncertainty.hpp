@@ -4,8 +4,9 @@
 
 #include "sim/sim_config.hpp"
 #include "sim/uncertainty_config.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 
 // `--uncertainty SPEC`: "none", "default", or a JSON file giving any subset of the parameters
 // over the defaults (docs/uncertainty.md), e.g.
@@ -28,4 +29,4 @@ std::string uncertainty_json(const UncertaintyConfig& config);
 // other than the simulation's is refused, naming the key.
 std::string uncertainty_show_json(const UncertaintyConfig& config, const SimConfig& simulation);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

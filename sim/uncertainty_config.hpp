@@ -1,6 +1,8 @@
 #pragma once
 
-namespace gaitcoach {
+#include "sim/uses.hpp"
+
+namespace gaitcoach::sim {
 
 // The uncertainty model: what makes the simulated world differ from the commands, drawn per
 // trial from SimConfig::seed. docs/uncertainty.md gives every number and why. Each source has
@@ -112,4 +114,4 @@ struct UncertaintyConfig {
   }
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

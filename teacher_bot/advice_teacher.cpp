@@ -6,8 +6,9 @@
 #include <stdexcept>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 int sign_of(double v) {
@@ -164,4 +165,4 @@ bool AdviceTeacher::judge(const SeenExecution& advised) {
   return r.kept;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -7,8 +7,9 @@
 #include <vector>
 
 #include "teacher_bot/seen_trial.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // A piece of advice in the RoboCup paper's language (section 2.3): the operator's name,
 // "ScaleSwing" (factor f in [0, 1]), "ChangeFeetDistance" (d millimetres, > 0 wider) or
@@ -99,4 +100,4 @@ class AdviceTeacher {
   std::string stop_reason_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

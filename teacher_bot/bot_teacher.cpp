@@ -5,8 +5,9 @@
 #include <string>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 void require_non_negative(double v, const char* name) {
@@ -293,4 +294,4 @@ std::vector<std::string> bot_teacher_option_names() {
   return names;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

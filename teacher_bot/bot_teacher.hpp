@@ -11,9 +11,10 @@
 #include "teacher_bot/lean_trim.hpp"
 #include "teacher_bot/seen_trial.hpp"
 #include "teacher_bot/teacher.hpp"
+#include "teacher_bot/uses.hpp"
 #include "teacher_bot/wiimote.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // How the synthetic teacher decides. Its rule has two parts, both "move the feet toward where the
 // torso is going": pitch forward (about Y, > 0) moves both feet forward (+X), roll to the right
@@ -169,4 +170,4 @@ class BotJointTeacher : public JointTeacher {
   HipCorrection wanted_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -7,8 +7,9 @@
 #include <utility>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 struct ButtonName {
@@ -181,4 +182,4 @@ std::vector<HandEvent> ReplayHandSource::poll(double now_s) {
   return due;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -7,7 +7,9 @@
 #include <string_view>
 #include <vector>
 
-namespace gaitcoach {
+#include "teacher_bot/uses.hpp"
+
+namespace gaitcoach::teacher {
 
 // The two handles of the papers' interface: the Wiimote in the right hand, the Nunchuk in the
 // left.
@@ -96,4 +98,4 @@ class ReplayHandSource : public HandSource {
   std::size_t next_ = 0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -1,10 +1,11 @@
 #include "teacher_bot/handle_tilt.hpp"
+#include "teacher_bot/uses.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 std::optional<HandleTilt> tilt_from_neutral(const Eigen::Vector3d& neutral,
                                             const Eigen::Vector3d& reading) {
@@ -35,4 +36,4 @@ void GravityFilter::add(double time_s, const Eigen::Vector3d& reading_g) {
   last_time_s_ = std::max(last_time_s_, time_s);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -3,7 +3,9 @@
 #include <Eigen/Core>
 #include <optional>
 
-namespace gaitcoach {
+#include "teacher_bot/uses.hpp"
+
+namespace gaitcoach::teacher {
 
 // How far a handle is turned from where the person holds it when not correcting, as the person
 // sees it: roll about the direction they face (> 0: the handle's right side down), pitch about
@@ -41,4 +43,4 @@ class GravityFilter {
   double last_time_s_ = 0.0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -1,8 +1,9 @@
 #include "teacher_bot/lean_trim.hpp"
+#include "teacher_bot/uses.hpp"
 
 #include <cmath>
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 double beyond_deadband(double v, double deadband) {
   if (v > deadband) return v - deadband;
@@ -46,4 +47,4 @@ std::optional<std::array<double, 2>> LeanTrim::update(double roll_rad, double pi
       beyond_deadband(lean_[1] - reference[1], options_.pitch_deadband_rad)};
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

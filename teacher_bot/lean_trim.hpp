@@ -4,7 +4,9 @@
 #include <limits>
 #include <optional>
 
-namespace gaitcoach {
+#include "teacher_bot/uses.hpp"
+
+namespace gaitcoach::teacher {
 
 // The slow part of the synthetic teacher's rule, "keep it upright", whichever interface it
 // corrects through: the torso's tilt averaged over about lean_s (a walk cycle or so, which
@@ -45,4 +47,4 @@ class LeanTrim {
 // v moved toward zero by the deadband (zero inside it).
 double beyond_deadband(double v, double deadband);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -4,8 +4,9 @@
 #include <cmath>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 struct NamedOption {
@@ -185,4 +186,4 @@ std::vector<std::pair<std::string, double>> PersonJointTeacher::parameters() con
           {"joint_rad_per_handle_rad", o.joint_rad_per_handle_rad}};
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

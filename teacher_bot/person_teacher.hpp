@@ -10,9 +10,10 @@
 #include "teacher_bot/hand_events.hpp"
 #include "teacher_bot/handle_tilt.hpp"
 #include "teacher_bot/teacher.hpp"
+#include "teacher_bot/uses.hpp"
 #include "teacher_bot/wiimote.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // How a person's handles become corrections (docs/teacher.md, "A person at the handles").
 struct PersonOptions {
@@ -136,4 +137,4 @@ class PersonJointTeacher : public JointTeacher {
   double run_start_s_ = 0.0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -5,8 +5,9 @@
 #include <limits>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 constexpr double kTiltBin_s = 0.25;
@@ -161,4 +162,4 @@ SeenTrial TrialWatcher::summary() const {
   return t;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

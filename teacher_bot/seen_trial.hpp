@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "robot/observation.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // Which way the robot went down, as the teacher saw it.
 enum class SeenFall { kNone, kForward, kBackward, kLeft, kRight };
@@ -104,4 +105,4 @@ class TrialWatcher {
   SeenTrial trial_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -8,8 +8,9 @@
 #include "robot/foot_correction.hpp"
 #include "robot/hip_correction.hpp"
 #include "robot/observation.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // What a teacher asks of the recording loop besides its correction. A person presses a button
 // to end the run (picking the robot up) or the session; a replayed stream or a controller that
@@ -54,4 +55,4 @@ class JointTeacher {
   virtual TeacherRequest request() const { return TeacherRequest::kNone; }
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -5,8 +5,9 @@
 #include <string>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 // Decisions this close to due count as due: times are sums of control periods.
@@ -107,4 +108,4 @@ HandleAngles HandModel::move(const HandleAngles& desired, double time_s) {
   return held_;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

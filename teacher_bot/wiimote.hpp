@@ -6,8 +6,9 @@
 #include <random>
 
 #include "robot/foot_correction.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // The four handle axes the RoboCup paper reads (section 2.4), in radians, each handle's own
 // right-handed frame. Nunchuk in the left hand, Wiimote in the right.
@@ -95,4 +96,4 @@ class HandModel {
   bool started_ = false;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -15,8 +15,9 @@
 #include <fstream>
 
 #include "robot/error.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 namespace {
 
 // Nominal counts per g of the driver's 10-bit readings (0 g at 0x200, subtracted by the driver):
@@ -259,4 +260,4 @@ std::string WiimoteHandSource::describe() const {
   return impl_->syspath;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "teacher_bot/hand_events.hpp"
+#include "teacher_bot/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::teacher {
 
 // A real Wiimote with a Nunchuk plugged in, paired over Bluetooth and driven by the kernel's
 // hid-wiimote driver. The Wiimote's buttons and accelerometer come through libxwiimote; the
@@ -41,4 +42,4 @@ class WiimoteHandSource : public HandSource {
 // The HID devices bound to hid-wiimote that xwii_monitor lists (empty when there are none).
 std::vector<std::string> list_wiimotes();
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::teacher

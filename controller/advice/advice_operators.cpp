@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 std::string describe(const Advice& a) {
@@ -198,4 +199,4 @@ std::vector<Advice> advice_list_from_json(const nlohmann::json& j, const std::st
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -6,9 +6,10 @@
 #include <vector>
 
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Phase 2 of the RoboCup paper (Section 2.3): advice operators, A-OPI's language between the
 // teacher and the walk cycle. Each is a pure function WalkCycle -> WalkCycle; a piece of advice
@@ -69,4 +70,4 @@ std::vector<Advice> advice_list_from_json(const nlohmann::json& j, const std::st
 // Throws InputError when the value is out of the operator's range.
 void check_advice(const Advice& advice);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -7,10 +7,11 @@
 #include "controller/cycle/sensor_smoother.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/playback/playback.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "teacher_bot/seen_trial.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 WatchedExecution watch_execution(const WalkCycle& cycle, const RobotFactory& factory,
                                  const AdviseSpec& spec) {
@@ -25,7 +26,7 @@ WatchedExecution watch_execution(const WalkCycle& cycle, const RobotFactory& fac
   es.max_time_s = spec.max_time_s;
   es.record = "full";
   struct Watched {
-    SeenTrial seen;
+    teacher::SeenTrial seen;
     EvaluatedTrial trial;
   };
   auto watched = parallel_map<Watched>(
@@ -33,7 +34,7 @@ WatchedExecution watch_execution(const WalkCycle& cycle, const RobotFactory& fac
         const std::uint64_t seed = spec.seed + i;
         auto robot = factory(seed);
         auto controller = policy.start(robot->cycle_s());
-        TrialWatcher watcher;
+        teacher::TrialWatcher watcher;
         Watched w;
         w.trial = run_evaluation_trial(*controller, *robot, es, seed,
                                        [&](const Observation& o) { watcher.see(o); });
@@ -50,7 +51,7 @@ WatchedExecution watch_execution(const WalkCycle& cycle, const RobotFactory& fac
 
 namespace {
 
-Advice to_advice(const AdviceChoice& choice) {
+Advice to_advice(const teacher::AdviceChoice& choice) {
   return advice_from_json({{"operator", choice.op}, {"value", choice.value}},
                           "the teacher's advice");
 }
@@ -66,7 +67,7 @@ std::string describe(const Advice& a) {
 AdviseResult advise_cycle(const WalkCycle& cycle, const NaoKinematics& kinematics,
                           const RobotFactory& factory, const AdviseSpec& spec,
                           const std::function<void(const std::string&)>& log) {
-  AdviceTeacher teacher(spec.teacher);
+  teacher::AdviceTeacher teacher(spec.teacher);
   AdviseResult result;
   result.cycle = cycle;
   result.initial = watch_execution(cycle, factory, spec);
@@ -191,4 +192,4 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T, d
   return model;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

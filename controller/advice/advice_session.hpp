@@ -9,11 +9,12 @@
 #include "controller/advice/advice_operators.hpp"
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/evaluation/evaluation.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/observation.hpp"
 #include "teacher_bot/advice_teacher.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Phase 2 unattended (RoboCup paper, section 2.3): the synthetic teacher watches a few seeded
 // executions of the cycle, advises, watches the advised cycle on the same seeds, keeps the
@@ -25,13 +26,13 @@ struct AdviseSpec {
   double course_m = 11.3;
   double max_time_s = 600.0;
   int threads = 1;
-  AdviceTeacherOptions teacher;
+  teacher::AdviceTeacherOptions teacher;
 };
 
 // What a watched execution left: the teacher's memory of each trial and, for the sensor model of
 // the advised cycle, every cycle's record (EvaluationSpec::record "full").
 struct WatchedExecution {
-  SeenExecution seen;
+  teacher::SeenExecution seen;
   std::vector<EvaluatedTrial> trials;
 };
 
@@ -41,9 +42,9 @@ WatchedExecution watch_execution(const WalkCycle& cycle, const RobotFactory& fac
                                  const AdviseSpec& spec);
 
 struct AdviseResult {
-  WalkCycle cycle;                  // the input with every kept piece of advice applied
-  std::vector<Advice> kept;         // in the order applied
-  std::vector<AdviceRound> rounds;  // every round, kept or not
+  WalkCycle cycle;                           // the input with every kept piece of advice applied
+  std::vector<Advice> kept;                  // in the order applied
+  std::vector<teacher::AdviceRound> rounds;  // every round, kept or not
   std::string stop_reason;
   WatchedExecution initial;  // of the input cycle
   WatchedExecution final;    // of the advised cycle (the initial one when nothing was kept)
@@ -71,4 +72,4 @@ nlohmann::ordered_json to_json(const AdviseResult& result, const AdviseSpec& spe
 SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T,
                              double before_fall_s = 2.0, int smoothing_window = 1);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -7,11 +7,12 @@
 
 #include "controller/cycle/sensor_smoother.hpp"
 #include "controller/cycle/trial_record.hpp"
+#include "controller/uses.hpp"
 #include "reports/results.hpp"
 #include "robot/error.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 struct Segment {
@@ -316,4 +317,4 @@ std::vector<RecordedTrial> load_completed_trials(const std::filesystem::path& di
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,9 +5,10 @@
 #include <vector>
 
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/uses.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Phase 1 of the papers: from recorded trials of a walk engine, one walk cycle wc_j(t) and the
 // sensor model μ_s(t), σ_s(t).
@@ -55,4 +56,4 @@ std::vector<RecordedTrial> load_completed_trials(const std::filesystem::path& di
                                                  nlohmann::json& summary,
                                                  std::vector<std::string>& skipped);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

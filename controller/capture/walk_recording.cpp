@@ -2,9 +2,10 @@
 
 #include <cstdio>
 
+#include "controller/uses.hpp"
 #include "robot/io/atomic_write.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
                                             const WalkTrialSpec& spec, std::uint64_t seed,
@@ -48,4 +49,4 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
   return summary;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,8 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "controller/capture/walk_trials.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Writes a recording of walk trials: DIR/trial_NNN.csv per trial and DIR/summary.json
 // {"engine", "speed_mps", "distance_m", "seed", "parameters", "trials": [{"seed", "file",
@@ -16,4 +17,4 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
                                             const std::vector<WalkTrialOutcome>& outcomes,
                                             const nlohmann::json& extra = nlohmann::json::object());
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -6,9 +6,10 @@
 
 #include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/parallel.hpp"
+#include "controller/uses.hpp"
 #include "reports/results.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // Tracks how far a planted sole moves while it stays in contact.
@@ -123,4 +124,4 @@ std::vector<WalkTrialOutcome> run_walk_trials(
   });
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,11 +4,12 @@
 #include <functional>
 #include <vector>
 
+#include "controller/uses.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 struct WalkTrialSpec {
   WalkEngineOptions engine;
@@ -42,4 +43,4 @@ std::vector<WalkTrialOutcome> run_walk_trials(
     const RobotFactory& factory, const WalkTrialSpec& spec, const std::vector<std::uint64_t>& seeds,
     int threads, const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

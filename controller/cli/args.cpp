@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "controller/cli/uses.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::cli {

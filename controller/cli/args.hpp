@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "controller/cli/uses.hpp"
+
 namespace gaitcoach::cli {
 
 // A declared flag of one subcommand. Flags are `--name VALUE` or `--name=VALUE`; switches

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "controller/cli/command.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/study/build_info.hpp"
 #include "robot/error.hpp"
 

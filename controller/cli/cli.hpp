@@ -1,5 +1,7 @@
 #pragma once
 
+#include "controller/cli/uses.hpp"
+
 namespace gaitcoach::cli {
 
 // The gaitcoach command line: `gaitcoach COMMAND [FLAGS]`. Returns the process exit status.

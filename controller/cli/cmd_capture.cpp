@@ -3,6 +3,7 @@
 #include "controller/capture/capture.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::cli {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "controller/cli/command.hpp"
+#include "controller/cli/uses.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/paired.hpp"
 #include "robot/error.hpp"

@@ -10,6 +10,7 @@
 #include "controller/cli/live_view.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/person_session.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/demonstration/demonstration_set.hpp"
 #include "controller/evaluation/parallel.hpp"

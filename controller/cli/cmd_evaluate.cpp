@@ -6,6 +6,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/policy/policy_factory.hpp"

@@ -4,6 +4,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/trial_film.hpp"
+#include "controller/cli/uses.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::cli {

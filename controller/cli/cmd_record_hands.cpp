@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "controller/cli/command.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/runtime/safety.hpp"
 #include "robot/error.hpp"
 #include "teacher_bot/handle_tilt.hpp"

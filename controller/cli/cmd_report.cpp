@@ -4,6 +4,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/trial_film.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/study/run_report.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/figures.hpp"

@@ -7,6 +7,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/evaluation/rescue.hpp"
 #include "robot/error.hpp"

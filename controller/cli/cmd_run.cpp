@@ -6,6 +6,7 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/runtime/lola_wire.hpp"
 #include "controller/runtime/run_loop.hpp"

@@ -9,6 +9,7 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uncertainty_spec.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/evaluation/sensitivity.hpp"
 #include "controller/policy/policy_factory.hpp"

@@ -6,6 +6,7 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/runtime/safety.hpp"
 #include "robot/lola_server.hpp"
 #include "sim/sim_robot.hpp"

@@ -9,6 +9,7 @@
 #include "controller/capture/walk_trials.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "reports/figures.hpp"
 #include "robot/error.hpp"

@@ -4,6 +4,7 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "sim/sim_robot.hpp"
 
 namespace gaitcoach::cli {

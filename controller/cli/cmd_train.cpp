@@ -4,6 +4,7 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/demonstration/demonstration_set.hpp"
 #include "controller/policy/train.hpp"
 #include "robot/error.hpp"

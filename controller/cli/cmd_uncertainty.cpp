@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "controller/cli/command.hpp"
+#include "controller/cli/uses.hpp"
 #include "robot/error.hpp"
 #include "sim/uncertainty.hpp"
 

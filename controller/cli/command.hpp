@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "controller/cli/args.hpp"
+#include "controller/cli/uses.hpp"
 
 namespace gaitcoach::cli {
 

@@ -1,6 +1,7 @@
 #include "controller/cli/live_view.hpp"
 
 #include "controller/cli/trial_film.hpp"
+#include "controller/cli/uses.hpp"
 
 namespace gaitcoach::cli {
 namespace {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <thread>
 
+#include "controller/cli/uses.hpp"
 #include "reports/filmstrip.hpp"
 #include "reports/mjpeg_server.hpp"
 #include "robot/model.hpp"

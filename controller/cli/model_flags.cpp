@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "controller/cli/uses.hpp"
 #include "robot/error.hpp"
 #include "sim/uncertainty.hpp"
 

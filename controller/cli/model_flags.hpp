@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "controller/cli/args.hpp"
+#include "controller/cli/uses.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_config.hpp"
 

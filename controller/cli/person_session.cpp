@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/demonstration/teach_on_robot.hpp"
 #include "controller/policy/anomaly_gate.hpp"

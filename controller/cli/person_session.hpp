@@ -4,6 +4,7 @@
 
 #include "controller/cli/args.hpp"
 #include "controller/cli/live_view.hpp"
+#include "controller/cli/uses.hpp"
 #include "controller/runtime/paced_robot.hpp"
 #include "robot/model.hpp"
 #include "robot/observation.hpp"

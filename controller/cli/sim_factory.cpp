@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "controller/cli/uses.hpp"
 #include "robot/io/fnv1a.hpp"
 #include "sim/sim_robot.hpp"
 

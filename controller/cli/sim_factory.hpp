@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "controller/cli/uses.hpp"
 #include "robot/model.hpp"
 #include "robot/observation.hpp"
 #include "sim/sim_config.hpp"

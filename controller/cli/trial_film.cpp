@@ -6,6 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "controller/cli/uses.hpp"
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/policy/policy_factory.hpp"

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/cli/uses.hpp"
 #include "controller/study/run_report.hpp"
 #include "reports/filmstrip.hpp"
 #include "robot/model.hpp"

@@ -1,4 +1,5 @@
 #include "controller/cli/uncertainty_spec.hpp"
+#include "controller/cli/uses.hpp"
 
 #include <stdexcept>
 

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/cli/uses.hpp"
 #include "sim/uncertainty_config.hpp"
 
 namespace gaitcoach::cli {

@@ -5,10 +5,11 @@
 #include <optional>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The controller of one trial: called once per control cycle with that cycle's sensor frame,
 // returns the command to write.
@@ -42,4 +43,4 @@ class WalkPolicy {
   virtual nlohmann::json describe() const { return {{"policy", name()}}; }
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

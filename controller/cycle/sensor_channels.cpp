@@ -1,6 +1,7 @@
 #include "controller/cycle/sensor_channels.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 const std::array<std::string, kSensorChannelCount>& sensor_channel_names() {
   static const std::array<std::string, kSensorChannelCount> names{
@@ -23,4 +24,4 @@ std::array<double, kSensorChannelCount> sensor_channels(const SensorFrame& f) {
   return v;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

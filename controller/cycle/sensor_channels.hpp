@@ -3,9 +3,10 @@
 #include <array>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The sensors the papers model, as named scalar channels: accelerometer (3), gyroscope (3),
 // torso angles (2) and the eight FSRs. A SensorModel fits μ_s(t), σ_s(t) for each of these.
@@ -33,4 +34,4 @@ enum SensorChannel : int {
 const std::array<std::string, kSensorChannelCount>& sensor_channel_names();
 std::array<double, kSensorChannelCount> sensor_channels(const SensorFrame& frame);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -1,8 +1,9 @@
 #include "controller/cycle/sensor_smoother.hpp"
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 SensorSmoother::SensorSmoother(int window) : window_(window) {
   if (window < 1) throw InputError("sensor smoothing window must be at least 1 control cycle");
@@ -55,4 +56,4 @@ int smoothing_window_field(const nlohmann::json& info, const std::string& file) 
   return smoothing_window_value(info["smoothing_window"], file + ": smoothing_window");
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

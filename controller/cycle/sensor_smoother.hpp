@@ -6,9 +6,10 @@
 #include <vector>
 
 #include "controller/cycle/sensor_channels.hpp"
+#include "controller/uses.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The papers' smooth(): a running mean of each sensor channel over the last `window` control
 // cycles (fewer while the first ones come in). The demonstrations record S smoothed this way,
@@ -48,4 +49,4 @@ int smoothing_window_value(const nlohmann::json& window, const std::string& what
 // integer.
 int smoothing_window_field(const nlohmann::json& info, const std::string& file);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -1,8 +1,9 @@
 #include "controller/cycle/trial_record.hpp"
 
 #include "controller/cycle/sensor_channels.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 std::string command_column(Joint j) {
   return "cmd_" + std::string(joint_name(j)) + "_rad";
@@ -55,4 +56,4 @@ CsvTable read_trial(const std::filesystem::path& path) {
   return t;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,11 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "controller/uses.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // One row per control cycle of a recorded trial (docs/recordings.md lists every column):
 //   time_s, phase (0..1, -1 when the controller has none),
@@ -36,4 +37,4 @@ std::string position_column(Joint j);  // "pos_LHipRoll_rad"
 // Reads a recorded trial, checking that every column of trial_columns() is there.
 CsvTable read_trial(const std::filesystem::path& path);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,12 +4,13 @@
 #include <fstream>
 
 #include "controller/cycle/sensor_smoother.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 const JointArray<double>& WalkCycle::at(int t) const {
   const int n = T();
@@ -155,4 +156,4 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
   return c;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "controller/cycle/sensor_channels.hpp"
+#include "controller/uses.hpp"
 #include "robot/joints.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // A walk cycle wc_j(t), t in [0, T): the joint commands of one cycle of walking, played back in
 // a loop. Every joint is present; the papers' 12 Joints vary over the cycle, the others hold
@@ -61,4 +62,4 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir);
 
 std::string cycle_joint_column(Joint j);  // "LHipRoll_rad"
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

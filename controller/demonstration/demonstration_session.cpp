@@ -6,11 +6,12 @@
 
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/cycle/sensor_smoother.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/hip_correction.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 namespace {
 
@@ -72,10 +73,11 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeach
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player.next(frame);
     const auto correction = teacher.correct(seen, time_s);
-    if (const TeacherRequest request = teacher.request(); request != TeacherRequest::kNone) {
+    if (const teacher::TeacherRequest request = teacher.request();
+        request != teacher::TeacherRequest::kNone) {
       run.ended_by_teacher = true;
-      session_over = request != TeacherRequest::kEndRun;
-      recording_over = request == TeacherRequest::kEndRecording;
+      session_over = request != teacher::TeacherRequest::kEndRun;
+      recording_over = request == teacher::TeacherRequest::kEndRecording;
       break;
     }
     if (player.position() >= 0) {
@@ -154,7 +156,8 @@ int falls(const std::vector<DemonstrationRun>& runs) {
 }
 
 DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
-                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             teacher::Teacher& teacher,
+                                             const NaoKinematics& kinematics,
                                              const DemonstrateSpec& spec,
                                              const DemonstrateProgress& progress,
                                              const DemonstrateObserver& observe) {
@@ -169,7 +172,7 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
 
 JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
                                                         const RobotFactory& factory,
-                                                        JointTeacher& teacher,
+                                                        teacher::JointTeacher& teacher,
                                                         const DemonstrateSpec& spec,
                                                         const DemonstrateProgress& progress,
                                                         const DemonstrateObserver& observe) {
@@ -180,7 +183,7 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
 }
 
 nlohmann::json teacher_watch_info(std::size_t runs, std::uint64_t first_seed,
-                                  const std::optional<WalkingTilt>& tilt) {
+                                  const std::optional<teacher::WalkingTilt>& tilt) {
   return {{"runs", runs}, {"first_seed", first_seed}, {"walking_s", tilt ? tilt->seconds : 0.0}};
 }
 
@@ -225,9 +228,9 @@ nlohmann::ordered_json recording_info(const std::vector<DemonstrationRun>& recor
 
 }  // namespace
 
-DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
-                             const DemonstrateSpec& spec, double control_dt_s, int T,
-                             const std::filesystem::path& cycle_dir) {
+DemoDirectory demo_directory(const DemonstrationRecording& recording,
+                             const teacher::Teacher& teacher, const DemonstrateSpec& spec,
+                             double control_dt_s, int T, const std::filesystem::path& cycle_dir) {
   DemoDirectory demo;
   demo.demonstrations = recording.demonstrations;
   demo.cycle_dir = cycle_dir;
@@ -237,7 +240,7 @@ DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teac
 }
 
 DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
-                             const JointTeacher& teacher, const DemonstrateSpec& spec,
+                             const teacher::JointTeacher& teacher, const DemonstrateSpec& spec,
                              double control_dt_s, int T, const std::filesystem::path& cycle_dir) {
   DemoDirectory demo;
   demo.interface = DemoInterface::kJoints;
@@ -256,4 +259,4 @@ std::filesystem::path relative_cycle_dir(const std::filesystem::path& demo_dir,
   return relative.empty() ? cycle : relative;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -9,12 +9,13 @@
 
 #include "controller/demonstration/demonstration_set.hpp"
 #include "controller/playback/playback.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/observation.hpp"
 #include "teacher_bot/seen_trial.hpp"
 #include "teacher_bot/teacher.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Phase 3's demonstration sessions (RoboCup paper, section 2.5; two sessions of about 18
 // minutes there).
@@ -49,14 +50,14 @@ int falls(const std::vector<DemonstrationRun>& runs);
 struct DemonstrationRecording {
   DemonstrationSet demonstrations;  // in recording order
   std::vector<DemonstrationRun> runs;
-  int falls() const { return gaitcoach::falls(runs); }
+  int falls() const { return controller::falls(runs); }
 };
 
 // A recording through the AAMAS paper's interface (hip joint offsets).
 struct JointDemonstrationRecording {
   std::vector<HipDemonstration> demonstrations;  // in recording order
   std::vector<DemonstrationRun> runs;
-  int falls() const { return gaitcoach::falls(runs); }
+  int falls() const { return controller::falls(runs); }
 };
 
 // Called after every run: the session, the simulated seconds of it used so far, its budget,
@@ -89,7 +90,8 @@ using DemonstrateObserver = std::function<void(const DemonstrateCycle&)>;
 // Deterministic: same cycle, factory, teacher, spec give the same recording.
 // Throws InputError for an empty cycle or a spec out of range.
 DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const RobotFactory& factory,
-                                             Teacher& teacher, const NaoKinematics& kinematics,
+                                             teacher::Teacher& teacher,
+                                             const NaoKinematics& kinematics,
                                              const DemonstrateSpec& spec,
                                              const DemonstrateProgress& progress = {},
                                              const DemonstrateObserver& observe = {});
@@ -99,7 +101,7 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
 // HipDemonstration points. The same runs, seeds, smoothing and recording rules.
 JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
                                                         const RobotFactory& factory,
-                                                        JointTeacher& teacher,
+                                                        teacher::JointTeacher& teacher,
                                                         const DemonstrateSpec& spec,
                                                         const DemonstrateProgress& progress = {},
                                                         const DemonstrateObserver& observe = {});
@@ -107,21 +109,21 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
 // The DEMO_DIR of a recording: its points, `cycle_dir` as demo.json is to hold it, and demo.json's
 // description (the teacher and its parameters, the spec, the control period, T, the simulated
 // seconds, and every run's log).
-DemoDirectory demo_directory(const DemonstrationRecording& recording, const Teacher& teacher,
-                             const DemonstrateSpec& spec, double control_dt_s, int T,
-                             const std::filesystem::path& cycle_dir);
+DemoDirectory demo_directory(const DemonstrationRecording& recording,
+                             const teacher::Teacher& teacher, const DemonstrateSpec& spec,
+                             double control_dt_s, int T, const std::filesystem::path& cycle_dir);
 DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
-                             const JointTeacher& teacher, const DemonstrateSpec& spec,
+                             const teacher::JointTeacher& teacher, const DemonstrateSpec& spec,
                              double control_dt_s, int T, const std::filesystem::path& cycle_dir);
 
 // demo.json's teacher_watch: what the teacher watched of the walk before correcting it (runs, the
 // first seed, and the walking seconds it took the walk's lean from: 0 when none walked well).
 nlohmann::json teacher_watch_info(std::size_t runs, std::uint64_t first_seed,
-                                  const std::optional<WalkingTilt>& tilt);
+                                  const std::optional<teacher::WalkingTilt>& tilt);
 
 // `cycle_dir` as seen from `demo_dir` (demo.json's cycle_dir is read relative to the
 // demonstration directory), or absolute when there is no relative path.
 std::filesystem::path relative_cycle_dir(const std::filesystem::path& demo_dir,
                                          const std::filesystem::path& cycle_dir);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -8,12 +8,13 @@
 #include <utility>
 
 #include "controller/cycle/sensor_smoother.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 const std::vector<std::string>& demo_columns() {
@@ -416,4 +417,4 @@ Selection select_good_examples(const DemonstrationSet& recorded, const SensorMod
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -8,10 +8,11 @@
 #include <vector>
 
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/uses.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/hip_correction.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // A run that did not end in a fall: its points are infinitely far from a fall.
 inline constexpr double kNoFall = std::numeric_limits<double>::infinity();
@@ -164,4 +165,4 @@ Selection select_good_examples(const DemonstrationSet& recorded, const SensorMod
 
 nlohmann::json to_json(const SelectionOptions& options);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

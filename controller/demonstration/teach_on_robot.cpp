@@ -11,17 +11,18 @@
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/cycle/sensor_smoother.hpp"
 #include "controller/runtime/safety.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/hip_correction.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // What a run's controller tells the loop around run_policy.
 struct RunState {
   std::atomic<bool> stop{false};
-  TeacherRequest request = TeacherRequest::kNone;
+  teacher::TeacherRequest request = teacher::TeacherRequest::kNone;
   double time_s = 0.0;  // the last step's, since the controller began
   bool out_of_time = false;
 };
@@ -61,7 +62,7 @@ class TeachingController : public CycleController {
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player_.next(frame);
     const auto correction = teacher_.correct(seen_from(frame, time_s), time_s);
-    if (const TeacherRequest r = teacher_.request(); r != TeacherRequest::kNone) {
+    if (const teacher::TeacherRequest r = teacher_.request(); r != teacher::TeacherRequest::kNone) {
       state_.request = r;
       state_.stop.store(true);
     }
@@ -189,8 +190,8 @@ std::vector<DemonstrationRun> record_runs(RobotInterface& robot, const WalkCycle
     used_s += run.duration_s;
     const bool fault = summary.end == RunEnd::kSafeState && !run.fell;
     if (fault || summary.end == RunEnd::kStopSignal ||
-        state.request == TeacherRequest::kEndSession ||
-        state.request == TeacherRequest::kEndRecording) {
+        state.request == teacher::TeacherRequest::kEndSession ||
+        state.request == teacher::TeacherRequest::kEndRecording) {
       break;
     }
   }
@@ -207,12 +208,12 @@ bool wait_for(AnyTeacher& teacher, double poll_s) {
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     teacher.correct(nothing, t);
     switch (teacher.request()) {
-      case TeacherRequest::kEndRun:
+      case teacher::TeacherRequest::kEndRun:
         return true;
-      case TeacherRequest::kEndSession:
-      case TeacherRequest::kEndRecording:
+      case teacher::TeacherRequest::kEndSession:
+      case teacher::TeacherRequest::kEndRecording:
         return false;
-      case TeacherRequest::kNone:
+      case teacher::TeacherRequest::kNone:
         break;
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
@@ -223,7 +224,7 @@ bool wait_for(AnyTeacher& teacher, double poll_s) {
 }  // namespace
 
 DemonstrationRecording record_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, Teacher& teacher,
+    RobotInterface& robot, const WalkCycle& cycle, teacher::Teacher& teacher,
     const NaoKinematics& kinematics, const RobotDemonstrateSpec& spec, const WaitForRun& wait,
     const DemonstrateObserver& observe, RobotDemonstration* how) {
   DemonstrationRecording recording;
@@ -236,7 +237,7 @@ DemonstrationRecording record_demonstrations_on_robot(
 }
 
 JointDemonstrationRecording record_joint_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, JointTeacher& teacher,
+    RobotInterface& robot, const WalkCycle& cycle, teacher::JointTeacher& teacher,
     const RobotDemonstrateSpec& spec, const WaitForRun& wait, const DemonstrateObserver& observe,
     RobotDemonstration* how) {
   JointDemonstrationRecording recording;
@@ -248,11 +249,11 @@ JointDemonstrationRecording record_joint_demonstrations_on_robot(
   return recording;
 }
 
-bool wait_for_teacher(Teacher& teacher, double poll_s) {
+bool wait_for_teacher(teacher::Teacher& teacher, double poll_s) {
   return wait_for(teacher, poll_s);
 }
-bool wait_for_teacher(JointTeacher& teacher, double poll_s) {
+bool wait_for_teacher(teacher::JointTeacher& teacher, double poll_s) {
   return wait_for(teacher, poll_s);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,10 +5,11 @@
 
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/runtime/run_loop.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Phase 3 on a robot that cannot be watched or reset by software: the real Nao over LoLA. Every
 // run goes through run_policy, so through the safety layer (joint and velocity limits, the
@@ -37,11 +38,11 @@ struct RobotDemonstration {
 // ramps down before `wait` is asked. DemonstrationRun::distance_m is NaN: nobody measures it.
 // Throws InputError for an empty cycle or a spec out of range.
 DemonstrationRecording record_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, Teacher& teacher,
+    RobotInterface& robot, const WalkCycle& cycle, teacher::Teacher& teacher,
     const NaoKinematics& kinematics, const RobotDemonstrateSpec& spec, const WaitForRun& wait,
     const DemonstrateObserver& observe = {}, RobotDemonstration* how = nullptr);
 JointDemonstrationRecording record_joint_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, JointTeacher& teacher,
+    RobotInterface& robot, const WalkCycle& cycle, teacher::JointTeacher& teacher,
     const RobotDemonstrateSpec& spec, const WaitForRun& wait,
     const DemonstrateObserver& observe = {}, RobotDemonstration* how = nullptr);
 
@@ -50,7 +51,7 @@ JointDemonstrationRecording record_joint_demonstrations_on_robot(
 // hands (a neutral pose taken, A, Home), until it asks for a run's end (A: the next run begins,
 // true), for the session's or the recording's end, or a stop signal comes (false). The
 // teacher is reset first and, when a run begins, again: its clock goes on through the wait.
-bool wait_for_teacher(Teacher& teacher, double poll_s = 0.02);
-bool wait_for_teacher(JointTeacher& teacher, double poll_s = 0.02);
+bool wait_for_teacher(teacher::Teacher& teacher, double poll_s = 0.02);
+bool wait_for_teacher(teacher::JointTeacher& teacher, double poll_s = 0.02);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

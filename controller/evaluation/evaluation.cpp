@@ -6,9 +6,10 @@
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/parallel.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 std::vector<std::string> record_columns(const std::string& mode) {
@@ -138,4 +139,4 @@ EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
   return run;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

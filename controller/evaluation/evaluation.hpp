@@ -7,11 +7,12 @@
 
 #include "controller/cycle/policy.hpp"
 #include "controller/evaluation/joint_perturbation.hpp"
+#include "controller/uses.hpp"
 #include "reports/results.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The papers' yardstick: distance walked before falling, over seeded trials.
 struct EvaluationSpec {
@@ -57,4 +58,4 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
 
 FallDirection fall_direction(const Observation& at_fall);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,9 +5,10 @@
 #include <cstdlib>
 #include <optional>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 std::optional<double> finite_number(const std::string& text) {
@@ -74,4 +75,4 @@ nlohmann::ordered_json to_json(const JointPerturbation& p) {
           {"time_s", p.time_s}};
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

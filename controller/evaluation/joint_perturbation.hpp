@@ -3,9 +3,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/joints.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // One joint command changed once, to probe how far a small disturbance carries: on the first
 // control cycle whose time is at or after time_s, the command written for `joint` gets
@@ -26,4 +27,4 @@ JointPerturbation parse_joint_perturbation(const std::string& text);
 // {"joint", "delta_rad", "time_s"}.
 nlohmann::ordered_json to_json(const JointPerturbation& perturbation);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -8,7 +8,9 @@
 #include <thread>
 #include <vector>
 
-namespace gaitcoach {
+#include "controller/uses.hpp"
+
+namespace gaitcoach::controller {
 
 // Runs fn(i) for i in [0, n) on up to `threads` threads and returns the results in index order.
 // Each task must depend only on its index (its own seed): then the results are the same at any
@@ -44,4 +46,4 @@ inline int default_threads() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -6,11 +6,12 @@
 
 #include "controller/evaluation/parallel.hpp"
 #include "controller/playback/playback.hpp"
+#include "controller/uses.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // The cycle played open loop with one displacement of the feet, ramped in from start_s (the
@@ -202,4 +203,4 @@ nlohmann::ordered_json to_json(const std::vector<RescueTrial>& trials, const Res
   return j;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -7,11 +7,12 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/evaluation/evaluation.hpp"
+#include "controller/uses.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Which foot displacement, given how long before a fall, saves an open-loop walk? The question
 // behind phase 3: a teacher (or a learned policy) can only help where a correction through the
@@ -59,4 +60,4 @@ std::vector<RescueTrial> probe_rescues(const WalkCycle& cycle, const NaoKinemati
 // spec's order) how many of the falls it saved.
 nlohmann::ordered_json to_json(const std::vector<RescueTrial>& trials, const RescueSpec& spec);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -10,13 +10,14 @@
 
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/parallel.hpp"
+#include "controller/uses.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "reports/png_write.hpp"
 #include "reports/sensitivity_figure.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 std::string trim(const std::string& s) {
@@ -278,4 +279,4 @@ std::string sensitivity_png(const SensitivityResult& result, const std::string& 
   return encode_png(figure.figure->render(), "sensitivity.png");
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -9,10 +9,11 @@
 
 #include "controller/capture/walk_trials.hpp"
 #include "controller/cycle/policy.hpp"
+#include "controller/uses.hpp"
 #include "reports/results.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // How far a walk cycle's playback gets as each source of uncertainty alone grows
 // (`gaitcoach sensitivity`, docs/uncertainty.md): for every source and every scale, the
@@ -93,4 +94,4 @@ std::string sensitivity_table(const SensitivityResult& result);
 // quartiles as error bars (reports/sensitivity_figure.hpp). `subtitle` goes above the axes.
 std::string sensitivity_png(const SensitivityResult& result, const std::string& subtitle);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

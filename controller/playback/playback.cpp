@@ -2,9 +2,10 @@
 
 #include <cmath>
 
+#include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 CyclePlayer::CyclePlayer(const WalkCycle& cycle, double cycle_s, Options options)
     : cycle_(cycle), cycle_s_(cycle_s), options_(options) {
@@ -78,4 +79,4 @@ std::unique_ptr<CycleController> OpenLoopPolicy::start(double cycle_s) const {
   return std::make_unique<OpenLoopController>(cycle_, cycle_s);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,8 +4,9 @@
 
 #include "controller/cycle/policy.hpp"
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Plays a walk cycle at its own timing on a robot of any control period. Elapsed time since
 // the cycle began maps to a fractional timestep τ = elapsed / timestep_s; the command is the
@@ -78,4 +79,4 @@ class OpenLoopPolicy : public WalkPolicy {
 
 JointCommand full_stiffness(const JointArray<double>& positions);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 AnomalyGate::AnomalyGate(const SensorModel& model, double K, std::vector<SensorChannel> channels,
                          double sigma_floor)
@@ -44,4 +45,4 @@ bool AnomalyGate::anomalous(int t, const std::array<double, kSensorChannelCount>
   return false;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,8 +5,9 @@
 
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The RoboCup paper's anomaly detection (Section 2.5): the correction is applied only when some
 // gated sensor s leaves mu_s(t) +- K sigma_s(t) of the stable walk's sensor model.
@@ -46,4 +47,4 @@ class AnomalyGate {
   double sigma_floor_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 FeetPositions forwardKine(const NaoKinematics& kinematics, const JointArray<double>& command) {
   FeetPositions pos;
@@ -179,4 +180,4 @@ nlohmann::json ClosedLoopPolicy::describe() const {
   return j;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

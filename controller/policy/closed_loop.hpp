@@ -9,9 +9,10 @@
 #include "controller/playback/playback.hpp"
 #include "controller/policy/anomaly_gate.hpp"
 #include "controller/policy/correction_function.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Pos_left, Pos_right of Algorithm 1: the soles' poses in the torso frame.
 struct FeetPositions {
@@ -119,4 +120,4 @@ class ClosedLoopPolicy : public WalkPolicy {
   AnomalyGate gate_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

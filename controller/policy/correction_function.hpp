@@ -5,9 +5,10 @@
 #include <memory>
 #include <utility>
 
+#include "controller/uses.hpp"
 #include "robot/foot_correction.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Algorithm 1's correction(S(t)): feet displacements from the smoothed accelerometer at walk
 // cycle position t. The learned LwrPolicy is one; a test or a new learner is another.
@@ -37,4 +38,4 @@ class RescaledCorrection : public CorrectionFunction {
   int T_to_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

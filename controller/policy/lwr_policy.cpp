@@ -7,11 +7,12 @@
 #include <fstream>
 
 #include "controller/cycle/sensor_smoother.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 nlohmann::json matrix_json(const Eigen::Matrix2d& m) {
@@ -248,4 +249,4 @@ double policy_correction_speed_mm_per_s(const std::filesystem::path& dir) {
   return speed->get<double>();
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -11,8 +11,9 @@
 
 #include "controller/demonstration/demonstration_set.hpp"
 #include "controller/policy/correction_function.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Σ, the covariance of the demonstrations' sensor readings S = {AccX, AccY} over the whole set
 // (all cycle positions), with n - 1 in the denominator.
@@ -115,4 +116,4 @@ double policy_correction_speed_mm_per_s(const std::filesystem::path& dir);
 // policy.json as written, for callers that want the extra fields.
 nlohmann::json load_policy_info(const std::filesystem::path& dir);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

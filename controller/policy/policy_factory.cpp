@@ -6,9 +6,10 @@
 #include "controller/policy/correction_function.hpp"
 #include "controller/policy/lwr_policy.hpp"
 #include "controller/policy/sensor_joint_policy.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 const std::vector<std::string>& policy_names() {
   static const std::vector<std::string> names{
@@ -109,4 +110,4 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
   throw InputError("unknown policy '" + name + "' (expected one of " + list + ")");
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

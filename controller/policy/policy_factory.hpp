@@ -9,8 +9,9 @@
 
 #include "controller/cycle/policy.hpp"
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Names the evaluation accepts for --policy, in the papers' words.
 const std::vector<std::string>& policy_names();
@@ -53,4 +54,4 @@ std::unique_ptr<WalkPolicy> make_policy(const std::string& name, const CycleDire
                                         const std::optional<std::filesystem::path>& policy_dir,
                                         const PolicyOptions& options = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,12 +4,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 constexpr double kLevelWidth_mps2 = 2.0 * kAccelerometerRange_mps2 / kAccelerometerLevels;
@@ -368,4 +369,4 @@ nlohmann::json HandTunedPolicy::describe() const {
   return j;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -9,9 +9,10 @@
 #include "controller/cycle/sensor_smoother.hpp"
 #include "controller/demonstration/demonstration_set.hpp"
 #include "controller/playback/playback.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The AAMAS paper's learned policy: single-sensor joint corrections. Each coupled joint's
 // correction is a function of one sensor reading; for each of the 256 values the V3 Nao's
@@ -151,4 +152,4 @@ class HandTunedPolicy : public WalkPolicy {
   std::string name_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

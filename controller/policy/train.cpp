@@ -6,9 +6,10 @@
 #include "controller/policy/lwr_policy.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/sensor_joint_policy.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // Every point's cycle position lies in the cycle trained for; `file` is the CSV the points came
@@ -105,4 +106,4 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,9 +5,10 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/demonstration/demonstration_set.hpp"
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Phase 3's learning step, what `gaitcoach train` runs: select the good demonstration points
 // (select_good_examples, against the sensor model of the cycle the demonstrations were recorded
@@ -44,4 +45,4 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
                           const std::filesystem::path& out_dir,
                           const std::optional<JointDemoSource>& joints = std::nullopt);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

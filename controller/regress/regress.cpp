@@ -7,9 +7,10 @@
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/regress/regress_json.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 namespace fs = std::filesystem;
@@ -377,4 +378,4 @@ std::vector<TrendPoint> cell_trend(const History& history, const std::string& sc
   return points;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "controller/regress/scenario.hpp"
+#include "controller/uses.hpp"
 #include "reports/history.hpp"
 #include "reports/paired.hpp"
 #include "reports/results.hpp"
 #include "reports/stats.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The nightly stability regression (docs/nightly.md): run every cell of a scenario matrix,
 // record it in the results history, and compare it with the baseline's same cell.
@@ -141,4 +142,4 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
 std::vector<TrendPoint> cell_trend(const History& history, const std::string& scenario,
                                    const std::string& cell);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -3,11 +3,12 @@
 #include <fstream>
 
 #include "controller/study/build_info.hpp"
+#include "controller/uses.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "robot/io/json_file.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 using ojson = nlohmann::ordered_json;
@@ -178,4 +179,4 @@ RegressFileCells read_regress_json(const std::filesystem::path& given) {
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -6,8 +6,9 @@
 #include <string>
 
 #include "controller/regress/regress.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // regress.json: what a regress run found, machine-readable, and usable as a FILE baseline.
 //   {"format": "gaitcoach-regress", "version": 1, "scenario", "scenario_file", "regress_run",
@@ -41,4 +42,4 @@ struct RegressFileCells {
 };
 RegressFileCells read_regress_json(const std::filesystem::path& path);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

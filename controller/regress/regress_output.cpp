@@ -4,10 +4,11 @@
 #include <cstdio>
 
 #include "controller/regress/regress_json.hpp"
+#include "controller/uses.hpp"
 #include "reports/trend_figure.hpp"
 #include "robot/io/atomic_write.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 std::string format(const char* pattern, double value) {
@@ -276,4 +277,4 @@ void write_regress_outputs(const std::filesystem::path& dir, const RegressReport
   write_file_atomic(dir / "regress.md", regress_markdown(report, trend_cells));
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,10 +5,11 @@
 #include <vector>
 
 #include "controller/regress/regress.hpp"
+#include "controller/uses.hpp"
 #include "reports/history.hpp"
 #include "reports/junit_xml.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // What people read of a regress run. Every table has one row per cell: baseline and current
 // median distance, the median change (only when the Mann–Whitney test is significant at alpha,
@@ -35,4 +36,4 @@ JUnitSuite regress_junit(const RegressReport& report);
 void write_regress_outputs(const std::filesystem::path& dir, const RegressReport& report,
                            const History& history);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

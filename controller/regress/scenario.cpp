@@ -11,9 +11,10 @@
 #include <sstream>
 
 #include "controller/policy/policy_factory.hpp"
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 namespace fs = std::filesystem;
@@ -281,4 +282,4 @@ Scenario load_scenario(const fs::path& file) {
   return parse_scenario(text.str(), file);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -7,8 +7,9 @@
 #include <vector>
 
 #include "controller/policy/policy_factory.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // One cell of the nightly matrix: a cycle, a policy and the evaluation it gets.
 struct ScenarioCell {
@@ -53,4 +54,4 @@ Scenario load_scenario(const std::filesystem::path& file);
 // The same from text; `file` names the source in errors and anchors relative paths.
 Scenario parse_scenario(const std::string& text, const std::filesystem::path& file);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -2,11 +2,12 @@
 
 #include <utility>
 
+#include "controller/uses.hpp"
 #include "robot/lola_client.hpp"
 #include "robot/lola_convert.hpp"
 #include "robot/lola_server.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 LolaWireRobot::LolaWireRobot(RobotInterface& robot, LolaRobotConfig config)
     : robot_(robot), config_(std::move(config)) {
@@ -48,4 +49,4 @@ void LolaWireRobot::write(const JointCommand& command) {
   if (last_) robot_.write(*last_);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

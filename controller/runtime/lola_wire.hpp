@@ -3,10 +3,11 @@
 #include <cstdint>
 #include <optional>
 
+#include "controller/uses.hpp"
 #include "robot/lola_protocol.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // A robot seen through LoLA's wire format without a socket: every frame and command is encoded
 // and decoded exactly as LolaServer and LolaClient do it (float32 values, LoLA joint order,
@@ -33,4 +34,4 @@ class LolaWireRobot final : public RobotInterface {
   std::uint64_t messages_ = 0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -1,8 +1,9 @@
 #include "controller/runtime/paced_robot.hpp"
+#include "controller/uses.hpp"
 
 #include <thread>
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 void WallClock::tick(double dt_s) {
   const auto now = Clock::now();
@@ -22,4 +23,4 @@ void WallClock::tick(double dt_s) {
   std::this_thread::sleep_until(due);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -3,9 +3,10 @@
 #include <chrono>
 #include <memory>
 
+#include "controller/uses.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Keeps a simulation at wall-clock time for a person watching or teaching it. Each tick(dt) of
 // robot time waits until as much time has passed on the wall clock since the first tick. A
@@ -45,4 +46,4 @@ class PacedRobot : public ObservedRobot {
   WallClock& clock_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

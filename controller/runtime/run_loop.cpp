@@ -6,9 +6,10 @@
 #include <memory>
 #include <optional>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 std::string seconds_text(double s) {
@@ -136,4 +137,4 @@ RunSummary run_policy(RobotInterface& robot, const WalkPolicy& policy, const Run
   return summary;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -8,9 +8,10 @@
 
 #include "controller/cycle/policy.hpp"
 #include "controller/runtime/safety.hpp"
+#include "controller/uses.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // One control cycle of a run, as the run loop saw it.
 struct RunCycle {
@@ -72,4 +73,4 @@ struct RunSummary {
 // `seconds` or an invalid safety configuration.
 RunSummary run_policy(RobotInterface& robot, const WalkPolicy& policy, const RunOptions& options);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -1,8 +1,9 @@
 #include "controller/runtime/run_trajectory.hpp"
+#include "controller/uses.hpp"
 
 #include <string>
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 CsvTable trajectory_table(const std::vector<RunCycle>& cycles) {
   CsvTable table;
@@ -25,4 +26,4 @@ CsvTable trajectory_table(const std::vector<RunCycle>& cycles) {
   return table;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -3,9 +3,10 @@
 #include <vector>
 
 #include "controller/runtime/run_loop.hpp"
+#include "controller/uses.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // `gaitcoach run --trajectory FILE.csv`: one row per control cycle,
 //   cycle, time_s, safety_state, stiffness_max, cmd_<Joint>_rad for every joint (what the safety
@@ -14,4 +15,4 @@ namespace gaitcoach {
 // 4 stopped. Numbers round-trip exactly (write_csv), so two runs compare cell by cell.
 CsvTable trajectory_table(const std::vector<RunCycle>& cycles);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -7,9 +7,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // Only a lock-free atomic may be touched from a signal handler.
@@ -419,4 +420,4 @@ bool SafeRobot::reset() {
   return true;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -6,10 +6,11 @@
 #include <string>
 #include <string_view>
 
+#include "controller/uses.hpp"
 #include "robot/joints.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Where the safety layer is in its life. A client shows kActive green, kSafe red.
 enum class SafetyState : std::uint8_t {
@@ -138,4 +139,4 @@ class SafeRobot : public RobotInterface {
   int ramp_down_tick_ = 0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -1,6 +1,7 @@
 #include "controller/runtime/safety_leds.hpp"
+#include "controller/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 LolaLedState lola_led_state(SafetyState state, SafetyReason fault) {
   // A fault stays red through the ramp-down: the people around the robot must see that it did
@@ -19,4 +20,4 @@ LolaLedState lola_led_state(SafetyState state, SafetyReason fault) {
   return LolaLedState::kSafe;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -2,10 +2,12 @@
 
 #include <string>
 
-namespace gaitcoach {
+#include "controller/uses.hpp"
+
+namespace gaitcoach::controller {
 
 // The binary's version and the git commit it was built from, for reports and the history.
 std::string version();
 std::string git_commit();
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -12,6 +12,7 @@
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/train.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
@@ -20,7 +21,7 @@
 #include "robot/kinematics.hpp"
 #include "teacher_bot/bot_teacher.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 void PipelineOptions::apply_quick() {
   quick = true;
@@ -222,8 +223,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   demo_spec.course_m = options.course_m;
   demo_spec.smoothing_window = smoothing_window;
   // The teacher corrects the walk it watched in phase 2: it knows how it looks going well.
-  BotTeacherOptions teacher_options;
-  const auto tilt = know_walk(teacher_options, advice.final.seen);
+  teacher::BotTeacherOptions teacher_options;
+  const auto tilt = teacher::know_walk(teacher_options, advice.final.seen);
   if (tilt) {
     char line[160];
     std::snprintf(line, sizeof line,
@@ -235,7 +236,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
     log("demos/zmp: the advised walk never walked well when watched; the teacher takes its lean "
         "reference from each run's first seconds");
   }
-  BotTeacher teacher(teacher_options, demo_spec.seed);
+  teacher::BotTeacher teacher(teacher_options, demo_spec.seed);
   const DemonstrationRecording recording =
       record_demonstrations(advised.cycle, factory, teacher, kinematics, demo_spec);
   const auto demo_dir = options.out / "demos/zmp";
@@ -251,7 +252,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
       std::to_string(recording.demonstrations.size()) + " points");
   // The same teacher through the AAMAS paper's interface, on the same seeds: hip offsets, for
   // the sensor-joint policy.
-  BotJointTeacher joint_teacher(teacher_options, demo_spec.seed);
+  teacher::BotJointTeacher joint_teacher(teacher_options, demo_spec.seed);
   const JointDemonstrationRecording joint_recording =
       record_joint_demonstrations(advised.cycle, factory, joint_teacher, demo_spec);
   const auto joint_demo_dir = options.out / "demos/zmp-joints";
@@ -315,4 +316,4 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   return summary;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

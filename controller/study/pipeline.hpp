@@ -6,9 +6,10 @@
 #include <optional>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/observation.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The papers' study from nothing, unattended (docs/pipeline.md):
 //   1. record both engines' walks (zmp: the papers' W2, sine: W1),
@@ -46,4 +47,4 @@ struct PipelineOptions {
 nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotFactory& factory,
                                     const std::function<void(const std::string&)>& log);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

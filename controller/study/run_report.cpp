@@ -12,6 +12,7 @@
 #include "controller/cycle/trial_record.hpp"
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/uses.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/figures.hpp"
 #include "reports/paired.hpp"
@@ -22,7 +23,7 @@
 #include "robot/io/staging_dir.hpp"
 #include "robot/joints.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 namespace fs = std::filesystem;
@@ -817,4 +818,4 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   return out;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

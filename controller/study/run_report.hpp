@@ -6,9 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "controller/uses.hpp"
 #include "robot/io/csv_table.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The report of a pipeline run (`gaitcoach report --run DIR`): reads what the run wrote
 // (summary.json, walks/, cycles/, evaluations/, and advice/ and demos/ when they exist), draws
@@ -60,4 +61,4 @@ RunReport write_run_report(const std::filesystem::path& run_dir,
                            const std::filesystem::path& out_dir,
                            const RunReportOptions& options = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

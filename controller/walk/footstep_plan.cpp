@@ -6,9 +6,10 @@
 #include <sstream>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 namespace {
 
@@ -159,4 +160,4 @@ FeetState StraightWalkPlan::feet_at(double t_s) const {
   return s;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

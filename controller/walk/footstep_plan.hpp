@@ -3,9 +3,10 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // A straight walk along world +x, from standing with the feet side by side at
 // y = +-foot_separation_m / 2, x = 0. Positions are of the sole frames (l_sole, r_sole) on a
@@ -96,4 +97,4 @@ class StraightWalkPlan {
   double duration_s_ = 0.0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 const NaoKinematics& nao_kinematics() {
   static const NaoKinematics kinematics(builtin_nao_model());
@@ -91,4 +92,4 @@ void KneeLead::apply(JointArray<double>& q, bool active) {
   has_last_ = true;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

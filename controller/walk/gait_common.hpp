@@ -5,11 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/joints.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // Where the soles should be, relative to the torso origin, in a frame that has the torso's
 // heading but is level with the floor (x forward, y left, z up).
@@ -74,4 +75,4 @@ double param(const nlohmann::json& overrides, const std::string& name, double va
 void refuse_unknown(const nlohmann::json& overrides, const std::vector<std::string>& known,
                     const std::string& engine);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -4,9 +4,10 @@
 #include <sstream>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 namespace {
 
@@ -154,4 +155,4 @@ void PreviewController::reset() {
   last_jerk_mps3_ = 0.0;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

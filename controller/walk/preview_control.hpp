@@ -5,7 +5,9 @@
 #include <span>
 #include <vector>
 
-namespace gaitcoach {
+#include "controller/uses.hpp"
+
+namespace gaitcoach::controller {
 
 // One horizontal axis of the cart-table (linear inverted pendulum) model: the centre of mass at
 // constant height, driven by its jerk.
@@ -70,4 +72,4 @@ class PreviewController {
   double last_jerk_mps3_ = 0.0;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

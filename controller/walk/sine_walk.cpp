@@ -2,9 +2,10 @@
 
 #include <cmath>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // How long the engine stands after its closing step before it reports stopped: about what the
@@ -169,4 +170,4 @@ JointCommand SineWalk::step(const SensorFrame& frame) {
   return command;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

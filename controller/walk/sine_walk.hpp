@@ -1,9 +1,10 @@
 #pragma once
 
+#include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "controller/walk/walk_engine.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The simpler engine, standing in for the papers' W1 (Aldebaran's default walk with 30
 // timesteps per step): an open-loop sinusoidal gait generator. Every step lasts a fixed number
@@ -65,4 +66,4 @@ class SineWalk : public WalkEngine {
   std::optional<double> phase_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -1,10 +1,11 @@
 #include "controller/walk/walk_engine.hpp"
 
+#include "controller/uses.hpp"
 #include "controller/walk/sine_walk.hpp"
 #include "controller/walk/zmp_walk.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 std::unique_ptr<WalkEngine> make_walk_engine(const WalkEngineOptions& o) {
   if (!o.overrides.is_object()) throw InputError("walk parameters must be a JSON object");
@@ -19,4 +20,4 @@ std::unique_ptr<WalkEngine> make_walk_engine(const WalkEngineOptions& o) {
   throw InputError("unknown walk engine '" + o.engine + "' (expected zmp or sine)");
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -5,9 +5,10 @@
 #include <optional>
 #include <string>
 
+#include "controller/uses.hpp"
 #include "robot/robot_interface.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // A walk algorithm as the papers use one: a black box that turns each cycle's sensor frame into
 // the joint command vector for walking straight forward. It starts from standing and stops
@@ -37,4 +38,4 @@ struct WalkEngineOptions {
 // Throws InputError for an unknown engine or parameter, or a speed the engine cannot walk.
 std::unique_ptr<WalkEngine> make_walk_engine(const WalkEngineOptions& options);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

@@ -2,9 +2,10 @@
 
 #include <cmath>
 
+#include "controller/uses.hpp"
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 namespace {
 
 // Long enough for any trial; the plan is cut short when the walk is asked to stop.
@@ -180,4 +181,4 @@ JointCommand ZmpWalk::step(const SensorFrame& frame) {
   return command;
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

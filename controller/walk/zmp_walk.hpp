@@ -2,12 +2,13 @@
 
 #include <memory>
 
+#include "controller/uses.hpp"
 #include "controller/walk/footstep_plan.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "controller/walk/preview_control.hpp"
 #include "controller/walk/walk_engine.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::controller {
 
 // The ZMP walk, standing in for the papers' W2 (Liu and Veloso's ZMP walk): a footstep plan,
 // the ZMP reference it implies, Kajita et al.'s preview control of the centre of mass on the
@@ -75,4 +76,4 @@ class ZmpWalk : public WalkEngine {
   KneeLead knee_lead_;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::controller

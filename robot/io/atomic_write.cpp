@@ -10,7 +10,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 // Distinct temporary names for concurrent writers in one process (threads) and across
@@ -60,4 +60,4 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
   }
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

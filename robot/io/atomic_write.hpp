@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // Writes bytes to a temporary file beside `path`, flushes it to disk and renames it over `path`,
 // so a reader sees either the old file or the complete new one, never a half-written file.
@@ -12,4 +12,4 @@ namespace gaitcoach {
 // temporary file is removed on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

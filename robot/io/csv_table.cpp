@@ -8,7 +8,7 @@
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 std::optional<std::size_t> CsvTable::find_column(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -130,4 +130,4 @@ std::string csv_text(const std::string& s) {
   return quoted + "\"";
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // A numeric table as gaitcoach writes it: a header of column names, then one row of numbers
 // per line. Numbers are written in the shortest form that reads back to the same double, so a
@@ -35,4 +35,4 @@ std::string format_number(double value);
 // a quote or a line break.
 std::string csv_text(const std::string& s);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // FNV-1a, 64 bits: the one hash behind the seeded random streams, the simulation's state hash,
 // the configuration hashes and the plots' fallback colours.
@@ -42,4 +42,4 @@ constexpr std::uint64_t fnv1a(std::string_view bytes, std::uint64_t basis = kSee
   return h.value();
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

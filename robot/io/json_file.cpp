@@ -5,7 +5,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 nlohmann::json parse_json(std::string_view text, const std::string& source) {
   try {
@@ -27,4 +27,4 @@ nlohmann::json read_json_file(const std::filesystem::path& path, std::string_vie
   return parse_json(text.str(), path.string());
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

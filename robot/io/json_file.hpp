@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // Parses a JSON document read from `source` (a path or a description, for the message). Throws
 // InputError "<source>: not valid JSON: <the parser's message>".
@@ -18,4 +18,4 @@ nlohmann::json parse_json(std::string_view text, const std::string& source);
 nlohmann::json read_json_file(const std::filesystem::path& path,
                               std::string_view missing_hint = {});
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

@@ -8,7 +8,7 @@
 
 #include "robot/error.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 namespace {
 
 std::filesystem::path beside(const std::filesystem::path& dir, const std::string& what) {
@@ -66,4 +66,4 @@ void StagingDir::commit() {
   if (!old.empty()) std::filesystem::remove_all(old, ec);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

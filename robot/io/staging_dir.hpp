@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-namespace gaitcoach {
+namespace gaitcoach::robot {
 
 // A directory written in full before anyone sees it: files go into a temporary directory beside
 // `final_dir`; commit() moves it into place (replacing an older `final_dir` only once the new
@@ -26,4 +26,4 @@ class StagingDir {
   bool committed_ = false;
 };
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::robot

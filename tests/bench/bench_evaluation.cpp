@@ -12,6 +12,7 @@
 #include "controller/playback/playback.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -31,6 +31,7 @@
 #include "robot/lola_convert.hpp"
 #include "robot/lola_leds.hpp"
 #include "tests/controller/stepping_cycle.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller/policy/lwr_policy.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

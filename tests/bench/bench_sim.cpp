@@ -8,6 +8,7 @@
 
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -10,6 +10,7 @@
 #include "controller/walk/walk_engine.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

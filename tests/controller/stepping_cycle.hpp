@@ -5,6 +5,7 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach::testing {
 

@@ -4,6 +4,7 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/walk/gait_common.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach::testing {
 

@@ -13,6 +13,7 @@
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -7,6 +7,7 @@
 #include "reports/evaluation_io.hpp"
 #include "reports/paired.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -17,6 +17,7 @@
 #include "sim/uncertainty.hpp"
 #include "tests/controller/stepping_cycle.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

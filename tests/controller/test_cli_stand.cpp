@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -13,6 +13,7 @@
 #include "robot/error.hpp"
 #include "sim/uncertainty.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

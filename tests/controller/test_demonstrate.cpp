@@ -18,6 +18,7 @@
 #include "teacher_bot/bot_teacher.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/tiny_cycle.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -8,6 +8,7 @@
 #include "controller/playback/playback.hpp"
 #include "robot/model.hpp"
 #include "tests/support/http_get.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

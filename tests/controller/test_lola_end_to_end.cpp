@@ -13,6 +13,7 @@
 #include "robot/unix_socket.hpp"
 #include "tests/controller/stepping_cycle.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -14,6 +14,7 @@
 #include "robot/lola_client.hpp"
 #include "robot/lola_server.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

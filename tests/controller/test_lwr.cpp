@@ -9,6 +9,7 @@
 
 #include "robot/error.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

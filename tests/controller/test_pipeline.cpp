@@ -9,6 +9,7 @@
 #include "controller/demonstration/demonstration_set.hpp"
 #include "controller/policy/sensor_joint_policy.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

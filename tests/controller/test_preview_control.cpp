@@ -8,6 +8,7 @@
 
 #include "controller/walk/footstep_plan.hpp"
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

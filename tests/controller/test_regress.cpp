@@ -17,6 +17,7 @@
 #include "robot/io/csv_table.hpp"
 #include "robot/joints.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 #include "tests/support/xml_parse.hpp"
 
 namespace gaitcoach {

@@ -11,6 +11,7 @@
 #include "robot/model.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/tiny_cycle.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

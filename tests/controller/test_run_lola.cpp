@@ -13,6 +13,7 @@
 #include "tests/controller/stepping_cycle.hpp"
 #include "tests/robot/lola_test_robot.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

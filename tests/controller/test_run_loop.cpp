@@ -15,6 +15,7 @@
 #include "controller/runtime/run_trajectory.hpp"
 #include "controller/runtime/safety_leds.hpp"
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -22,6 +22,7 @@
 #include "robot/io/csv_table.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

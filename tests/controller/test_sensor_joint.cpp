@@ -8,6 +8,7 @@
 #include "robot/foot_correction.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -12,6 +12,7 @@
 #include "robot/error.hpp"
 #include "tests/controller/synthetic_cycle.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -9,6 +9,7 @@
 #include "robot/io/csv_table.hpp"
 #include "sim/sim_robot.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -8,42 +8,43 @@
 
 #include "robot/error.hpp"
 #include "robot/lola_protocol.hpp"
+#include "tests/support/uses.hpp"
 
 namespace {
 
-using gaitcoach::LolaActuatorMessage;
-using gaitcoach::LolaSensorMessage;
+using gaitcoach::robot::LolaActuatorMessage;
+using gaitcoach::robot::LolaSensorMessage;
 
 void check(bool ok) {
   if (!ok) __builtin_trap();
 }
 
 void check_sensor(std::span<const std::uint8_t> bytes) {
-  const auto d = gaitcoach::decode_lola_sensor_message(bytes);
+  const auto d = gaitcoach::robot::decode_lola_sensor_message(bytes);
   if (!d.ok()) {
     check(!d.error.message.empty());
     return;
   }
   std::vector<std::uint8_t> again;
   try {
-    again = gaitcoach::encode_lola_sensor_message(*d.message);
-  } catch (const gaitcoach::InputError&) {
+    again = gaitcoach::robot::encode_lola_sensor_message(*d.message);
+  } catch (const gaitcoach::robot::InputError&) {
     return;  // a non-canonical encoding (wide string headers) that our encoder will not produce
   }
-  check(again.size() == gaitcoach::kLolaSensorMessageBytes);
-  const auto back = gaitcoach::decode_lola_sensor_message(again);
+  check(again.size() == gaitcoach::robot::kLolaSensorMessageBytes);
+  const auto back = gaitcoach::robot::decode_lola_sensor_message(again);
   check(back.ok() && *back.message == *d.message);
 }
 
 void check_actuator(std::span<const std::uint8_t> bytes) {
-  const auto d = gaitcoach::decode_lola_actuator_message(bytes);
+  const auto d = gaitcoach::robot::decode_lola_actuator_message(bytes);
   if (!d.ok()) {
     check(!d.error.message.empty());
     return;
   }
-  const auto again = gaitcoach::encode_lola_actuator_message(*d.message);
+  const auto again = gaitcoach::robot::encode_lola_actuator_message(*d.message);
   check(again.size() == bytes.size());
-  const auto back = gaitcoach::decode_lola_actuator_message(again);
+  const auto back = gaitcoach::robot::decode_lola_actuator_message(again);
   check(back.ok() && *back.message == *d.message);
 }
 
@@ -93,11 +94,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   check_actuator(input);
 
   static const std::vector<std::uint8_t> sensor =
-      gaitcoach::encode_lola_sensor_message(sample_sensor());
+      gaitcoach::robot::encode_lola_sensor_message(sample_sensor());
   static const std::vector<std::uint8_t> actuator = [] {
     LolaActuatorMessage m;
     m.sonar = std::array<bool, 2>{true, false};
-    return gaitcoach::encode_lola_actuator_message(m);
+    return gaitcoach::robot::encode_lola_actuator_message(m);
   }();
   check_sensor(patched(sensor, input));
   check_actuator(patched(actuator, input));
@@ -106,13 +107,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::uint8_t> stream_bytes(sensor);
   stream_bytes.insert(stream_bytes.end(), input.begin(), input.end());
   stream_bytes.insert(stream_bytes.end(), sensor.begin(), sensor.end());
-  gaitcoach::LolaSensorStream sensors;
-  feed(sensors, stream_bytes, gaitcoach::kLolaSensorMessageBytes);
+  gaitcoach::robot::LolaSensorStream sensors;
+  feed(sensors, stream_bytes, gaitcoach::robot::kLolaSensorMessageBytes);
 
   std::vector<std::uint8_t> answer_bytes(actuator);
   answer_bytes.insert(answer_bytes.end(), input.begin(), input.end());
   answer_bytes.insert(answer_bytes.end(), actuator.begin(), actuator.end());
-  gaitcoach::LolaActuatorStream answers;
-  feed(answers, answer_bytes, gaitcoach::kLolaActuatorMessageBytes);
+  gaitcoach::robot::LolaActuatorStream answers;
+  feed(answers, answer_bytes, gaitcoach::robot::kLolaActuatorMessageBytes);
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -17,6 +17,7 @@
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

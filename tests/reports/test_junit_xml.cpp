@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 #include "tests/support/xml_parse.hpp"
 
 namespace gaitcoach {

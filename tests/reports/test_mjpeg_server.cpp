@@ -8,6 +8,7 @@
 
 #include "robot/error.hpp"
 #include "tests/support/http_get.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
-namespace gaitcoach::plot {
+namespace gaitcoach::reports::plot {
 namespace {
 
 cv::Vec3b at(const cv::Mat& img, double row, double col) {
@@ -428,4 +429,4 @@ TEST(BadInput, NonFiniteOrMismatchedSeriesNameTheFigureAndSeries) {
 }
 
 }  // namespace
-}  // namespace gaitcoach::plot
+}  // namespace gaitcoach::reports::plot

@@ -14,6 +14,7 @@
 #include "robot/error.hpp"
 #include "robot/io/staging_dir.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

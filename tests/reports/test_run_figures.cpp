@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

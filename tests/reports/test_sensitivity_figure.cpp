@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

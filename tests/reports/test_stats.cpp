@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "robot/lola_protocol.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach::testing {
 

@@ -11,6 +11,7 @@
 
 #include "robot/lola_protocol.hpp"
 #include "robot/unix_socket.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach::testing {
 

@@ -8,6 +8,7 @@
 #include "robot/io/fnv1a.hpp"
 #include "robot/io/json_file.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -11,6 +11,7 @@
 
 #include "robot/error.hpp"
 #include "robot/model.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -10,6 +10,7 @@
 #include "tests/robot/lola_test_messages.hpp"
 #include "tests/robot/lola_test_robot.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -7,6 +7,7 @@
 #include "robot/lola_convert.hpp"
 #include "robot/lola_leds.hpp"
 #include "tests/robot/lola_test_messages.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "robot/lola_deadline.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -9,6 +9,7 @@
 #include "robot/error.hpp"
 #include "robot/lola_protocol.hpp"
 #include "tests/robot/lola_test_messages.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

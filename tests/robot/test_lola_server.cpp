@@ -12,6 +12,7 @@
 #include "robot/lola_server.hpp"
 #include "tests/robot/lola_test_messages.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -16,6 +16,7 @@
 #include "robot/joints.hpp"
 #include "robot/model.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

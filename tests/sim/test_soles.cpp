@@ -9,6 +9,7 @@
 #include "robot/joints.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -12,6 +12,7 @@
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -23,6 +23,7 @@
 #include "sim/sim_robot.hpp"
 #include "sim/uncertainty.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

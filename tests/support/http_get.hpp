@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/uses.hpp"
+
 namespace gaitcoach::testing {
 
 // A client of the loopback HTTP servers under test: sends GET `path` to 127.0.0.1:port and

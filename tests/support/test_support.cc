@@ -1,4 +1,5 @@
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

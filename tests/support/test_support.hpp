@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/support/uses.hpp"
+
 namespace gaitcoach::testing {
 
 // A fresh, empty directory for one test, under the build tree.

@@ -2,6 +2,7 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "robot/joints.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach::testing {
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/uses.hpp"
+
 namespace gaitcoach::testing {
 
 // A strict reader for the XML that reports write (declaration, elements, attributes, character

@@ -6,6 +6,7 @@
 
 #include "robot/error.hpp"
 #include "teacher_bot/wiimote_device.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "robot/error.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
