@@ -1,15 +1,23 @@
-# One test executable per room (tests/<room>/test_*.cpp), discovered by ctest.
-# Each room's tests link only what that room may use, plus the command line for the rooms whose
-# tests drive the `gaitcoach` binary.
+# One test executable per room (tests/<room>/, with tests/controller/ in the controller's rooms),
+# discovered by ctest. Each room's tests link only what that room may use; tests/cli/ holds the
+# tests that run the `gaitcoach` binary as a subprocess. Every test is labelled `fast` except the
+# end-to-end pipeline run (test_end_to_end, label `slow`): `ctest -L fast` skips it.
 set(_libs_robot gaitcoach_robot)
 set(_libs_sim gaitcoach_sim)
 set(_libs_teacher_bot gaitcoach_teacher_bot gaitcoach_controller)
 set(_libs_reports gaitcoach_reports)
 set(_libs_controller gaitcoach_cli)
-foreach(room robot sim controller teacher_bot reports)
-  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
-  if(_tests)
-    add_executable(test_${room} ${_tests} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
+set(_libs_cli gaitcoach_cli)
+set(_libs_end_to_end gaitcoach_cli)
+set(_slow_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pipeline.cpp)
+set(_tests_end_to_end ${_slow_tests})
+foreach(room robot sim teacher_bot reports controller cli)
+  file(GLOB_RECURSE _tests_${room} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
+  list(REMOVE_ITEM _tests_${room} ${_slow_tests})
+endforeach()
+foreach(room robot sim controller cli teacher_bot reports end_to_end)
+  if(_tests_${room})
+    add_executable(test_${room} ${_tests_${room}} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
     target_include_directories(test_${room} PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(test_${room} PRIVATE ${_libs_${room}} GTest::gtest GTest::gtest_main
                                                GTest::gmock gaitcoach_warnings)
@@ -17,11 +25,15 @@ foreach(room robot sim controller teacher_bot reports)
       GAITCOACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       GAITCOACH_BINARY="$<TARGET_FILE:gaitcoach>"
       GAITCOACH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-    if(room STREQUAL "controller")
+    if(room MATCHES "^(controller|cli|end_to_end)$")
       add_dependencies(test_${room} gaitcoach)
     endif()
+    set(_label fast)
+    if(room STREQUAL "end_to_end")
+      set(_label slow)
+    endif()
     gtest_discover_tests(test_${room} DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+      PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS ${_label})
   endif()
 endforeach()
 

@@ -30,7 +30,7 @@
 #include "controller/runtime/safety_leds.hpp"
 #include "robot/lola_convert.hpp"
 #include "robot/lola_leds.hpp"
-#include "tests/controller/stepping_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {

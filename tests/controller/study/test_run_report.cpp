@@ -20,7 +20,7 @@
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
-#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

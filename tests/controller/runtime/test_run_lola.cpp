@@ -10,8 +10,8 @@
 #include "controller/runtime/safety_leds.hpp"
 #include "robot/lola_client.hpp"
 #include "robot/lola_convert.hpp"
-#include "tests/controller/stepping_cycle.hpp"
 #include "tests/robot/lola_test_robot.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

@@ -15,7 +15,7 @@
 #include "robot/unix_socket.hpp"
 #include "teacher_bot/hand_events.hpp"
 #include "teacher_bot/wiimote_device.hpp"
-#include "tests/controller/stepping_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

@@ -10,7 +10,7 @@
 #include "controller/cycle/sensor_smoother.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "robot/error.hpp"
-#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

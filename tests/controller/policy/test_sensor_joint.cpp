@@ -6,7 +6,7 @@
 
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
-#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

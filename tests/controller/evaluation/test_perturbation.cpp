@@ -15,9 +15,8 @@
 #include "controller/playback/playback.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
-#include "tests/controller/stepping_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/support/tiny_cycle.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {

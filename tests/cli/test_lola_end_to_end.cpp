@@ -11,7 +11,7 @@
 #include "controller/cycle/walk_cycle.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/unix_socket.hpp"
-#include "tests/controller/stepping_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

@@ -6,7 +6,7 @@
 
 #include "controller/policy/closed_loop.hpp"
 #include "robot/error.hpp"
-#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {

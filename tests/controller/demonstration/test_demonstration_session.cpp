@@ -16,8 +16,8 @@
 #include "robot/hip_correction.hpp"
 #include "robot/model.hpp"
 #include "teacher_bot/bot_teacher.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/support/tiny_cycle.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {

@@ -7,7 +7,7 @@
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/sensor_joint_policy.hpp"
 #include "robot/error.hpp"
-#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 

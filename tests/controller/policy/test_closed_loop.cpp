@@ -8,7 +8,7 @@
 #include "controller/walk/gait_common.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
-#include "tests/controller/synthetic_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {

@@ -9,8 +9,8 @@
 
 #include "robot/error.hpp"
 #include "robot/model.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/support/tiny_cycle.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {

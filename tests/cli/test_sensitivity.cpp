@@ -15,7 +15,7 @@
 #include "reports/history.hpp"
 #include "robot/io/csv_table.hpp"
 #include "sim/uncertainty.hpp"
-#include "tests/controller/stepping_cycle.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
