@@ -24,7 +24,7 @@ WatchedExecution watch_execution(const WalkCycle& cycle, const RobotFactory& fac
   es.seed = spec.seed;
   es.threads = spec.threads;
   es.max_time_s = spec.max_time_s;
-  es.record = "full";
+  es.record = TrialRecording::kFull;
   struct Watched {
     teacher::SeenTrial seen;
     EvaluatedTrial trial;

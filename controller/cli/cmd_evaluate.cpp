@@ -45,7 +45,7 @@ int run_evaluate(const Args& args) {
   spec.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 2147483647L));
   spec.threads = static_cast<int>(args.integer("threads", 1, 256));
   spec.max_time_s = args.positive("max-seconds");
-  spec.record = args.choice("record", {"none", "path", "full"});
+  spec.record = trial_recording_from_string(args.choice("record", {"none", "path", "full"}));
   if (const auto p = args.maybe("perturb")) spec.perturbation = parse_joint_perturbation(*p);
   const std::filesystem::path out = args.str("out");
   const std::filesystem::path db = args.str("db");

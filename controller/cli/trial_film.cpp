@@ -226,7 +226,7 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
   EvaluationSpec spec;
   spec.course_m = evaluation.course_cm / 100.0;
   spec.max_time_s = options.max_time_s;
-  spec.record = "full";
+  spec.record = TrialRecording::kFull;
   auto controller = policy->start(sim.cycle_s());
   EvaluatedTrial trial = run_evaluation_trial(*controller, filmed, spec, recorded.seed);
 

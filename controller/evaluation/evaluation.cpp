@@ -12,12 +12,12 @@
 namespace gaitcoach::controller {
 namespace {
 
-std::vector<std::string> record_columns(const std::string& mode) {
+std::vector<std::string> record_columns(TrialRecording mode) {
   std::vector<std::string> c{"time_s",          "t",
                              "torso_x_m",       "torso_y_m",
                              "torso_z_m",       "torso_roll_rad",
                              "torso_pitch_rad", "torso_yaw_rad"};
-  if (mode == "full") {
+  if (mode == TrialRecording::kFull) {
     for (Joint j : paper_joints()) c.push_back(command_column(j));
     for (Joint j : paper_joints()) c.push_back(position_column(j));
     for (const auto& name : sensor_channel_names()) c.push_back(name);
@@ -32,6 +32,13 @@ std::vector<std::string> record_columns(const std::string& mode) {
 }
 
 }  // namespace
+
+TrialRecording trial_recording_from_string(const std::string& word) {
+  if (word == "none") return TrialRecording::kNone;
+  if (word == "path") return TrialRecording::kPath;
+  if (word == "full") return TrialRecording::kFull;
+  throw InputError("evaluation: record must be none, path or full, not '" + word + "'");
+}
 
 FallDirection fall_direction(const Observation& o) {
   // The torso's z axis in the world, seen in the robot's heading frame.
@@ -48,12 +55,9 @@ FallDirection fall_direction(const Observation& o) {
 EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& robot,
                                     const EvaluationSpec& spec, std::uint64_t seed,
                                     const TrialWatch& watch) {
-  if (spec.record != "none" && spec.record != "path" && spec.record != "full") {
-    throw InputError("evaluation: record must be none, path or full");
-  }
   EvaluatedTrial out;
   out.result.seed = seed;
-  if (spec.record != "none") out.record.columns = record_columns(spec.record);
+  if (spec.record != TrialRecording::kNone) out.record.columns = record_columns(spec.record);
   const Observation start = robot.observe();
   const double course_cm = 100.0 * spec.course_m;
   long cycle = 0;
@@ -79,7 +83,8 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
       out.perturbed_at_s = o.time_s;
     }
     if (!done) robot.write(command);
-    if (spec.record == "full" || (spec.record == "path" && (cycle % 5 == 0 || done))) {
+    if (spec.record == TrialRecording::kFull ||
+        (spec.record == TrialRecording::kPath && (cycle % 5 == 0 || done))) {
       std::vector<double> row{o.time_s,
                               static_cast<double>(controller.cycle_position()),
                               o.torso_position_m.x(),
@@ -88,7 +93,7 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
                               o.torso_roll_rad,
                               o.torso_pitch_rad,
                               o.torso_yaw_rad};
-      if (spec.record == "full") {
+      if (spec.record == TrialRecording::kFull) {
         for (Joint j : paper_joints()) row.push_back(done ? NAN : command.position_rad[j]);
         for (Joint j : paper_joints()) row.push_back(frame.joint_position_rad[j]);
         for (double v : sensor_channels(frame)) row.push_back(v);
@@ -102,7 +107,7 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
           row.push_back(mm);
         }
       }
-      if (!done || spec.record == "path") out.record.rows.push_back(std::move(row));
+      if (!done || spec.record == TrialRecording::kPath) out.record.rows.push_back(std::move(row));
     }
     if (done) break;
     ++cycle;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "controller/cycle/policy.hpp"
@@ -14,6 +15,13 @@
 
 namespace gaitcoach::controller {
 
+// What a trial keeps of its control cycles: nothing; the torso's path (every 5th cycle and the
+// last); or every cycle with the 12 Joints' commands and positions, the sensors, the gate and
+// the correction.
+enum class TrialRecording { kNone, kPath, kFull };
+// "none", "path", "full"; throws InputError on another word.
+TrialRecording trial_recording_from_string(const std::string& word);
+
 // The papers' yardstick: distance walked before falling, over seeded trials.
 struct EvaluationSpec {
   double course_m = 11.3;  // the longest distance of the papers' field
@@ -21,9 +29,7 @@ struct EvaluationSpec {
   std::uint64_t seed = 1;  // trial i runs with seed + i
   int threads = 1;
   double max_time_s = 600.0;  // a trial that neither falls nor finishes stops here
-  // Recording of each trial: "path" keeps the torso's path (every 5th cycle); "full" every
-  // cycle with the 12 Joints' commands and positions and the sensors; "none" nothing.
-  std::string record = "path";
+  TrialRecording record = TrialRecording::kPath;
   // One joint command changed once in every trial (`evaluate --perturb`); none: the commands
   // as the policy gives them.
   std::optional<JointPerturbation> perturbation;

@@ -67,7 +67,7 @@ class ShiftedPlayback : public CycleController {
 TrialResult run_shifted(const WalkCycle& cycle, const NaoKinematics& kinematics,
                         const RobotFactory& factory, EvaluationSpec spec, std::uint64_t seed,
                         const FootCorrection& shift, double start_s, double ramp_s, double hold_s) {
-  spec.record = "none";
+  spec.record = TrialRecording::kNone;
   const auto robot = factory(seed);
   ShiftedPlayback controller(cycle, robot->cycle_s(), kinematics, shift, start_s, ramp_s, hold_s);
   return run_evaluation_trial(controller, *robot, spec, seed).result;

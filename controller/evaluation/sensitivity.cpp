@@ -107,7 +107,7 @@ SensitivityResult run_sensitivity(const WalkPolicy& playback, const SensitivityS
   EvaluationSpec evaluation;
   evaluation.course_m = spec.course_m;
   evaluation.max_time_s = spec.max_time_s;
-  evaluation.record = "none";
+  evaluation.record = TrialRecording::kNone;
   std::optional<WalkTrialSpec> engine = spec.engine;
   if (engine) engine->record = false;
 

@@ -273,7 +273,7 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
     spec.trials = cell.trials;
     spec.seed = cell.seed;
     spec.threads = options.threads;
-    spec.record = "none";
+    spec.record = TrialRecording::kNone;
     const auto start = std::chrono::steady_clock::now();
     try {
       EvaluationRun run = evaluate(*p.policy, p.setup.factory, spec);

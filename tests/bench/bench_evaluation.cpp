@@ -50,7 +50,7 @@ void BM_EvaluateOpenLoopTenTrials(benchmark::State& state) {
   spec.course_m = 11.3;
   spec.seed = 1001;
   spec.threads = 2;
-  spec.record = "path";
+  spec.record = TrialRecording::kPath;
   double simulated_s = 0.0;
   for (auto _ : state) {
     const EvaluationRun run = evaluate(policy, world(), spec);

@@ -321,7 +321,7 @@ class StillRobot : public ObservedRobot {
 TEST(Evaluation, AFullRecordingSaysWhatThePolicyCorrectedEveryCycle) {
   EvaluationSpec spec;
   spec.max_time_s = 1.0;
-  spec.record = "full";
+  spec.record = TrialRecording::kFull;
   ScriptedCorrector corrector;
   StillRobot robot;
   const EvaluatedTrial t = run_evaluation_trial(corrector, robot, spec, 1);
@@ -368,7 +368,7 @@ TEST(Evaluation, CountsTheControlCyclesAndNoCorrectionsForOpenLoop) {
   spec.trials = 1;
   spec.course_m = 0.5;
   spec.max_time_s = 2.0;
-  spec.record = "full";
+  spec.record = TrialRecording::kFull;
   const EvaluationRun run = evaluate(policy, factory, spec);
   const TrialResult& t = run.evaluation.trials.at(0);
   // One recorded row per control cycle the policy ran.

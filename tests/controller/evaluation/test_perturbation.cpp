@@ -66,7 +66,7 @@ Trial run_trial(const std::optional<JointPerturbation>& perturbation) {
   const OpenLoopPolicy policy(testing::tiny_cycle(kCycle_s));
   EvaluationSpec spec;
   spec.course_m = 0.3;  // 3 s at 0.1 m/s
-  spec.record = "full";
+  spec.record = TrialRecording::kFull;
   spec.perturbation = perturbation;
   Trial t;
   RecordingRobot robot(&t.written);
