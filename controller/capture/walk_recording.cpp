@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "controller/cycle/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "robot/io/atomic_write.hpp"
 
@@ -24,8 +25,7 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
   int completed = 0;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& o = outcomes[i];
-    char name[64];
-    std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
+    const std::string name = trial_csv_name(i);
     if (!o.record.columns.empty()) write_csv(dir / name, o.record);
     nlohmann::ordered_json t;
     t["seed"] = o.seed;

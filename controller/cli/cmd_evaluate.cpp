@@ -7,6 +7,7 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
+#include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/policy/policy_factory.hpp"
@@ -77,9 +78,7 @@ int run_evaluate(const Args& args) {
   for (std::size_t i = 0; i < run.trials.size(); ++i) {
     if (run.trials[i].timed_out) ++timed_out;
     if (!run.trials[i].record.columns.empty()) {
-      char name[64];
-      std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
-      write_csv(out / "trials" / name, run.trials[i].record);
+      write_csv(out / "trials" / trial_csv_name(i), run.trials[i].record);
     }
   }
   extra["timed_out"] = timed_out;

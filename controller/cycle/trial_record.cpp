@@ -1,5 +1,7 @@
 #include "controller/cycle/trial_record.hpp"
 
+#include <cstdio>
+
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/uses.hpp"
 
@@ -54,6 +56,12 @@ CsvTable read_trial(const std::filesystem::path& path) {
   CsvTable t = read_csv(path);
   for (const auto& name : trial_columns()) t.column(name);
   return t;
+}
+
+std::string trial_csv_name(std::size_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "trial_%03zu.csv", index);
+  return name;
 }
 
 }  // namespace gaitcoach::controller

@@ -37,4 +37,7 @@ std::string position_column(Joint j);  // "pos_LHipRoll_rad"
 // Reads a recorded trial, checking that every column of trial_columns() is there.
 CsvTable read_trial(const std::filesystem::path& path);
 
+// The file name of trial `index` of a recording or an evaluation: "trial_007.csv".
+std::string trial_csv_name(std::size_t index);
+
 }  // namespace gaitcoach::controller

@@ -7,11 +7,13 @@
 #include "controller/capture/capture.hpp"
 #include "controller/capture/walk_recording.hpp"
 #include "controller/cycle/sensor_smoother.hpp"
+#include "controller/cycle/trial_record.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/train.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/study/run_layout.hpp"
 #include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "reports/evaluation_io.hpp"
@@ -44,7 +46,7 @@ struct Stage {
   History& history;
   nlohmann::ordered_json policies = nlohmann::ordered_json::array();
 
-  std::filesystem::path path(const std::string& relative) const { return options.out / relative; }
+  RunLayout layout{options.out};
 
   // Records one engine's walks and captures its cycle (with the model of its readings' running
   // mean over `smoothing_window` control cycles, when that is above 1).
@@ -58,7 +60,7 @@ struct Stage {
     for (int i = 0; i < options.walk_trials; ++i)
       seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
     const auto outcomes = run_walk_trials(factory, spec, seeds, options.threads);
-    const auto walk_dir = path("walks/" + engine);
+    const auto walk_dir = layout.walks(engine);
     const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes);
     log("walks/" + engine + ": " + std::to_string(summary["completed"].get<int>()) + "/" +
         std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) +
@@ -74,7 +76,7 @@ struct Stage {
     captured.cycle.info["parameters"] = loaded_summary["parameters"];
     captured.cycle.info["trials_used"] = trials.size();
     captured.cycle.info["trials_left_out"] = skipped.size();
-    save_cycle_directory(path("cycles/" + engine), captured.cycle);
+    save_cycle_directory(layout.cycle(engine), captured.cycle);
     log("cycles/" + engine + ": T = " + std::to_string(captured.cycle.cycle.T()) + " from " +
         std::to_string(captured.cycles_averaged) + " cycles (" + captured.method + ")");
     return captured.cycle;
@@ -101,11 +103,9 @@ struct Stage {
     run.evaluation.cycle = cycle_dir;
     run.evaluation.trained_on = trained_on;
     run.evaluation.uncertainty = options.uncertainty;
-    const auto dir = path("evaluations/" + label);
+    const auto dir = layout.evaluation(label);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
-      char name[64];
-      std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
-      write_csv(dir / "trials" / name, run.trials[i].record);
+      write_csv(dir / "trials" / trial_csv_name(i), run.trials[i].record);
     }
     nlohmann::json extra{
         {"label", label}, {"commit", git_commit()}, {"policy_options", policy.describe()}};
@@ -137,7 +137,7 @@ struct Stage {
     p["min_cm"] = s.min_cm;
     p["max_cm"] = s.max_cm;
     p["finished"] = s.finished;
-    p["evaluation"] = "evaluations/" + label;
+    p["evaluation"] = RunLayout::evaluation_relative(label);
     policies.push_back(p);
     std::ostringstream line;
     line << "evaluations/" << label << ": median " << s.median_cm << " cm, " << s.finished << "/"
@@ -153,8 +153,9 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
                                     const std::function<void(const std::string&)>& log) {
   if (options.out.empty()) throw InputError("pipeline: --out is required");
   std::filesystem::create_directories(options.out);
-  History history = History::open(options.db.empty() ? options.out / "gaitcoach.db"
-                                                     : std::filesystem::path(options.db));
+  const RunLayout layout{options.out};
+  History history =
+      History::open(options.db.empty() ? layout.history_db() : std::filesystem::path(options.db));
   Stage stage{options, factory, log, history};
 
   // Phase 1: both engines' walks, both cycles, open-loop playback.
@@ -162,8 +163,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   // The transfer's gate compares S, smoothed over one ZMP walk cycle (below), with the sine
   // walk's readings smoothed the same way: captured with the sine cycle.
   const CycleDirectory sine = stage.record_and_capture("sine", zmp.cycle.T());
-  const std::string zmp_dir = (options.out / "cycles/zmp").string();
-  const std::string sine_dir = (options.out / "cycles/sine").string();
+  const std::string zmp_dir = layout.cycle("zmp").string();
+  const std::string sine_dir = layout.cycle("sine").string();
   stage.evaluate_policy("open-loop", zmp, "zmp-open-loop", "zmp", zmp_dir, "");
   stage.evaluate_policy("open-loop", sine, "sine-open-loop", "sine", sine_dir, "");
 
@@ -176,9 +177,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   advise_spec.threads = options.threads;
   advise_spec.teacher.max_rounds = options.advice_rounds;
   const AdviseResult advice = advise_cycle(zmp.cycle, kinematics, factory, advise_spec, log);
-  std::filesystem::create_directories(options.out / "advice");
-  write_file_atomic(options.out / "advice/advice.json",
-                    to_json(advice, advise_spec).dump(2) + "\n");
+  std::filesystem::create_directories(layout.advice_dir());
+  write_file_atomic(layout.advice(), to_json(advice, advise_spec).dump(2) + "\n");
   CycleDirectory advised;
   advised.cycle = advice.cycle;
   advised.info = zmp.info;
@@ -211,8 +211,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
     log(std::string("cycles/zmp-advised: no model of smoothed readings, S smoothed over ") +
         std::to_string(smoothing_window) + " control cycles: " + e.what());
   }
-  save_cycle_directory(options.out / "cycles/zmp-advised", advised);
-  const std::string advised_dir = (options.out / "cycles/zmp-advised").string();
+  save_cycle_directory(layout.cycle("zmp-advised"), advised);
+  const std::string advised_dir = layout.cycle("zmp-advised").string();
   stage.evaluate_policy("advised", advised, "zmp-advised", "zmp", advised_dir, "");
 
   // Phase 3: real-time corrections on the advised cycle, selection, the learned policies.
@@ -239,10 +239,10 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   teacher::BotTeacher teacher(teacher_options, demo_spec.seed);
   const DemonstrationRecording recording =
       record_demonstrations(advised.cycle, factory, teacher, kinematics, demo_spec);
-  const auto demo_dir = options.out / "demos/zmp";
+  const auto demo_dir = layout.demos("zmp");
   DemoDirectory demo =
       demo_directory(recording, teacher, demo_spec, advised.cycle.timestep_s, advised.cycle.T(),
-                     relative_cycle_dir(demo_dir, options.out / "cycles/zmp-advised"));
+                     relative_cycle_dir(demo_dir, layout.cycle("zmp-advised")));
   demo.info["teacher_watch"] =
       teacher_watch_info(advice.final.seen.trials.size(), advise_spec.seed, tilt);
   demo.info["teacher_watch"]["source"] = "advice/advice.json: the advised cycle's last watch";
@@ -255,20 +255,20 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   teacher::BotJointTeacher joint_teacher(teacher_options, demo_spec.seed);
   const JointDemonstrationRecording joint_recording =
       record_joint_demonstrations(advised.cycle, factory, joint_teacher, demo_spec);
-  const auto joint_demo_dir = options.out / "demos/zmp-joints";
+  const auto joint_demo_dir = layout.demos("zmp-joints");
   DemoDirectory joint_demo = demo_directory(
       joint_recording, joint_teacher, demo_spec, advised.cycle.timestep_s, advised.cycle.T(),
-      relative_cycle_dir(joint_demo_dir, options.out / "cycles/zmp-advised"));
+      relative_cycle_dir(joint_demo_dir, layout.cycle("zmp-advised")));
   joint_demo.info["teacher_watch"] = demo.info["teacher_watch"];
   save_demo_directory(joint_demo_dir, joint_demo);
   log("demos/zmp-joints: " + std::to_string(joint_recording.runs.size()) + " runs, " +
       std::to_string(joint_recording.falls()) + " falls, " +
       std::to_string(joint_recording.demonstrations.size()) + " points");
 
-  const auto policy_dir = options.out / "policies/zmp";
+  const auto policy_dir = layout.policy("zmp");
   const TrainOutcome trained =
-      train_policy(demo, demo_dir, advised, options.out / "cycles/zmp-advised", kinematics,
-                   TrainSpec{}, policy_dir, JointDemoSource{std::move(joint_demo), joint_demo_dir});
+      train_policy(demo, demo_dir, advised, layout.cycle("zmp-advised"), kinematics, TrainSpec{},
+                   policy_dir, JointDemoSource{std::move(joint_demo), joint_demo_dir});
   log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
       std::to_string(trained.selection.total) +
       " demonstration points; the sensor-joint model on the " +
@@ -311,8 +311,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   summary["gaitcoach"] = version();
   summary["commit"] = git_commit();
   summary["policies"] = stage.policies;
-  write_file_atomic(options.out / "summary.json", summary.dump(2) + "\n");
-  log("wrote " + (options.out / "summary.json").string());
+  write_file_atomic(layout.summary(), summary.dump(2) + "\n");
+  log("wrote " + layout.summary().string());
   return summary;
 }
 

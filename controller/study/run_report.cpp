@@ -12,6 +12,7 @@
 #include "controller/cycle/trial_record.hpp"
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/study/run_layout.hpp"
 #include "controller/uses.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/figures.hpp"
@@ -44,12 +45,6 @@ std::string file_safe(const std::string& s) {
   return out;
 }
 
-std::string trial_file(int index) {
-  char name[64];
-  std::snprintf(name, sizeof name, "trial_%03d.csv", index);
-  return name;
-}
-
 // A policy of the run as summary.json lists it, with its evaluation read back.
 struct RunPolicy {
   std::string label;
@@ -62,7 +57,7 @@ struct RunPolicy {
 };
 
 std::vector<RunPolicy> read_policies(const fs::path& run_dir, const nlohmann::json& summary) {
-  const std::string source = (run_dir / "summary.json").string();
+  const std::string source = RunLayout{run_dir}.summary().string();
   if (!summary.is_object() || !summary.contains("policies") || !summary["policies"].is_array()) {
     throw InputError(source + ": missing \"policies\" array");
   }
@@ -90,7 +85,7 @@ std::vector<RunPolicy> read_policies(const fs::path& run_dir, const nlohmann::js
         }
       }
     }
-    const std::string rel = text_of(p, "evaluation", "evaluations/" + rp.label);
+    const std::string rel = text_of(p, "evaluation", RunLayout::evaluation_relative(rp.label));
     rp.evaluation_dir = fs::path(rel).is_absolute() ? fs::path(rel) : run_dir / rel;
     if (!fs::is_regular_file(rp.evaluation_dir / "evaluation.json")) {
       throw InputError(w + ": its evaluation " + (rp.evaluation_dir / "evaluation.json").string() +
@@ -197,14 +192,13 @@ std::string shown_path(const fs::path& p, const fs::path& base) {
 }
 
 fs::path preferred_cycle(const fs::path& run_dir) {
+  const RunLayout layout{run_dir};
   for (const char* name : {"zmp", "sine"}) {
-    if (fs::is_regular_file(run_dir / "cycles" / name / "sensor_model.csv")) {
-      return run_dir / "cycles" / name;
-    }
+    if (fs::is_regular_file(layout.cycle(name) / "sensor_model.csv")) return layout.cycle(name);
   }
-  if (fs::is_directory(run_dir / "cycles")) {
+  if (fs::is_directory(layout.cycles())) {
     std::vector<fs::path> dirs;
-    for (const auto& e : fs::directory_iterator(run_dir / "cycles")) {
+    for (const auto& e : fs::directory_iterator(layout.cycles())) {
       if (fs::is_regular_file(e.path() / "sensor_model.csv")) dirs.push_back(e.path());
     }
     std::sort(dirs.begin(), dirs.end());
@@ -261,7 +255,7 @@ struct WalkSample {
 
 std::optional<WalkSample> stable_walk(const fs::path& run_dir) {
   for (const char* engine : {"zmp", "sine"}) {
-    const fs::path dir = run_dir / "walks" / engine;
+    const fs::path dir = RunLayout{run_dir}.walks(engine);
     for (const auto& t : walk_trials(dir)) {
       if (!t.completed || t.fell) continue;
       return WalkSample{read_trial(t.file), t, dir};
@@ -390,9 +384,10 @@ void distance(ReportBuilder& b, const std::vector<RunPolicy>& policies) {
 
 void hip_roll(ReportBuilder& b) {
   bool any = false;
-  if (fs::is_directory(b.run() / "cycles")) {
+  const RunLayout layout{b.run()};
+  if (fs::is_directory(layout.cycles())) {
     std::vector<fs::path> advised;
-    for (const auto& e : fs::directory_iterator(b.run() / "cycles")) {
+    for (const auto& e : fs::directory_iterator(layout.cycles())) {
       const std::string name = e.path().filename().string();
       const std::string suffix = "-advised";
       if (name.size() > suffix.size() &&
@@ -403,7 +398,7 @@ void hip_roll(ReportBuilder& b) {
     std::sort(advised.begin(), advised.end());
     for (const auto& a : advised) {
       const std::string name = a.filename().string();
-      const fs::path initial = b.run() / "cycles" / name.substr(0, name.size() - 8);
+      const fs::path initial = layout.cycle(name.substr(0, name.size() - 8));
       if (!fs::is_directory(initial)) continue;
       const CycleDirectory ci = load_cycle_directory(initial);
       const CycleDirectory ca = load_cycle_directory(a);
@@ -432,18 +427,19 @@ void hip_roll(ReportBuilder& b) {
 }
 
 int cycle_length_for_demos(const fs::path& run_dir, const CsvTable& demos) {
-  const fs::path demo_json = run_dir / "demos" / "zmp" / "demo.json";
+  const RunLayout layout{run_dir};
+  const fs::path demo_json = layout.demos("zmp") / "demo.json";
   std::vector<fs::path> candidates;
   if (fs::is_regular_file(demo_json)) {
     const nlohmann::json j = read_json_file(demo_json);
     const std::string c = text_of(j, "cycle_dir");
     if (!c.empty()) {
-      candidates.push_back(fs::path(c).is_absolute() ? fs::path(c) : run_dir / "demos" / "zmp" / c);
+      candidates.push_back(fs::path(c).is_absolute() ? fs::path(c) : layout.demos("zmp") / c);
       candidates.push_back(c);
     }
   }
-  candidates.push_back(run_dir / "cycles" / "zmp-advised");
-  candidates.push_back(run_dir / "cycles" / "zmp");
+  candidates.push_back(layout.cycle("zmp-advised"));
+  candidates.push_back(layout.cycle("zmp"));
   for (const auto& c : candidates) {
     if (fs::is_regular_file(c / "cycle.json")) {
       const nlohmann::json j = read_json_file(c / "cycle.json");
@@ -456,7 +452,7 @@ int cycle_length_for_demos(const fs::path& run_dir, const CsvTable& demos) {
 }
 
 void demonstrations(ReportBuilder& b) {
-  const fs::path file = b.run() / "demos" / "zmp" / "demonstrations.csv";
+  const fs::path file = RunLayout{b.run()}.demos("zmp") / "demonstrations.csv";
   if (!fs::is_regular_file(file)) {
     b.note("Demonstration set: the run has no demos/zmp/demonstrations.csv yet.");
     return;
@@ -490,7 +486,7 @@ void demonstrations(ReportBuilder& b) {
 }
 
 void advice_rounds(ReportBuilder& b, double course_cm) {
-  const fs::path file = b.run() / "advice" / "advice.json";
+  const fs::path file = RunLayout{b.run()}.advice();
   if (!fs::is_regular_file(file)) {
     b.note("Advice rounds: the run has no advice/advice.json yet.");
     return;
@@ -542,7 +538,7 @@ void torso_paths(ReportBuilder& b, const std::vector<RunPolicy>& policies) {
   for (const auto& p : policies) {
     std::vector<TorsoPath> paths;
     for (std::size_t i = 0; i < p.evaluation.trials.size(); ++i) {
-      const fs::path file = p.evaluation_dir / "trials" / trial_file(static_cast<int>(i));
+      const fs::path file = p.evaluation_dir / "trials" / trial_csv_name(i);
       if (!fs::is_regular_file(file)) continue;
       const CsvTable t = read_csv(file, true);
       const auto time = t.column_values("time_s");
@@ -679,7 +675,7 @@ std::optional<FallRecord> recorded_fall(const fs::path& run_dir,
   for (const auto& p : policies) {
     for (std::size_t i = 0; i < p.evaluation.trials.size(); ++i) {
       if (!p.evaluation.trials[i].fell) continue;
-      const fs::path file = p.evaluation_dir / "trials" / trial_file(static_cast<int>(i));
+      const fs::path file = p.evaluation_dir / "trials" / trial_csv_name(i);
       if (!fs::is_regular_file(file)) continue;
       CsvTable t = read_csv(file, true);
       if (has_accelerometer(t)) {
@@ -688,7 +684,7 @@ std::optional<FallRecord> recorded_fall(const fs::path& run_dir,
     }
   }
   for (const char* engine : {"zmp", "sine"}) {
-    for (const auto& w : walk_trials(run_dir / "walks" / engine)) {
+    for (const auto& w : walk_trials(RunLayout{run_dir}.walks(engine))) {
       if (w.fell) {
         return FallRecord{read_trial(w.file), "the walk recording " + shown_path(w.file, run_dir)};
       }
@@ -742,7 +738,8 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   if (!fs::is_directory(run_dir)) {
     throw InputError("run folder '" + run_dir.string() + "' does not exist");
   }
-  if (!fs::is_regular_file(run_dir / "summary.json")) {
+  const RunLayout layout{run_dir};
+  if (!fs::is_regular_file(layout.summary())) {
     throw InputError("run folder '" + run_dir.string() +
                      "' has no summary.json (not a `gaitcoach pipeline` run?)");
   }
@@ -750,7 +747,7 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
       !(options.joint_window_s > 0.0) || !std::isfinite(options.joint_window_s)) {
     throw InputError("report: the window of the time-series figures must be positive");
   }
-  const nlohmann::json summary = read_json_file(run_dir / "summary.json");
+  const nlohmann::json summary = read_json_file(layout.summary());
   const std::vector<RunPolicy> policies = read_policies(run_dir, summary);
   const double course_cm = summary.value("course_cm", policies.front().evaluation.course_cm);
 
