@@ -30,10 +30,13 @@ test: build odr-check
 
 # The One Definition Rule check (docs/architecture.md): the binary and the test programs linked
 # with -flto and -Werror=odr, unoptimised, in their own build directory; a type or function that
-# two rooms define differently fails the link.
+# two translation units define differently fails the link. By default only the binary, which
+# links every room's library; ODR_TARGETS="gaitcoach test_controller test_cli ..." adds the test
+# programs (each one more whole-program link, and their own compilation).
+ODR_TARGETS ?= gaitcoach
 odr-check: deps
 	cmake -S . -B $(ODR_DIR) -DCMAKE_BUILD_TYPE=None -DGAITCOACH_ODR_CHECK=ON
-	cmake --build $(ODR_DIR) -j $(JOBS)
+	cmake --build $(ODR_DIR) -j $(JOBS) --target $(ODR_TARGETS)
 
 # Everything built with AddressSanitizer (and LeakSanitizer) and UndefinedBehaviorSanitizer in its
 # own build directory, then every test. Any report aborts the process, so the test fails. The
