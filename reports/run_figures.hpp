@@ -5,8 +5,9 @@
 #include <vector>
 
 #include "reports/figures.hpp"
+#include "reports/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::reports {
 
 // The figures of a pipeline run beyond the distance box plot and the sensor model (figures.hpp),
 // composed from the same primitives over plain data. Each returns the drawing and the CSV of
@@ -63,7 +64,7 @@ FigureData demonstration_figure(const DemonstrationPoints& points, const std::st
 // The advice rounds of phase 2: the median distance of each round, the advice tried beside its
 // point, kept advice as filled circles joined by the walk's progress, rejected as crosses.
 // CSV: round,operator,value,unit,median_cm,kept.
-struct AdviceRound {
+struct AdviceRoundPoint {
   int round = 0;
   std::string op;  // "ScaleSwing"; empty for the initial cycle
   double value = 0.0;
@@ -71,8 +72,8 @@ struct AdviceRound {
   double median_cm = 0.0;
   bool kept = false;
 };
-FigureData advice_rounds_figure(const std::vector<AdviceRound>& rounds, const std::string& title,
-                                double course_cm = 0.0);
+FigureData advice_rounds_figure(const std::vector<AdviceRoundPoint>& rounds,
+                                const std::string& title, double course_cm = 0.0);
 
 // Per trial of one evaluation, the torso's path on the floor (forward along the course against
 // lateral), all trials overlaid in the policy's colour; a fall point as a cross labelled with the
@@ -89,4 +90,4 @@ struct TorsoPath {
 FigureData torso_path_figure(const std::string& policy, const std::vector<TorsoPath>& paths,
                              double course_cm, const std::string& title);
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::reports

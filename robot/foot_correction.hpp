@@ -2,7 +2,10 @@
 
 #include <array>
 
-namespace gaitcoach {
+#include "robot/joints.hpp"
+#include "robot/kinematics.hpp"
+
+namespace gaitcoach::robot {
 
 // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}: displacements of the feet along the torso's X
 // and Y, in millimetres, as the teacher's Wiimote gives them and a learned policy returns them.
@@ -21,4 +24,12 @@ struct FootCorrection {
   }
 };
 
-}  // namespace gaitcoach
+// Section 2.5 of the RoboCup paper: forward kinematics of the commanded legs, the feet moved by
+// the correction, inverse kinematics back to joint commands (HipYawPitch held at its commanded
+// value, the papers' simplification). Joints other than the legs pass through unchanged.
+// Targets beyond the legs' reach are met as closely as the joint limits allow.
+JointArray<double> apply_foot_correction(const NaoKinematics& kinematics,
+                                         const JointArray<double>& joints,
+                                         const FootCorrection& correction);
+
+}  // namespace gaitcoach::robot

@@ -2,7 +2,9 @@
 
 #include <array>
 
-namespace gaitcoach {
+#include "robot/joints.hpp"
+
+namespace gaitcoach::robot {
 
 // The AAMAS paper's corrections: angle offsets in radians added to the hip roll and hip pitch
 // commands of each leg, as a teacher gives them with the handles (the Nunchuk bends the left
@@ -24,4 +26,9 @@ struct HipCorrection {
   }
 };
 
-}  // namespace gaitcoach
+// The AAMAS paper's joint corrections: the offsets added to the hip roll and hip pitch
+// commands, the results clamped to those joints' limits. Other joints pass through unchanged.
+JointArray<double> apply_hip_correction(const JointArray<double>& joints,
+                                        const HipCorrection& correction);
+
+}  // namespace gaitcoach::robot

@@ -1,6 +1,9 @@
 #include "sim/random_streams.hpp"
 
-namespace gaitcoach {
+#include "robot/io/fnv1a.hpp"
+#include "sim/uses.hpp"
+
+namespace gaitcoach::sim {
 namespace {
 
 // SplitMix64's finaliser: nearby inputs (seeds 1, 2, 3 ...) give unrelated outputs.
@@ -11,19 +14,10 @@ std::uint64_t mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-std::uint64_t fnv1a(std::string_view text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 }  // namespace
 
 std::mt19937_64 source_stream(std::uint64_t seed, std::string_view source) {
   return std::mt19937_64(mix(mix(seed) ^ fnv1a(source)));
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

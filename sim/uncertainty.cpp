@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "robot/io/json_file.hpp"
+#include "sim/uses.hpp"
 
-namespace gaitcoach {
+namespace gaitcoach::sim {
 namespace {
 
 // One parameter: where it lives in the JSON and in the struct, and its range.
@@ -167,12 +169,7 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
   if (spec == "default") return UncertaintyConfig::defaults();
   if (spec == "none") return UncertaintyConfig::none();
   const std::string text = read_text(spec);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(spec + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json doc = parse_json(text, spec);
   if (!doc.is_object())
     throw InputError(spec + ": expected a JSON object of uncertainty parameters");
 
@@ -261,4 +258,4 @@ std::string uncertainty_show_json(const UncertaintyConfig& config, const SimConf
   return j.dump(2);
 }
 
-}  // namespace gaitcoach
+}  // namespace gaitcoach::sim

@@ -3,8 +3,9 @@
 #include <exception>
 #include <iostream>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
+#include "controller/cli/uses.hpp"
+#include "controller/study/build_info.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::cli {

@@ -3,13 +3,15 @@
 #include <cmath>
 #include <iostream>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
-#include "controller/evaluation.hpp"
-#include "controller/parallel.hpp"
-#include "controller/policy_factory.hpp"
+#include "controller/cli/uses.hpp"
+#include "controller/cycle/trial_record.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/study/build_info.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"
@@ -44,7 +46,7 @@ int run_evaluate(const Args& args) {
   spec.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 2147483647L));
   spec.threads = static_cast<int>(args.integer("threads", 1, 256));
   spec.max_time_s = args.positive("max-seconds");
-  spec.record = args.choice("record", {"none", "path", "full"});
+  spec.record = trial_recording_from_string(args.choice("record", {"none", "path", "full"}));
   if (const auto p = args.maybe("perturb")) spec.perturbation = parse_joint_perturbation(*p);
   const std::filesystem::path out = args.str("out");
   const std::filesystem::path db = args.str("db");
@@ -76,9 +78,7 @@ int run_evaluate(const Args& args) {
   for (std::size_t i = 0; i < run.trials.size(); ++i) {
     if (run.trials[i].timed_out) ++timed_out;
     if (!run.trials[i].record.columns.empty()) {
-      char name[64];
-      std::snprintf(name, sizeof name, "trial_%03zu.csv", i);
-      write_csv(out / "trials" / name, run.trials[i].record);
+      write_csv(out / "trials" / trial_csv_name(i), run.trials[i].record);
     }
   }
   extra["timed_out"] = timed_out;

@@ -5,20 +5,21 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "controller/build_info.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uncertainty_spec.hpp"
-#include "controller/parallel.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/sensitivity.hpp"
+#include "controller/cli/uses.hpp"
+#include "controller/evaluation/parallel.hpp"
+#include "controller/evaluation/sensitivity.hpp"
+#include "controller/policy/policy_factory.hpp"
+#include "controller/study/build_info.hpp"
 #include "controller/walk/walk_engine.hpp"
-#include "reports/atomic_write.hpp"
-#include "reports/csv.hpp"
 #include "reports/history.hpp"
-#include "reports/staging_dir.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/staging_dir.hpp"
 #include "sim/uncertainty.hpp"
 
 namespace gaitcoach::cli {

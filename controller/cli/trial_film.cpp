@@ -6,9 +6,10 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "controller/evaluation.hpp"
-#include "controller/policy_factory.hpp"
-#include "controller/walk_cycle.hpp"
+#include "controller/cli/uses.hpp"
+#include "controller/cycle/walk_cycle.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/policy/policy_factory.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "sim/sim_robot.hpp"
@@ -225,7 +226,7 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
   EvaluationSpec spec;
   spec.course_m = evaluation.course_cm / 100.0;
   spec.max_time_s = options.max_time_s;
-  spec.record = "full";
+  spec.record = TrialRecording::kFull;
   auto controller = policy->start(sim.cycle_s());
   EvaluatedTrial trial = run_evaluation_trial(*controller, filmed, spec, recorded.seed);
 

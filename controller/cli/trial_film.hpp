@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "controller/run_report.hpp"
+#include "controller/cli/uses.hpp"
+#include "controller/study/run_report.hpp"
 #include "reports/filmstrip.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_config.hpp"

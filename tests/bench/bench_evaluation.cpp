@@ -6,12 +6,13 @@
 
 #include <memory>
 
-#include "controller/capture.hpp"
-#include "controller/evaluation.hpp"
-#include "controller/playback.hpp"
-#include "controller/walk_trials.hpp"
+#include "controller/capture/capture.hpp"
+#include "controller/capture/walk_trials.hpp"
+#include "controller/evaluation/evaluation.hpp"
+#include "controller/playback/playback.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
@@ -49,7 +50,7 @@ void BM_EvaluateOpenLoopTenTrials(benchmark::State& state) {
   spec.course_m = 11.3;
   spec.seed = 1001;
   spec.threads = 2;
-  spec.record = "path";
+  spec.record = TrialRecording::kPath;
   double simulated_s = 0.0;
   for (auto _ : state) {
     const EvaluationRun run = evaluate(policy, world(), spec);

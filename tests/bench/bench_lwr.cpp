@@ -6,7 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "controller/lwr_policy.hpp"
+#include "controller/policy/lwr_policy.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {

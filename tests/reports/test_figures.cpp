@@ -13,9 +13,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "reports/atomic_write.hpp"
+#include "reports/png_write.hpp"
 #include "robot/error.hpp"
+#include "robot/io/atomic_write.hpp"
 #include "tests/support/test_support.hpp"
+#include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
