@@ -16,6 +16,11 @@ find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
 # Debian ships single- and double-precision Bullet side by side; we want the float64 build.
 find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
+# The second physics engine (issue 23): Debian's MuJoCo 2.2.2. Its CMake package names
+# /usr/include/libqhull_r/, which the package does not install, as an include directory, so
+# CMake rejects the imported target: the library and header are found directly instead.
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(msgpack REQUIRED CONFIG NAMES msgpack msgpackc-cxx PATHS /usr/lib/x86_64-linux-gnu/cmake/msgpackc-cxx)
 find_package(nlohmann_json 3 REQUIRED)

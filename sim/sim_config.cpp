@@ -29,4 +29,15 @@ SoleContact parse_sole_contact(const std::string& name, const std::string& where
                    "' (expected pads, multipoint, box-floor, corners or legacy)");
 }
 
+const char* physics_name(Physics physics) {
+  return physics == Physics::kMujoco ? "mujoco" : "bullet";
+}
+
+Physics parse_physics(const std::string& name, const std::string& where) {
+  for (Physics p : {Physics::kBullet, Physics::kMujoco}) {
+    if (name == physics_name(p)) return p;
+  }
+  throw InputError(where + ": unknown physics engine '" + name + "' (expected bullet or mujoco)");
+}
+
 }  // namespace gaitcoach

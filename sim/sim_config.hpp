@@ -92,7 +92,14 @@ struct SensorNoiseConfig {
   int encoder_bits = 12;
 };
 
+// Which physics engine moves the simulated Nao (docs/simulation.md: where the two differ).
+enum class Physics { kBullet, kMujoco };
+const char* physics_name(Physics physics);
+// Throws InputError naming `where` for an unknown name.
+Physics parse_physics(const std::string& name, const std::string& where);
+
 struct SimConfig {
+  Physics physics = Physics::kBullet;
   double physics_dt_s = 0.001;
   double control_dt_s = 0.020;  // ALMotion; 0.010 (DCM) and 0.012 (LoLA) also work
   int solver_iterations = 10;

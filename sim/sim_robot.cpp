@@ -27,6 +27,8 @@
 #include "sim/push_schedule.hpp"
 #include "sim/random_streams.hpp"
 #include "sim/servo_error.hpp"
+#include "sim/servo_law.hpp"
+#include "sim/sole_geometry.hpp"
 #include "sim/uncertainty.hpp"
 
 namespace gaitcoach {
@@ -86,28 +88,6 @@ class FloorFrictionWorld : public btMultiBodyDynamicsWorld {
   }
 };
 
-// The motor side of a gear train with play: the motor turns freely across the gap and drives
-// the joint only while it presses on one of the gap's faces.
-struct DriveState {
-  double motor_rad = 0.0;  // the motor's position, in joint units
-  double motor_radps = 0.0;
-  int side = 0;  // +1 / -1: pressing the joint forward / back; 0: crossing the gap
-};
-
-struct ServoParams {
-  double kp = 0.0;
-  double kd = 0.0;
-  double stall_torque_nm = 0.0;
-  double no_load_speed_radps = 0.0;
-  double friction_nm_per_radps = 0.0;  // gear train viscous loss, present at any stiffness
-  double motor_inertia_kgm2 = 0.0;     // the rotor's inertia through the gears (the armature)
-};
-
-bool is_roll_group(Joint j) {
-  return j == LHipYawPitch || j == RHipYawPitch || j == LHipRoll || j == RHipRoll ||
-         j == LAnkleRoll || j == RAnkleRoll;
-}
-
 }  // namespace
 
 struct SimRobot::Impl {
@@ -135,6 +115,7 @@ struct SimRobot::Impl {
   JointArray<int> link_of_joint{};
   JointArray<ServoParams> servo{};
   JointArray<DriveState> drive{};
+  JointArray<double> last_torque{};  // what the servo law gave each joint at the last step
   JointCommand active{};
   std::vector<JointCommand> pending;
   JointCommand last_written{};
@@ -232,15 +213,7 @@ SimRobot::Impl::~Impl() {
 
 void SimRobot::Impl::build(const RobotModel& model) {
   const ServoConfig& sc = config.servo;
-  JointArray<double> armature{};
-  for (const auto& info : joint_table()) {
-    const Joint j = info.joint;
-    if (is_leg_joint(j)) {
-      armature[j] = is_roll_group(j) ? sc.leg_armature_kgm2_roll : sc.leg_armature_kgm2_pitch;
-    } else {
-      armature[j] = sc.arm_armature_kgm2;
-    }
-  }
+  const JointArray<double> armature = servo_armature(sc);
   {
     auto mass_rng = source_stream(config.seed, "mass");
     const UncertaintyConfig& u = config.uncertainty;
@@ -385,22 +358,8 @@ void SimRobot::Impl::build(const RobotModel& model) {
     world->addMultiBodyConstraint(limit.get());
     constraints.push_back(std::move(limit));
 
-    ServoParams& p = servo[j];
     const double inertia = art.bodies[static_cast<std::size_t>(b)].effective_inertia_kgm2;
-    if (is_leg_joint(j)) {
-      p.kp = sc.leg_kp_nm_per_rad;
-      // NAO6 datasheet: 65 mN·m stall through 201.3 (roll group) or 130.85 (pitch group).
-      p.stall_torque_nm = sc.torque_scale * (is_roll_group(j) ? 13.1 : 8.5);
-      p.no_load_speed_radps = is_roll_group(j) ? 4.53 : 6.96;
-    } else {
-      p.kp = (j == HeadYaw || j == HeadPitch) ? sc.head_kp_nm_per_rad : sc.arm_kp_nm_per_rad;
-      p.stall_torque_nm = info.urdf_effort_nm;
-      p.no_load_speed_radps = info.urdf_velocity_radps;
-    }
-    p.kp *= servo_error.kp_factor[j];
-    p.motor_inertia_kgm2 = std::max(armature[j], 1e-5);
-    p.kd = 2.0 * sc.damping_ratio * std::sqrt(p.kp * inertia);
-    p.friction_nm_per_radps = 0.01;
+    servo[j] = servo_params(j, sc, inertia, servo_error.kp_factor[j], armature[j]);
   }
   if (art.mimic_follower_body > 0 && art.mimic_leader_body > 0) {
     auto gear = std::make_unique<CoupledHipConstraint>(
@@ -425,76 +384,26 @@ void SimRobot::Impl::build(const RobotModel& model) {
 }
 
 void SimRobot::Impl::locate_feet(const RobotModel& model) {
-  const char* soles[2] = {"l_sole", "r_sole"};
-  const char* prefixes[2] = {"L", "R"};
   for (int f = 0; f < 2; ++f) {
-    const auto ankle = art.locate(fsr_foot_link[f]);
-    foot_body[f] = ankle.first;
-    ankle_in_body[f] = ankle.second;
-    sole_in_body[f] = art.locate(soles[f]).second;
-    const double sole_z = (ankle_in_body[f].inverse() * sole_in_body[f]).translation().z();
-    // The FSRs, from the model's FSR frames where it has them (published defaults).
-    const Eigen::Isometry3d ankle0 = model.link_pose(fsr_foot_link[f]);
-    auto fsr_xy = [&](const std::string& corner, double dx, double dy) {
-      const std::string name = std::string(prefixes[f]) + "Fsr" + corner + "_frame";
-      if (!model.find_link(name)) return Eigen::Vector2d(dx, dy);
-      const Eigen::Vector3d p = ankle0.inverse() * model.link_pose(name).translation();
-      return Eigen::Vector2d(p.x(), p.y());
-    };
-    const double side = f == 0 ? 1.0 : -1.0;
-    const Eigen::Vector2d fl = fsr_xy("FL", 0.07025, side > 0 ? 0.0299 : 0.0231);
-    const Eigen::Vector2d fr = fsr_xy("FR", 0.07025, side > 0 ? -0.0231 : -0.0299);
-    const Eigen::Vector2d rl = fsr_xy("RL", -0.03025, side > 0 ? 0.0299 : 0.0191);
-    const Eigen::Vector2d rr = fsr_xy("RR", -0.02965, side > 0 ? -0.0191 : -0.0299);
-    fsr_rect[static_cast<std::size_t>(f)] = {0.5 * (rl.x() + rr.x()), 0.5 * (fl.x() + fr.x()),
-                                             0.5 * (fr.y() + rr.y()), 0.5 * (fl.y() + rl.y())};
+    const FootGeometry g = locate_foot(art, model, f);
+    foot_body[f] = g.body;
+    ankle_in_body[f] = g.ankle_in_body;
+    sole_in_body[f] = g.sole_in_body;
+    fsr_rect[static_cast<std::size_t>(f)] = g.fsr_rect;
     const std::size_t o = static_cast<std::size_t>(4 * f);
-    fsr_in_ankle[o + LFsrFL] = Eigen::Vector3d(fl.x(), fl.y(), sole_z);
-    fsr_in_ankle[o + LFsrFR] = Eigen::Vector3d(fr.x(), fr.y(), sole_z);
-    fsr_in_ankle[o + LFsrRL] = Eigen::Vector3d(rl.x(), rl.y(), sole_z);
-    fsr_in_ankle[o + LFsrRR] = Eigen::Vector3d(rr.x(), rr.y(), sole_z);
+    for (std::size_t k = 0; k < 4; ++k) fsr_in_ankle[o + k] = g.fsr_in_ankle[k];
   }
 }
 
-// A foot's collision shapes in its body frame. With pads, the model's shapes are raised by the
-// edge clearance (a box keeps its top and loses that much height) and a grid of spheres over the
-// FSR rectangle is added, their lowest points on the sole plane.
+// A foot's collision shapes in its body frame (sole_geometry.hpp).
 std::vector<CollisionShape> SimRobot::Impl::foot_shapes(
     int foot, const std::vector<CollisionShape>& shapes) const {
-  const SoleConfig& sole = config.sole;
-  if (sole.contact != SoleContact::kPads) return shapes;
-  const Eigen::Isometry3d& ankle = ankle_in_body[static_cast<std::size_t>(foot)];
-  const Eigen::Vector3d up_in_body = ankle.linear() * Eigen::Vector3d::UnitZ();
-  const double c = sole.edge_clearance_m;
-  std::vector<CollisionShape> out;
-  for (CollisionShape s : shapes) {
-    if (s.kind == CollisionShape::Kind::kBox) {
-      s.box_size_m.z() = std::max(1e-3, s.box_size_m.z() - c);
-      s.origin.pretranslate(0.5 * c * up_in_body);
-    } else {
-      s.origin.pretranslate(c * up_in_body);
-    }
-    out.push_back(std::move(s));
-  }
-  const auto& rect = fsr_rect[static_cast<std::size_t>(foot)];
-  const double sole_z =
-      (ankle.inverse() * sole_in_body[static_cast<std::size_t>(foot)]).translation().z();
-  auto at = [](double lo, double hi, int k, int n) {
-    return n <= 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * k / (n - 1);
-  };
-  for (int i = 0; i < sole.pad_rows; ++i) {
-    for (int j = 0; j < sole.pad_columns; ++j) {
-      CollisionShape pad;
-      pad.kind = CollisionShape::Kind::kSphere;
-      pad.radius_m = sole.pad_radius_m;
-      pad.origin = Eigen::Isometry3d::Identity();
-      pad.origin.translation() = ankle * Eigen::Vector3d(at(rect[0], rect[1], i, sole.pad_rows),
-                                                         at(rect[2], rect[3], j, sole.pad_columns),
-                                                         sole_z + sole.pad_radius_m);
-      out.push_back(std::move(pad));
-    }
-  }
-  return out;
+  FootGeometry g;
+  g.body = foot_body[foot];
+  g.ankle_in_body = ankle_in_body[foot];
+  g.sole_in_body = sole_in_body[foot];
+  g.fsr_rect = fsr_rect[static_cast<std::size_t>(foot)];
+  return sole_shapes(config.sole, g, shapes);
 }
 
 Eigen::Isometry3d SimRobot::Impl::body_world(int b) const {
@@ -524,42 +433,10 @@ void SimRobot::Impl::apply_servo_torques() {
     if (link < 0) continue;
     const double q = body->getJointPos(link);
     const double qd = body->getJointVel(link);
-    const ServoParams& p = servo[j];
-    double tau = -p.friction_nm_per_radps * qd;
-    if (j != RHipYawPitch) {  // driven through the gear constraint by LHipYawPitch's motor
-      // The Nao's magnetic encoders sit on the joint's axis, so the servo closes its loop on
-      // the joint itself (offset by the calibration error), on the far side of the gear play.
-      const double measured = q + servo_error.encoder_offset_rad[j];
-      const double stiffness = std::clamp(active.stiffness[j], 0.0, 1.0);
-      const double pd = p.kp * (active.position_rad[j] - measured) - p.kd * qd;
-      const double b = servo_error.backlash_rad[j];
-      DriveState& d = drive[j];
-      // The motor's torque-speed line: less torque the faster it already turns that way.
-      const double speed = b > 0 && d.side == 0 ? d.motor_radps : qd;
-      double cap = stiffness * p.stall_torque_nm;
-      if (pd * speed > 0) cap *= std::max(0.0, 1.0 - std::abs(speed) / p.no_load_speed_radps);
-      const double motor_nm = std::clamp(pd, -cap, cap);
-      if (b <= 0) {
-        tau += motor_nm;
-      } else if (d.side != 0 && motor_nm * d.side >= 0) {
-        // Pressing on a face of the gap: the gear train is one body with the joint.
-        tau += motor_nm;
-        d.motor_rad = q + d.side * b;
-        d.motor_radps = qd;
-      } else {
-        // Pulling away from the face, or crossing: the rotor turns on its own until it meets
-        // a face, and the joint feels only the gear train's friction meanwhile.
-        d.side = 0;
-        d.motor_radps += motor_nm / p.motor_inertia_kgm2 * dt;
-        d.motor_rad += d.motor_radps * dt;
-        const double gap = d.motor_rad - q;
-        if (gap >= b || gap <= -b) {
-          d.side = gap > 0 ? 1 : -1;
-          d.motor_rad = q + d.side * b;
-          d.motor_radps = qd;
-        }
-      }
-    }
+    const double tau = servo_torque(servo[j], active.position_rad[j], active.stiffness[j], q, qd,
+                                    servo_error.encoder_offset_rad[j], servo_error.backlash_rad[j],
+                                    drive[j], dt, j != RHipYawPitch);
+    last_torque[j] = tau;
     body->addJointTorque(link, tau);
   }
 }
@@ -844,6 +721,10 @@ Eigen::Vector3d SimRobot::com_world_m() const {
 
 long SimRobot::physics_steps() const {
   return impl_->steps;
+}
+
+double SimRobot::servo_torque_nm(Joint joint) const {
+  return impl_->last_torque[joint];
 }
 
 std::uint64_t SimRobot::state_hash() const {

@@ -10,30 +10,13 @@
 #include "robot/model.hpp"
 #include "robot/observation.hpp"
 #include "sim/sim_config.hpp"
+#include "sim/simulated_robot.hpp"
 
 namespace gaitcoach {
 
-// The simulation's ground truth: what a person watching the robot sees.
-using GroundTruth = Observation;
-
-// A pose of every simulated body, for rendering a trial.
-struct BodyPose {
-  std::string link;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-};
-
-// What the floor does to one foot over the last control cycle: ground truth, not a sensor.
-struct FootContact {
-  int points = 0;        // contact points pressing on the floor at the last physics step
-  double force_n = 0.0;  // the floor's normal force, averaged over the cycle
-  // The centre of pressure on the floor (world x, y), averaged over the cycle; NaN without
-  // contact.
-  Eigen::Vector2d cop_world_m = Eigen::Vector2d::Constant(std::nan(""));
-};
-
 // The Bullet Nao. Implements RobotInterface: read() advances the world by one control cycle
 // (after the first call) and returns the sensor frame; write() queues the command.
-class SimRobot : public ObservedRobot {
+class SimRobot : public SimulatedRobot {
  public:
   SimRobot(const RobotModel& model, const SimConfig& config);
   ~SimRobot() override;
@@ -46,23 +29,23 @@ class SimRobot : public ObservedRobot {
 
   // Puts the robot at rest in the given joint posture with both soles on the floor, torso
   // upright above the origin. Called by the constructor with the default standing posture.
-  void reset_posture(const JointArray<double>& posture_rad);
+  void reset_posture(const JointArray<double>& posture_rad) override;
 
-  GroundTruth ground_truth() const;
-  Observation observe() const override { return ground_truth(); }
-  std::vector<BodyPose> body_poses() const;
-  double total_mass_kg() const;
+  GroundTruth ground_truth() const override;
+  std::vector<BodyPose> body_poses() const override;
+  double total_mass_kg() const override;
   // Left and right foot.
-  std::array<FootContact, 2> foot_contacts() const;
+  std::array<FootContact, 2> foot_contacts() const override;
   // Each FSR's point on its sole in the world, in LoLA's order.
-  std::array<Eigen::Vector3d, kFsrCount> fsr_world_m() const;
+  std::array<Eigen::Vector3d, kFsrCount> fsr_world_m() const override;
   // Left and right sole frames (on the sole plane under the ankle) in the world.
-  std::array<Eigen::Isometry3d, 2> sole_poses_world() const;
+  std::array<Eigen::Isometry3d, 2> sole_poses_world() const override;
   // The whole robot's centre of mass in the world.
-  Eigen::Vector3d com_world_m() const;
-  long physics_steps() const;
+  Eigen::Vector3d com_world_m() const override;
+  long physics_steps() const override;
+  double servo_torque_nm(Joint joint) const override;
   // A hash of the full simulation state, for determinism checks.
-  std::uint64_t state_hash() const;
+  std::uint64_t state_hash() const override;
 
   // The default standing posture: slightly bent knees, arms at the sides.
   static JointArray<double> standing_posture();

@@ -92,7 +92,7 @@ int run_demonstrate(const Args& args) {
   const RobotFactory factory = [&](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
     SimConfig c = config;
     c.seed = seed;
-    return std::make_unique<SimRobot>(model, c);
+    return make_sim_robot(model, c);
   };
   // Seen by a person (--view, --pace wall), the sessions' robots; the watch is not shown.
   std::unique_ptr<LiveView> view = open_live_view(args, model);

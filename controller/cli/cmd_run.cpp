@@ -44,7 +44,7 @@ RunRobot sim_robot(const Args& args) {
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
   RunRobot r;
-  auto sim = std::make_unique<SimRobot>(model, config);
+  auto sim = make_sim_robot(model, config);
   // As on the real robot, stiffness ramps up from 0: a robot standing at stiffness 0 falls, one
   // sitting in the crouch stays put until its legs are stiff enough to stand up.
   if (args.choice("start", {"crouch", "stand"}) == "crouch") sim->reset_posture(crouch_posture());

@@ -34,7 +34,8 @@ int run_sim_robot(const Args& args) {
     std::cerr << "sim-robot: note: --control-dt " << config.control_dt_s
               << " s is not LoLA's 12 ms; a LoLA client times frames at 12 ms regardless\n";
   }
-  SimRobot robot(model, config);
+  const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(model, config);
+  SimulatedRobot& robot = *robot_ptr;
   if (args.choice("start", {"crouch", "stand"}) == "crouch") robot.reset_posture(crouch_posture());
 
   LolaServerOptions options;

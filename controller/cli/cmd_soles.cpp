@@ -223,6 +223,11 @@ int run_soles(const Args& args) {
   const std::filesystem::path out_dir = args.str("out");
   const RobotModel model = load_model(args);
   const SimConfig base = sim_config(args);
+  if (base.physics != Physics::kBullet) {
+    throw InputError(
+        "gaitcoach soles: --physics: the sole contact modes compared here are "
+        "Bullet's; MuJoCo has one contact (docs/simulation.md)");
+  }
   WalkEngineOptions engine;
   engine.engine = "zmp";
   engine.speed_mps = args.positive("speed");

@@ -13,7 +13,8 @@ int run_stand(const Args& args) {
   const double seconds = args.positive("seconds");
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
-  SimRobot robot(model, config);
+  const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(model, config);
+  SimulatedRobot& robot = *robot_ptr;
 
   JointCommand command;
   command.position_rad = SimRobot::standing_posture();
@@ -103,6 +104,7 @@ int run_stand(const Args& args) {
     j["contact_cop_m"] = {{"left", xy(cop_truth_sum[0])}, {"right", xy(cop_truth_sum[1])}};
     j["contact_points_min"] = min_points;
     j["sole"] = sole_contact_name(config.sole.contact);
+    j["physics"] = physics_name(config.physics);
     j["accelerometer"] = accel;
     j["steps_per_second"] = steps_per_second;
     j["real_time_factor"] = truth.time_s / std::max(wall_s, 1e-9);

@@ -35,13 +35,13 @@ LiveView::~LiveView() {
   renderer_.join();
 }
 
-void LiveView::start_run(const SimRobot& robot) {
+void LiveView::start_run(const SimulatedRobot& robot) {
   start_x_m_ = robot.observe().torso_position_m.x();
   cycle_ = 0;
   last_offer_ = {};
 }
 
-void LiveView::offer(const SimRobot& robot) {
+void LiveView::offer(const SimulatedRobot& robot) {
   const long cycle = cycle_++;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_offer_ < kFrameInterval) return;

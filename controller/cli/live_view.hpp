@@ -30,8 +30,8 @@ class LiveView {
 
   int port() const { return server_.port(); }
   // A new run starts from here: the distance is counted from this robot's torso.
-  void start_run(const SimRobot& robot);
-  void offer(const SimRobot& robot);
+  void start_run(const SimulatedRobot& robot);
+  void offer(const SimulatedRobot& robot);
   long rendered() const { return server_.published(); }
 
  private:
@@ -55,7 +55,8 @@ class LiveView {
 // A simulated robot shown in a LiveView after each read(); everything else passes through.
 class ViewedRobot : public ObservedRobot {
  public:
-  ViewedRobot(std::unique_ptr<SimRobot> sim, LiveView& view) : sim_(std::move(sim)), view_(view) {
+  ViewedRobot(std::unique_ptr<SimulatedRobot> sim, LiveView& view)
+      : sim_(std::move(sim)), view_(view) {
     view_.start_run(*sim_);
   }
   SensorFrame read() override {
@@ -68,7 +69,7 @@ class ViewedRobot : public ObservedRobot {
   Observation observe() const override { return sim_->observe(); }
 
  private:
-  std::unique_ptr<SimRobot> sim_;
+  std::unique_ptr<SimulatedRobot> sim_;
   LiveView& view_;
 };
 

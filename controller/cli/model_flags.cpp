@@ -48,6 +48,10 @@ std::vector<FlagSpec> sim_flags() {
        "(Bullet's default box on plane), legacy (the contact before the soles were mended: two "
        "diagonal corners held by spurious rolling friction) (docs/simulation.md)",
        "pads"},
+      {"physics", "ENGINE",
+       "the physics engine: bullet, or mujoco (MuJoCo 2.2; docs/simulation.md says where the "
+       "two differ)",
+       "bullet"},
   };
 }
 
@@ -64,6 +68,7 @@ SimConfig sim_config(const Args& args) {
   c.uncertainty = load_uncertainty(args.str("uncertainty"));
   c.noise.enabled = !args.has("no-noise");
   c.sole.contact = parse_sole_contact(args.str("sole"), "--sole");
+  c.physics = parse_physics(args.str("physics"), "--physics");
   return c;
 }
 

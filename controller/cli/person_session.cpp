@@ -131,7 +131,7 @@ RobotFactory shown_robots(const RobotModel& model, const SimConfig& config, Live
   return [&model, config, view, wall](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
     SimConfig c = config;
     c.seed = seed;
-    auto sim = std::make_unique<SimRobot>(model, c);
+    auto sim = make_sim_robot(model, c);
     std::unique_ptr<ObservedRobot> robot;
     if (view) {
       robot = std::make_unique<ViewedRobot>(std::move(sim), *view);

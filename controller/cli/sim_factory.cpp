@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <ctime>
 
-#include "sim/sim_robot.hpp"
+#include "sim/simulated_robot.hpp"
 
 namespace gaitcoach::cli {
 
@@ -12,7 +12,7 @@ RobotFactory sim_factory(const RobotModel& model, const SimConfig& config) {
   return [&model, config](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
     SimConfig c = config;
     c.seed = seed;
-    return std::make_unique<SimRobot>(model, c);
+    return make_sim_robot(model, c);
   };
 }
 

@@ -37,7 +37,7 @@ cv::Scalar part_color(const std::string& link) {
 // after the world has stepped: the camera of the film.
 class FilmedRobot : public ObservedRobot {
  public:
-  FilmedRobot(SimRobot& sim, std::function<void(long, const SimRobot&)> on_cycle)
+  FilmedRobot(SimulatedRobot& sim, std::function<void(long, const SimulatedRobot&)> on_cycle)
       : sim_(sim), on_cycle_(std::move(on_cycle)) {}
   SensorFrame read() override {
     SensorFrame f = sim_.read();
@@ -49,8 +49,8 @@ class FilmedRobot : public ObservedRobot {
   Observation observe() const override { return sim_.observe(); }
 
  private:
-  SimRobot& sim_;
-  std::function<void(long, const SimRobot&)> on_cycle_;
+  SimulatedRobot& sim_;
+  std::function<void(long, const SimulatedRobot&)> on_cycle_;
   long cycle_ = 0;
 };
 
@@ -179,7 +179,8 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
   out.recorded_distance_cm = recorded.distance_cm;
   config.seed = recorded.seed;
 
-  SimRobot sim(model, config);
+  const std::unique_ptr<SimulatedRobot> sim_ptr = make_sim_robot(model, config);
+  SimulatedRobot& sim = *sim_ptr;
   const Eigen::Vector3d start = sim.observe().torso_position_m;
   const int video_every =
       options.video_every > 0
@@ -192,7 +193,7 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
         *options.video, 1.0 / (video_every * config.control_dt_s), film::frame_size(vs));
   }
   std::vector<film::Frame> strip;
-  auto frame_of = [&](long cycle_index, const SimRobot& robot) {
+  auto frame_of = [&](long cycle_index, const SimulatedRobot& robot) {
     film::Frame f;
     f.cycle = cycle_index;
     const Observation o = robot.observe();
@@ -206,7 +207,7 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
     return f;
   };
   long last_strip = -1, last_video = -1, cycles = 0;
-  FilmedRobot filmed(sim, [&](long c, const SimRobot& robot) {
+  FilmedRobot filmed(sim, [&](long c, const SimulatedRobot& robot) {
     cycles = c + 1;
     const bool want_strip = options.png && c % options.every_cycles == 0;
     const bool want_video = video && c % video_every == 0;

@@ -1,0 +1,730 @@
+#include "sim/mujoco_robot.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <iomanip>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+#include "robot/error.hpp"
+#include "sim/articulation.hpp"
+#include "sim/floor.hpp"
+#include "sim/mass_error.hpp"
+#include "sim/push_schedule.hpp"
+#include "sim/random_streams.hpp"
+#include "sim/servo_error.hpp"
+#include "sim/servo_law.hpp"
+#include "sim/sim_robot.hpp"
+#include "sim/sole_geometry.hpp"
+#include "sim/uncertainty.hpp"
+
+namespace gaitcoach {
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
+// As Floor's: the flat floor outside the uneven area lies this far below its lowest point.
+constexpr double kOuterFloorDropM = 0.01;
+const char* const kModelFile = "gaitcoach_nao.xml";
+
+// MuJoCo's XML parser and compiler keep global state in 2.2: one model is compiled at a time.
+std::mutex& loader_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+std::string vec(const Eigen::Vector3d& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
+// MJCF quaternions are w x y z.
+std::string quat(const Eigen::Matrix3d& r) {
+  const Eigen::Quaterniond q(r);
+  return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
+}
+std::string pose_attributes(const Eigen::Isometry3d& t) {
+  return "pos=\"" + vec(t.translation()) + "\" quat=\"" + quat(t.linear()) + "\"";
+}
+
+Eigen::Isometry3d body_pose(const mjData* d, int id) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) t.linear()(r, c) = d->xmat[9 * id + 3 * r + c];
+    t.translation()[r] = d->xpos[3 * id + r];
+  }
+  return t;
+}
+
+}  // namespace
+
+struct MujocoRobot::Impl {
+  SimConfig config;
+  // The bodies as Bullet has them (the armature in each child's inertia), for the frames and
+  // the servo gains; and the same bodies without the armature, for MuJoCo's inertias, which
+  // take the armature on the joint instead (a rigid body's inertia must satisfy A + B >= C, and
+  // a light link plus a rotor's reflected inertia about one axis does not).
+  Articulation art;
+  Articulation bare;
+  JointArray<double> armature{};
+  std::array<FootGeometry, 2> feet;
+  std::unique_ptr<Floor> floor;  // the same heights and patches as Bullet's, from the same seed
+  std::string xml;
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+
+  ServoError servo_error;
+  std::unique_ptr<PushSchedule> pushes;
+  double noise_factor = 0.0;
+
+  // MuJoCo ids per articulation body; qpos and dof addresses per Nao joint (-1: not simulated).
+  std::vector<int> body_id;
+  JointArray<int> qpos_of_joint{};
+  JointArray<int> dof_of_joint{};
+  std::vector<int> floor_geoms;
+  JointArray<ServoParams> servo{};
+  JointArray<DriveState> drive{};
+  JointArray<double> last_torque{};
+  JointCommand active{};
+  std::vector<JointCommand> pending;
+  JointCommand last_written{};
+
+  std::mt19937_64 noise_rng;
+  std::array<double, 3> accel_bias{};
+  std::array<double, 3> gyro_bias{};
+  std::array<double, 2> angle_bias{};
+  Eigen::Vector3d imu_in_torso{-0.008, 0.00606, 0.027};
+  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
+  std::array<double, kFsrCount> fsr_accumulated_n{};
+  int fsr_samples = 0;
+  std::array<bool, 2> foot_contact{};
+  std::array<double, 2> contact_force_sum_n{};
+  std::array<Eigen::Vector2d, 2> contact_moment_sum{};
+  std::array<int, 2> contact_points{};
+
+  int torso_body = 0;
+  Eigen::Isometry3d torso_in_body = Eigen::Isometry3d::Identity();
+  double time_s = 0.0;
+  long steps = 0;
+  bool started = false;
+  double total_mass = 0.0;
+
+  Impl(const RobotModel& model, const SimConfig& cfg);
+  ~Impl();
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  std::string write_mjcf() const;
+  void compile();
+  void apply_servo_torques();
+  void physics_step();
+  void accumulate_fsr();
+  void step_cycle();
+  SensorFrame sense();
+  Eigen::Isometry3d body_world(int b) const {
+    return body_pose(d, body_id[static_cast<std::size_t>(b)]);
+  }
+  double joint_position(Joint j) const {
+    if (j == LHand || j == RHand) return last_written.position_rad[j];
+    return qpos_of_joint[j] < 0 ? 0.0 : d->qpos[qpos_of_joint[j]];
+  }
+  double noise(double sigma) {
+    if (noise_factor <= 0 || sigma <= 0) return 0.0;
+    return std::normal_distribution<double>(0.0, noise_factor * sigma)(noise_rng);
+  }
+};
+
+MujocoRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg)
+    : config(cfg), noise_rng(source_stream(cfg.seed, "sensor_noise")) {
+  if (!(config.physics_dt_s > 0) || !(config.control_dt_s >= config.physics_dt_s)) {
+    throw InputError("simulation: need 0 < physics_dt_s <= control_dt_s");
+  }
+  const double ratio = config.control_dt_s / config.physics_dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+    throw InputError("simulation: the control period must be a whole number of physics steps");
+  }
+  validate_uncertainty(config.uncertainty, "simulation");
+  const UncertaintyConfig& u = config.uncertainty;
+  noise_factor = config.noise.enabled ? u.factor(u.sensor_noise) : 0.0;
+  auto servo_rng = source_stream(config.seed, "servo");
+  servo_error = draw_servo_error(u.servo, u.factor(u.servo), servo_rng);
+
+  armature = servo_armature(config.servo);
+  {
+    auto mass_rng = source_stream(config.seed, "mass");
+    const RobotModel perturbed =
+        u.factor(u.mass) > 0 ? perturb_masses(model, u.mass, u.factor(u.mass), mass_rng) : model;
+    art = build_articulation(perturbed, armature);
+    bare = build_articulation(perturbed, JointArray<double>{});
+  }
+  for (const auto& info : joint_table()) {
+    if (info.joint == RHipYawPitch || info.joint == LHand || info.joint == RHand) continue;
+    if (art.body_of_joint[info.joint] < 0) {
+      throw InputError(model.source + ": the model lacks the Nao joint '" + std::string(info.name) +
+                       "' that the simulation drives");
+    }
+  }
+  for (int f = 0; f < 2; ++f) feet[static_cast<std::size_t>(f)] = locate_foot(art, model, f);
+  floor = std::make_unique<Floor>(config.floor, config.sole, config.uncertainty, config.seed);
+  xml = write_mjcf();
+  compile();
+
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const int b = art.body_of_joint[j];
+    if (b < 0) continue;
+    const double inertia = art.bodies[static_cast<std::size_t>(b)].effective_inertia_kgm2;
+    servo[j] = servo_params(j, config.servo, inertia, servo_error.kp_factor[j], armature[j]);
+  }
+  const auto torso = art.locate("torso");
+  torso_body = torso.first;
+  torso_in_body = torso.second;
+  if (model.find_link("ImuTorsoAccelerometer_frame")) {
+    imu_in_torso = model.link_pose("ImuTorsoAccelerometer_frame").translation() -
+                   model.link_pose("torso").translation();
+  }
+
+  // The per-trial bias: drawn once, from its own stream, whether or not the noise is on.
+  auto bias_rng = source_stream(config.seed, "sensor_bias");
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (std::size_t k = 0; k < 3; ++k) {
+    accel_bias[k] = noise_factor * config.noise.accelerometer_bias_sigma_mps2 * gauss(bias_rng);
+    gyro_bias[k] = noise_factor * config.noise.gyroscope_bias_sigma_radps * gauss(bias_rng);
+  }
+  for (double& b : angle_bias)
+    b = noise_factor * config.noise.angle_bias_sigma_rad * gauss(bias_rng);
+  if (u.factor(u.pushes) > 0 && u.pushes.force_n > 0) {
+    pushes = std::make_unique<PushSchedule>(u.pushes, u.factor(u.pushes),
+                                            source_stream(config.seed, "pushes"));
+  }
+}
+
+MujocoRobot::Impl::~Impl() {
+  if (d) mj_deleteData(d);
+  if (m) mj_deleteModel(m);
+}
+
+// The articulation as MJCF. Each body's frame is its owner link's frame; its inertial frame is
+// the articulation's principal COM frame, so MuJoCo gets exactly the masses and inertias Bullet
+// gets. The carpet is a plane of the highest priority, so that its friction, condim and solref
+// are the contact's whatever the robot's geoms say.
+std::string MujocoRobot::Impl::write_mjcf() const {
+  const FloorConfig& carpet = config.floor;
+  const HeightField* hf = floor->height_field();
+  std::ostringstream x;
+  x << "<mujoco model=\"gaitcoach_nao\">\n"
+    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"false\"/>\n"
+    << "  <option timestep=\"" << num(config.physics_dt_s) << "\" gravity=\"0 0 " << num(-kGravity)
+    << "\" integrator=\"Euler\"/>\n"
+    << "  <size njmax=\"3000\" nconmax=\"500\"/>\n";
+  x << "  <asset>\n";
+  if (hf) {
+    const double rx = 0.5 * (hf->x_max_m() - hf->x0_m());
+    const double ry = 0.5 * (hf->y_max_m() - hf->y0_m());
+    const double top = std::max(hf->max_m() - hf->min_m(), 1e-6);
+    x << "    <hfield name=\"uneven\" nrow=\"" << hf->rows() << "\" ncol=\"" << hf->columns()
+      << "\" size=\"" << num(rx) << " " << num(ry) << " " << num(top) << " 0.005\"/>\n";
+  }
+  int mesh_count = 0;
+  for (const auto& b : art.bodies) {
+    for (const auto& s : b.shapes) {
+      if (s.kind != CollisionShape::Kind::kConvexHull) continue;
+      x << "    <mesh name=\"hull" << mesh_count++ << "\" vertex=\"";
+      for (const auto& p : s.hull_points_m) x << vec(p) << " ";
+      x << "\"/>\n";
+    }
+  }
+  x << "  </asset>\n  <worldbody>\n";
+  // The carpet: Bullet's per-point k and d cannot be given to MuJoCo's contacts, which are
+  // soft constraints; the time constant d/k and critical damping are (docs/simulation.md).
+  const double timeconst =
+      std::max(carpet.damping_nspm_per_m2 / carpet.stiffness_npm_per_m2, 2.0 * config.physics_dt_s);
+  const std::string floor_attrs = "priority=\"1\" condim=\"4\" friction=\"" + num(carpet.friction) +
+                                  " " + num(carpet.spinning_friction) + " " +
+                                  num(carpet.rolling_friction) + "\" solref=\"" + num(timeconst) +
+                                  " 1\"";
+  if (hf) {
+    const Eigen::Vector3d centre(0.5 * (hf->x0_m() + hf->x_max_m()),
+                                 0.5 * (hf->y0_m() + hf->y_max_m()), hf->min_m());
+    x << "    <geom name=\"floor_uneven\" type=\"hfield\" hfield=\"uneven\" pos=\"" << vec(centre)
+      << "\" " << floor_attrs << "/>\n";
+    x << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" pos=\"0 0 "
+      << num(hf->min_m() - kOuterFloorDropM) << "\" " << floor_attrs << "/>\n";
+  } else {
+    x << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" " << floor_attrs << "/>\n";
+  }
+
+  // Children of each body, to nest them.
+  std::vector<std::vector<std::size_t>> children(art.bodies.size());
+  for (std::size_t b = 1; b < art.bodies.size(); ++b) {
+    children[static_cast<std::size_t>(art.bodies[b].parent_body)].push_back(b);
+  }
+  std::vector<int> joint_of_body(art.bodies.size(), -1);
+  for (const auto& info : joint_table()) {
+    const int b = art.body_of_joint[info.joint];
+    if (b >= 0) joint_of_body[static_cast<std::size_t>(b)] = static_cast<int>(info.joint);
+  }
+  int hull_index = 0;
+  std::function<void(std::size_t, int)> emit = [&](std::size_t bi, int depth) {
+    const SimBody& b = art.bodies[bi];
+    const std::string pad(static_cast<std::size_t>(2 * depth + 4), ' ');
+    const Eigen::Isometry3d frame = bi == 0 ? Eigen::Isometry3d::Identity() : b.parent_to_joint;
+    x << pad << "<body name=\"b" << bi << "\" " << pose_attributes(frame) << ">\n";
+    if (bi == 0) {
+      x << pad << "  <freejoint name=\"base\"/>\n";
+    } else {
+      const int jn = joint_of_body[bi];
+      x << pad << "  <joint name=\"j" << bi << "\" type=\"hinge\" axis=\"" << vec(b.axis) << "\"";
+      if (jn >= 0) {
+        const JointInfo& info = joint_table()[static_cast<std::size_t>(jn)];
+        x << " limited=\"true\" range=\"" << num(info.lower_rad) << " " << num(info.upper_rad)
+          << "\" armature=\"" << num(armature[static_cast<std::size_t>(jn)]) << "\"";
+      }
+      x << "/>\n";
+    }
+    const SimBody& inertial = bare.bodies[bi];
+    x << pad << "  <inertial " << pose_attributes(inertial.body_to_com) << " mass=\""
+      << num(inertial.mass_kg) << "\" diaginertia=\"" << vec(inertial.principal_inertia_kgm2)
+      << "\"/>\n";
+    int foot = -1;
+    for (int f = 0; f < 2; ++f) {
+      if (feet[static_cast<std::size_t>(f)].body == static_cast<int>(bi)) foot = f;
+    }
+    const std::vector<CollisionShape> shapes =
+        foot >= 0 ? sole_shapes(config.sole, feet[static_cast<std::size_t>(foot)], b.shapes)
+                  : b.shapes;
+    for (const auto& s : shapes) {
+      x << pad << "  <geom " << pose_attributes(s.origin) << " friction=\"1 0 0\" ";
+      switch (s.kind) {
+        case CollisionShape::Kind::kBox:
+          x << "type=\"box\" size=\"" << vec(0.5 * s.box_size_m) << "\"";
+          break;
+        case CollisionShape::Kind::kSphere:
+          x << "type=\"sphere\" size=\"" << num(s.radius_m) << "\"";
+          break;
+        case CollisionShape::Kind::kCylinder:
+          x << "type=\"cylinder\" size=\"" << num(s.radius_m) << " " << num(0.5 * s.length_m)
+            << "\"";
+          break;
+        case CollisionShape::Kind::kCapsule:
+          x << "type=\"capsule\" size=\"" << num(s.radius_m) << " " << num(0.5 * s.length_m)
+            << "\"";
+          break;
+        case CollisionShape::Kind::kConvexHull:
+          x << "type=\"mesh\" mesh=\"hull" << hull_index++ << "\"";
+          break;
+      }
+      x << "/>\n";
+    }
+    for (std::size_t c : children[bi]) emit(c, depth + 1);
+    x << pad << "</body>\n";
+  };
+  emit(0, 0);
+  x << "  </worldbody>\n";
+
+  // Bullet's robot never collides with its own ancestors (not only the direct parent, which is
+  // MuJoCo's default): the same pairs are excluded here.
+  x << "  <contact>\n";
+  for (std::size_t b = 1; b < art.bodies.size(); ++b) {
+    int p = art.bodies[static_cast<std::size_t>(art.bodies[b].parent_body)].parent_body;
+    for (; p >= 0; p = art.bodies[static_cast<std::size_t>(p)].parent_body) {
+      x << "    <exclude body1=\"b" << p << "\" body2=\"b" << b << "\"/>\n";
+    }
+  }
+  x << "  </contact>\n";
+  if (art.mimic_follower_body > 0 && art.mimic_leader_body > 0) {
+    x << "  <equality>\n    <joint joint1=\"j" << art.mimic_follower_body << "\" joint2=\"j"
+      << art.mimic_leader_body << "\" polycoef=\"0 1 0 0 0\"/>\n  </equality>\n";
+  }
+  x << "</mujoco>\n";
+  return x.str();
+}
+
+void MujocoRobot::Impl::compile() {
+  {
+    std::lock_guard<std::mutex> lock(loader_mutex());
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    const int size = static_cast<int>(xml.size());
+    if (mj_makeEmptyFileVFS(vfs.get(), kModelFile, size) != 0) {
+      throw InputError("mujoco: cannot make the in-memory model file");
+    }
+    const int index = mj_findFileVFS(vfs.get(), kModelFile);
+    std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+    char error[1000] = "";
+    m = mj_loadXML(kModelFile, vfs.get(), error, sizeof error);
+    mj_deleteVFS(vfs.get());
+    if (m == nullptr) throw InputError(std::string("mujoco: the generated model: ") + error);
+  }
+  if (const HeightField* hf = floor->height_field()) {
+    // MuJoCo's elevations are 0..1 of the field's top, row-major from −y, x fastest: the
+    // HeightField's own layout.
+    const double span = std::max(hf->max_m() - hf->min_m(), 1e-6);
+    const int adr = m->hfield_adr[0];
+    for (int r = 0; r < hf->rows(); ++r) {
+      for (int c = 0; c < hf->columns(); ++c) {
+        m->hfield_data[adr + r * hf->columns() + c] =
+            static_cast<float>((hf->at(c, r) - hf->min_m()) / span);
+      }
+    }
+  }
+  d = mj_makeData(m);
+  body_id.resize(art.bodies.size());
+  for (std::size_t b = 0; b < art.bodies.size(); ++b) {
+    body_id[b] = mj_name2id(m, mjOBJ_BODY, ("b" + std::to_string(b)).c_str());
+  }
+  qpos_of_joint.fill(-1);
+  dof_of_joint.fill(-1);
+  for (const auto& info : joint_table()) {
+    const int b = art.body_of_joint[info.joint];
+    if (b < 0) continue;
+    const int jid = mj_name2id(m, mjOBJ_JOINT, ("j" + std::to_string(b)).c_str());
+    qpos_of_joint[info.joint] = m->jnt_qposadr[jid];
+    dof_of_joint[info.joint] = m->jnt_dofadr[jid];
+  }
+  for (const char* name : {"floor", "floor_uneven"}) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, name);
+    if (g >= 0) floor_geoms.push_back(g);
+  }
+  total_mass = 0.0;
+  for (int b = 1; b < m->nbody; ++b) total_mass += m->body_mass[b];
+}
+
+void MujocoRobot::Impl::apply_servo_torques() {
+  const double dt = config.physics_dt_s;
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const int dof = dof_of_joint[j];
+    if (dof < 0) continue;
+    const double tau =
+        servo_torque(servo[j], active.position_rad[j], active.stiffness[j],
+                     d->qpos[qpos_of_joint[j]], d->qvel[dof], servo_error.encoder_offset_rad[j],
+                     servo_error.backlash_rad[j], drive[j], dt, j != RHipYawPitch);
+    d->qfrc_applied[dof] = tau;
+    last_torque[j] = tau;
+  }
+}
+
+// One physics step. With friction patches the position stage is run by hand so that each
+// floor contact's friction can be set by the patch under it between collision detection and
+// the building of the constraints (MuJoCo 2.2 has no hook there), as Bullet's world does.
+void MujocoRobot::Impl::physics_step() {
+  if (!floor->has_patches()) {
+    mj_step(m, d);
+    return;
+  }
+  mj_checkPos(m, d);
+  mj_checkVel(m, d);
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_camlight(m, d);
+  mj_tendon(m, d);
+  mj_crb(m, d);
+  mj_factorM(m, d);
+  mj_collision(m, d);
+  for (int i = 0; i < d->ncon; ++i) {
+    mjContact& c = d->contact[i];
+    if (std::find(floor_geoms.begin(), floor_geoms.end(), c.geom1) == floor_geoms.end() &&
+        std::find(floor_geoms.begin(), floor_geoms.end(), c.geom2) == floor_geoms.end()) {
+      continue;
+    }
+    const double f = floor->friction_factor(c.pos[0], c.pos[1]);
+    for (int k = 0; k < 5; ++k) c.friction[k] *= f;
+  }
+  mj_makeConstraint(m, d);
+  mj_transmission(m, d);
+  mj_projectConstraint(m, d);
+  mj_forwardSkip(m, d, mjSTAGE_POS, 0);
+  mj_checkAcc(m, d);
+  mj_Euler(m, d);
+}
+
+// After a step, the contacts, their forces and the bodies' poses all belong to the state the
+// step started from: the FSRs read them together.
+void MujocoRobot::Impl::accumulate_fsr() {
+  foot_contact = {false, false};
+  contact_points = {0, 0};
+  std::array<Eigen::Isometry3d, 2> world_to_ankle;
+  for (std::size_t f = 0; f < 2; ++f) {
+    world_to_ankle[f] = (body_world(feet[f].body) * feet[f].ankle_in_body).inverse();
+  }
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool floor1 =
+        std::find(floor_geoms.begin(), floor_geoms.end(), c.geom1) != floor_geoms.end();
+    const bool floor2 =
+        std::find(floor_geoms.begin(), floor_geoms.end(), c.geom2) != floor_geoms.end();
+    if (floor1 == floor2) continue;
+    const int other_body = m->geom_bodyid[floor1 ? c.geom2 : c.geom1];
+    for (std::size_t f = 0; f < 2; ++f) {
+      if (other_body != body_id[static_cast<std::size_t>(feet[f].body)]) continue;
+      mjtNum force[6];
+      mj_contactForce(m, d, i, force);
+      const double force_n = force[0];
+      if (force_n <= 0) continue;
+      foot_contact[f] = true;
+      ++contact_points[f];
+      const Eigen::Vector3d p(c.pos[0], c.pos[1], c.pos[2]);
+      contact_force_sum_n[f] += force_n;
+      contact_moment_sum[f] += force_n * p.head<2>();
+      const auto share = fsr_shares(feet[f], world_to_ankle[f] * p);
+      for (std::size_t k = 0; k < 4; ++k) fsr_accumulated_n[4 * f + k] += force_n * share[k];
+    }
+  }
+  ++fsr_samples;
+}
+
+void MujocoRobot::Impl::step_cycle() {
+  const int latency = std::max(0, config.servo.latency_cycles);
+  while (static_cast<int>(pending.size()) > latency) {
+    active = pending.front();
+    pending.erase(pending.begin());
+  }
+  const int substeps = static_cast<int>(std::lround(config.control_dt_s / config.physics_dt_s));
+  fsr_accumulated_n.fill(0.0);
+  fsr_samples = 0;
+  contact_force_sum_n = {0.0, 0.0};
+  contact_moment_sum = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  const int base = body_id[0];
+  for (int s = 0; s < substeps; ++s) {
+    apply_servo_torques();
+    if (pushes) {
+      // xfrc_applied acts at the body's centre of mass, as Bullet's base force does.
+      const Eigen::Vector3d force_n = pushes->force_at(time_s + s * config.physics_dt_s);
+      for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * base + k] = force_n[k];
+    }
+    physics_step();
+    accumulate_fsr();
+    ++steps;
+  }
+  time_s += config.control_dt_s;
+  // The step leaves the poses of the state it started from: bring them to the new state.
+  mj_kinematics(m, d);
+}
+
+SensorFrame MujocoRobot::Impl::sense() {
+  SensorFrame f;
+  f.time_s = time_s;
+  const unsigned bits = static_cast<unsigned>(std::clamp(config.noise.encoder_bits, 1, 30));
+  const double quantum = 2.0 * M_PI / static_cast<double>(1u << bits);
+  for (const auto& info : joint_table()) {
+    const double q = joint_position(info.joint) + servo_error.encoder_offset_rad[info.joint];
+    f.joint_position_rad[info.joint] = noise_factor > 0 ? std::round(q / quantum) * quantum : q;
+  }
+  const Eigen::Isometry3d base = body_world(0);
+  const Eigen::Isometry3d torso = body_world(torso_body) * torso_in_body;
+  const Eigen::Matrix3d r = torso.linear();
+  // The free joint's velocity: the body origin's, in the world, and the angular velocity in the
+  // body's own frame.
+  const Eigen::Vector3d omega = base.linear() * Eigen::Vector3d(d->qvel[3], d->qvel[4], d->qvel[5]);
+  const Eigen::Vector3d v_origin(d->qvel[0], d->qvel[1], d->qvel[2]);
+  const Eigen::Vector3d imu_world = torso * imu_in_torso;
+  const Eigen::Vector3d imu_velocity = v_origin + omega.cross(imu_world - base.translation());
+  Eigen::Vector3d specific_force = Eigen::Vector3d(0, 0, kGravity);
+  if (started) {
+    specific_force += (imu_velocity - previous_imu_velocity) / config.control_dt_s;
+  }
+  previous_imu_velocity = imu_velocity;
+  const Eigen::Vector3d acc = r.transpose() * specific_force;
+  const Eigen::Vector3d gyro = r.transpose() * omega;
+  const auto& n = config.noise;
+  for (int k = 0; k < 3; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    f.accelerometer_mps2[kk] = acc[k] + accel_bias[kk] + noise(n.accelerometer_sigma_mps2);
+    f.gyroscope_radps[kk] = gyro[k] + gyro_bias[kk] + noise(n.gyroscope_sigma_radps);
+  }
+  f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + angle_bias[0] + noise(n.angle_sigma_rad);
+  f.torso_angle_rad[1] =
+      std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + angle_bias[1] + noise(n.angle_sigma_rad);
+  for (std::size_t k = 0; k < kFsrCount; ++k) {
+    const double mean_n = fsr_samples > 0 ? fsr_accumulated_n[k] / fsr_samples : 0.0;
+    f.fsr_kg[k] = std::clamp(mean_n / kGravity + noise(n.fsr_sigma_kg), 0.0, kFsrSaturationKg);
+  }
+  f.battery_charge = 1.0;
+  return f;
+}
+
+MujocoRobot::MujocoRobot(const RobotModel& model, const SimConfig& config)
+    : impl_(std::make_unique<Impl>(model, config)) {
+  MujocoRobot::reset_posture(SimRobot::standing_posture());
+}
+
+MujocoRobot::~MujocoRobot() = default;
+
+void MujocoRobot::reset_posture(const JointArray<double>& posture_rad) {
+  Impl& s = *impl_;
+  mj_resetData(s.m, s.d);
+  for (const auto& info : joint_table()) {
+    const Joint j = info.joint;
+    const double q = std::clamp(j == RHipYawPitch ? posture_rad[LHipYawPitch] : posture_rad[j],
+                                info.lower_rad, info.upper_rad);
+    s.active.position_rad[j] = q;
+    s.active.stiffness[j] = 1.0;
+    s.drive[j] = DriveState{q, 0.0, 0};
+    if (s.qpos_of_joint[j] >= 0) s.d->qpos[s.qpos_of_joint[j]] = q;
+  }
+  s.last_written = s.active;
+  s.pending.clear();
+  // As SimRobot: the sole with the least room touches the floor, torso upright above the
+  // origin. The free joint's position is the base body's origin.
+  const int qb = s.m->jnt_qposadr[0];
+  for (int k = 0; k < 7; ++k) s.d->qpos[qb + k] = k == 3 ? 1.0 : 0.0;
+  mj_kinematics(s.m, s.d);
+  const Eigen::Vector3d torso0 = (s.body_world(s.torso_body) * s.torso_in_body).translation();
+  double lift_m = -1e9;
+  for (std::size_t f = 0; f < 2; ++f) {
+    const Eigen::Vector3d sole =
+        (s.body_world(s.feet[f].body) * s.feet[f].sole_in_body).translation();
+    const double x = sole.x() - torso0.x();
+    const double y = sole.y() - torso0.y();
+    const double floor_m = s.floor->highest_m(x - 0.06, x + 0.12, y - 0.06, y + 0.06);
+    lift_m = std::max(lift_m, floor_m - sole.z());
+  }
+  s.d->qpos[qb + 0] = -torso0.x();
+  s.d->qpos[qb + 1] = -torso0.y();
+  s.d->qpos[qb + 2] = lift_m + 1e-4;
+  mj_forward(s.m, s.d);
+  s.previous_imu_velocity.setZero();
+  s.started = false;
+}
+
+SensorFrame MujocoRobot::read() {
+  Impl& s = *impl_;
+  if (s.started) s.step_cycle();
+  SensorFrame f = s.sense();
+  s.started = true;
+  return f;
+}
+
+void MujocoRobot::write(const JointCommand& command) {
+  Impl& s = *impl_;
+  JointCommand c = command;
+  c.position_rad[RHipYawPitch] = c.position_rad[LHipYawPitch];
+  c.stiffness[RHipYawPitch] = c.stiffness[LHipYawPitch];
+  s.last_written = c;
+  s.pending.push_back(c);
+}
+
+double MujocoRobot::cycle_s() const {
+  return impl_->config.control_dt_s;
+}
+
+GroundTruth MujocoRobot::ground_truth() const {
+  const Impl& s = *impl_;
+  GroundTruth g;
+  g.time_s = s.time_s;
+  const Eigen::Isometry3d base = s.body_world(0);
+  const Eigen::Isometry3d torso = s.body_world(s.torso_body) * s.torso_in_body;
+  g.torso_position_m = torso.translation();
+  g.torso_orientation = Eigen::Quaterniond(torso.linear());
+  const Eigen::Vector3d omega =
+      base.linear() * Eigen::Vector3d(s.d->qvel[3], s.d->qvel[4], s.d->qvel[5]);
+  g.torso_velocity_mps = Eigen::Vector3d(s.d->qvel[0], s.d->qvel[1], s.d->qvel[2]) +
+                         omega.cross(torso.translation() - base.translation());
+  g.torso_angular_velocity_radps = omega;
+  const auto soles = sole_poses_world();
+  g.left_sole_m = soles[0].translation();
+  g.right_sole_m = soles[1].translation();
+  g.left_contact = s.foot_contact[0];
+  g.right_contact = s.foot_contact[1];
+  const Eigen::Matrix3d& r = torso.linear();
+  g.torso_roll_rad = std::atan2(r(2, 1), r(2, 2));
+  g.torso_pitch_rad = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2)));
+  g.torso_yaw_rad = std::atan2(r(1, 0), r(0, 0));
+  const double tilt = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
+  g.fallen = tilt > s.config.fall_tilt_rad || torso.translation().z() < s.config.fall_height_m;
+  for (const auto& info : joint_table())
+    g.joint_position_rad[info.joint] = s.joint_position(info.joint);
+  return g;
+}
+
+std::vector<BodyPose> MujocoRobot::body_poses() const {
+  const Impl& s = *impl_;
+  std::vector<BodyPose> out;
+  for (std::size_t b = 0; b < s.art.bodies.size(); ++b) {
+    const Eigen::Isometry3d world = s.body_world(static_cast<int>(b));
+    for (const auto& [name, pose] : s.art.bodies[b].links) out.push_back({name, world * pose});
+  }
+  return out;
+}
+
+double MujocoRobot::total_mass_kg() const {
+  return impl_->total_mass;
+}
+
+std::array<FootContact, 2> MujocoRobot::foot_contacts() const {
+  const Impl& s = *impl_;
+  const int substeps = static_cast<int>(std::lround(s.config.control_dt_s / s.config.physics_dt_s));
+  std::array<FootContact, 2> out;
+  for (std::size_t f = 0; f < 2; ++f) {
+    out[f].points = s.contact_points[f];
+    out[f].force_n = s.contact_force_sum_n[f] / substeps;
+    if (s.contact_force_sum_n[f] > 0) {
+      out[f].cop_world_m = s.contact_moment_sum[f] / s.contact_force_sum_n[f];
+    }
+  }
+  return out;
+}
+
+std::array<Eigen::Vector3d, kFsrCount> MujocoRobot::fsr_world_m() const {
+  const Impl& s = *impl_;
+  std::array<Eigen::Vector3d, kFsrCount> out;
+  for (std::size_t f = 0; f < 2; ++f) {
+    const Eigen::Isometry3d ankle = s.body_world(s.feet[f].body) * s.feet[f].ankle_in_body;
+    for (std::size_t k = 0; k < 4; ++k) out[4 * f + k] = ankle * s.feet[f].fsr_in_ankle[k];
+  }
+  return out;
+}
+
+std::array<Eigen::Isometry3d, 2> MujocoRobot::sole_poses_world() const {
+  const Impl& s = *impl_;
+  return {s.body_world(s.feet[0].body) * s.feet[0].sole_in_body,
+          s.body_world(s.feet[1].body) * s.feet[1].sole_in_body};
+}
+
+Eigen::Vector3d MujocoRobot::com_world_m() const {
+  const Impl& s = *impl_;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int b = 1; b < s.m->nbody; ++b) {
+    sum += s.m->body_mass[b] *
+           Eigen::Vector3d(s.d->xipos[3 * b], s.d->xipos[3 * b + 1], s.d->xipos[3 * b + 2]);
+  }
+  return sum / s.total_mass;
+}
+
+long MujocoRobot::physics_steps() const {
+  return impl_->steps;
+}
+
+std::uint64_t MujocoRobot::state_hash() const {
+  const Impl& s = *impl_;
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (int k = 0; k < s.m->nq; ++k) mix(s.d->qpos[k]);
+  for (int k = 0; k < s.m->nv; ++k) mix(s.d->qvel[k]);
+  return h;
+}
+
+const std::string& MujocoRobot::mjcf() const {
+  return impl_->xml;
+}
+
+double MujocoRobot::servo_torque_nm(Joint joint) const {
+  return impl_->last_torque[joint];
+}
+
+}  // namespace gaitcoach
