@@ -1,5 +1,6 @@
-// Speed of the Bullet Nao: a standing robot's control cycles at 1 and 2 ms physics steps, and
-// what each trial pays to set up. Run through scripts/run-benchmarks (`make bench`).
+// Speed of the simulated Nao on Bullet and on MuJoCo: a standing robot's control cycles at 1 and
+// 2 ms physics steps, and what each trial pays to set up. Run through scripts/run-benchmarks (`make
+// bench`).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -41,12 +42,20 @@ SoleContact sole_contact(long index) {
   return kSoles[index];
 }
 
+// The engine in the `physics` argument: 0 Bullet, 1 MuJoCo.
+Physics physics_of(long index) {
+  return index == 1 ? Physics::kMujoco : Physics::kBullet;
+}
+
 void run_standing(benchmark::State& state, const RobotModel& model) {
   SimConfig config;
   config.physics_dt_s = static_cast<double>(state.range(0)) * 1e-6;
   config.sole.contact = sole_contact(state.range(1));
-  state.SetLabel(sole_contact_name(config.sole.contact));
-  SimRobot robot(model, config);
+  config.physics = physics_of(state.range(2));
+  state.SetLabel(std::string(physics_name(config.physics)) + " " +
+                 sole_contact_name(config.sole.contact));
+  const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(model, config);
+  SimulatedRobot& robot = *robot_ptr;
   const JointCommand command = standing_command();
   // Let the robot settle on the carpet first: contact at rest is what trials mostly see.
   for (int k = 0; k < 25; ++k) {
@@ -73,15 +82,18 @@ void run_standing(benchmark::State& state, const RobotModel& model) {
 void BM_StandControlCycle(benchmark::State& state) {
   run_standing(state, builtin_nao_model());
 }
-// Physics step in microseconds: 1 ms (the default) and 2 ms; each sole contact at 1 ms.
+// Physics step in microseconds: 1 ms (the default) and 2 ms; each sole contact at 1 ms on
+// Bullet; MuJoCo with the pads at both steps.
 BENCHMARK(BM_StandControlCycle)
-    ->ArgNames({"physics_dt_us", "sole"})
-    ->Args({1000, 0})
-    ->Args({1000, 1})
-    ->Args({1000, 2})
-    ->Args({1000, 3})
-    ->Args({1000, 4})
-    ->Args({2000, 0})
+    ->ArgNames({"physics_dt_us", "sole", "physics"})
+    ->Args({1000, 0, 0})
+    ->Args({1000, 0, 1})
+    ->Args({1000, 1, 0})
+    ->Args({1000, 2, 0})
+    ->Args({1000, 3, 0})
+    ->Args({1000, 4, 0})
+    ->Args({2000, 0, 0})
+    ->Args({2000, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_StandControlCycleOfficialUrdf(benchmark::State& state) {
@@ -97,21 +109,25 @@ void BM_StandControlCycleOfficialUrdf(benchmark::State& state) {
   run_standing(state, load_urdf_file(path, options));
 }
 BENCHMARK(BM_StandControlCycleOfficialUrdf)
-    ->ArgNames({"physics_dt_us", "sole"})
-    ->Args({1000, 0})
-    ->Args({1000, 3})
+    ->ArgNames({"physics_dt_us", "sole", "physics"})
+    ->Args({1000, 0, 0})
+    ->Args({1000, 3, 0})
+    ->Args({1000, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 
-// What each seeded trial pays before its first cycle: the Bullet world and the articulation.
+// What each seeded trial pays before its first cycle: the articulation and the Bullet world, or
+// the MJCF compiled by MuJoCo.
 void BM_SimRobotConstruct(benchmark::State& state) {
   const RobotModel& model = builtin_nao_model();
-  const SimConfig config;
+  SimConfig config;
+  config.physics = physics_of(state.range(0));
+  state.SetLabel(physics_name(config.physics));
   for (auto _ : state) {
-    SimRobot robot(model, config);
-    benchmark::DoNotOptimize(robot.total_mass_kg());
+    const auto robot = make_sim_robot(model, config);
+    benchmark::DoNotOptimize(robot->total_mass_kg());
   }
 }
-BENCHMARK(BM_SimRobotConstruct)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimRobotConstruct)->ArgName("physics")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Parsing gaitcoach's own URDF (urdfdom), once per process.
 void BM_LoadBuiltinUrdf(benchmark::State& state) {

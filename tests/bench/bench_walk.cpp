@@ -1,7 +1,7 @@
-// Speed of the two walk engines on the Bullet Nao: one iteration is one 20 ms control cycle of
-// walking (read the sensors, the engine's step, write the command) at 0.1 m/s with the default
-// uncertainty. Counters: simulated seconds per wall second (the real-time factor) and the
-// engine's own share, in microseconds per control cycle. Run through scripts/run-benchmarks.
+// Speed of the two walk engines on the simulated Nao, Bullet and MuJoCo: one iteration is one 20 ms
+// control cycle of walking (read the sensors, the engine's step, write the command) at 0.1 m/s with
+// the default uncertainty. Counters: simulated seconds per wall second (the real-time factor) and
+// the engine's own share, in microseconds per control cycle. Run through scripts/run-benchmarks.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -14,14 +14,17 @@
 namespace gaitcoach {
 namespace {
 
-// The benchmark's argument: 0 pads (the default sole contact), 4 legacy (the contact before the
-// soles were mended), as in bench_sim.
+// The benchmark's arguments: sole 0 pads (the default sole contact), 4 legacy (the contact
+// before the soles were mended), as in bench_sim; physics 0 Bullet, 1 MuJoCo.
 void run_walking(benchmark::State& state, const std::string& engine_name) {
   SimConfig config;
   config.seed = 1;
   config.sole.contact = state.range(0) == 0 ? SoleContact::kPads : SoleContact::kLegacy;
-  state.SetLabel(sole_contact_name(config.sole.contact));
-  SimRobot robot(builtin_nao_model(), config);
+  config.physics = state.range(1) == 1 ? Physics::kMujoco : Physics::kBullet;
+  state.SetLabel(std::string(physics_name(config.physics)) + " " +
+                 sole_contact_name(config.sole.contact));
+  const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(builtin_nao_model(), config);
+  SimulatedRobot& robot = *robot_ptr;
   WalkEngineOptions options;
   options.engine = engine_name;
   options.speed_mps = 0.1;
@@ -57,8 +60,18 @@ void BM_WalkControlCycle_Zmp(benchmark::State& state) {
 void BM_WalkControlCycle_Sine(benchmark::State& state) {
   run_walking(state, "sine");
 }
-BENCHMARK(BM_WalkControlCycle_Zmp)->ArgName("sole")->Arg(0)->Arg(4)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_WalkControlCycle_Sine)->ArgName("sole")->Arg(0)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkControlCycle_Zmp)
+    ->ArgNames({"sole", "physics"})
+    ->Args({0, 0})
+    ->Args({4, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WalkControlCycle_Sine)
+    ->ArgNames({"sole", "physics"})
+    ->Args({0, 0})
+    ->Args({4, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace gaitcoach
