@@ -10,6 +10,7 @@
 #include <mutex>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "robot/error.hpp"
 #include "sim/articulation.hpp"
@@ -31,6 +32,8 @@ constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
 // As Floor's: the flat floor outside the uneven area lies this far below its lowest point.
 constexpr double kOuterFloorDropM = 0.01;
 const char* const kModelFile = "gaitcoach_nao.xml";
+constexpr int kMaxContacts = 200;
+constexpr int kMaxConstraintRows = 1000;
 
 // MuJoCo's XML parser and compiler keep global state in 2.2: one model is compiled at a time.
 std::mutex& loader_mutex() {
@@ -223,7 +226,10 @@ std::string MujocoRobot::Impl::write_mjcf() const {
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"false\"/>\n"
     << "  <option timestep=\"" << num(config.physics_dt_s) << "\" gravity=\"0 0 " << num(-kGravity)
     << "\" integrator=\"Euler\"/>\n"
-    << "  <size njmax=\"3000\" nconmax=\"500\"/>\n";
+    // MuJoCo 2.2 allocates its constraint buffers (dense njmax x njmax among them) up front:
+    // 3000 rows cost 0.6 s per trial to allocate. 200 contacts and 1000 rows are several times
+    // what a walk on the uneven floor uses; a step that runs out is refused (step_cycle).
+    << "  <size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\"/>\n";
   x << "  <asset>\n";
   if (hf) {
     const double rx = 0.5 * (hf->x_max_m() - hf->x0_m());
@@ -501,6 +507,11 @@ void MujocoRobot::Impl::step_cycle() {
       for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * base + k] = force_n[k];
     }
     physics_step();
+    if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0) {
+      throw std::runtime_error("mujoco: more than " + std::to_string(kMaxContacts) +
+                               " contacts or " + std::to_string(kMaxConstraintRows) +
+                               " constraint rows in one step; the step would drop contacts");
+    }
     accumulate_fsr();
     ++steps;
   }
