@@ -307,7 +307,8 @@ std::string MujocoRobot::Impl::write_mjcf() const {
         foot >= 0 ? sole_shapes(config.sole, feet[static_cast<std::size_t>(foot)], b.shapes)
                   : b.shapes;
     for (const auto& s : shapes) {
-      x << pad << "  <geom " << pose_attributes(s.origin) << " friction=\"1 0 0\" ";
+      // Group 1: the robot; the floor is group 0 (floor_height_m() looks at group 0 only).
+      x << pad << "  <geom " << pose_attributes(s.origin) << " group=\"1\" friction=\"1 0 0\" ";
       switch (s.kind) {
         case CollisionShape::Kind::kBox:
           x << "type=\"box\" size=\"" << vec(0.5 * s.box_size_m) << "\"";
@@ -728,6 +729,16 @@ std::uint64_t MujocoRobot::state_hash() const {
   for (int k = 0; k < s.m->nq; ++k) mix(s.d->qpos[k]);
   for (int k = 0; k < s.m->nv; ++k) mix(s.d->qvel[k]);
   return h;
+}
+
+double MujocoRobot::floor_height_m(double x_m, double y_m) const {
+  const Impl& s = *impl_;
+  const mjtNum from[3] = {x_m, y_m, 1.0};
+  const mjtNum down[3] = {0.0, 0.0, -1.0};
+  const mjtByte floor_only[mjNGROUP] = {1, 0, 0, 0, 0, 0};
+  int geom = -1;
+  const mjtNum distance = mj_ray(s.m, s.d, from, down, floor_only, 1, -1, &geom);
+  return distance < 0 ? std::nan("") : 1.0 - distance;
 }
 
 const std::string& MujocoRobot::mjcf() const {

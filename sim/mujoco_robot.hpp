@@ -39,6 +39,9 @@ class MujocoRobot : public SimulatedRobot {
 
   // The MJCF this robot was compiled from (for inspection and tests).
   const std::string& mjcf() const;
+  // The floor's height under (x, y) as MuJoCo sees it (a ray cast down onto the floor geoms);
+  // NaN off the floor.
+  double floor_height_m(double x_m, double y_m) const;
 
   struct Impl;
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -154,6 +155,30 @@ TEST(Mujoco, TrialsAreIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(a1, a2);
   EXPECT_EQ(b1, b2);
   EXPECT_NE(a1, b1);
+}
+
+// MuJoCo's heightfield holds the same heights as Bullet's, where the HeightField says they are.
+TEST(Mujoco, TheUnevenFloorIsWhereTheHeightsSayItIs) {
+  SimConfig config = mujoco_config();
+  config.uncertainty = UncertaintyConfig::none();
+  config.uncertainty.floor.enabled = true;
+  config.uncertainty.floor.amplitude_m = 0.01;
+  config.seed = 4;
+  MujocoRobot robot(builtin_nao_model(), config);
+  const Floor floor(config.floor, config.sole, config.uncertainty, config.seed);
+  const HeightField& h = *floor.height_field();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x(h.x0_m(), h.x_max_m());
+  std::uniform_real_distribution<double> y(h.y0_m(), h.y_max_m());
+  for (int k = 0; k < 50; ++k) {
+    const double px = x(rng), py = y(rng);
+    // MuJoCo's triangles against the bilinear heights: within 2 % of the 10 mm amplitude (a
+    // grid transposed or flipped would be off by millimetres).
+    EXPECT_NEAR(robot.floor_height_m(px, py), floor.height_m(px, py), 2e-4)
+        << "at " << px << ", " << py;
+  }
+  // Outside the field: the flat floor 1 cm below its lowest point.
+  EXPECT_NEAR(robot.floor_height_m(h.x_max_m() + 1.0, 0.0), h.min_m() - 0.01, 1e-9);
 }
 
 TEST(Mujoco, StandsOnTheUnevenFloorWithItsSolesOnIt) {
