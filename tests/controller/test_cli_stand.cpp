@@ -107,6 +107,21 @@ TEST(CliStand, BadSoleIsAOneLineError) {
                         {"--sole", "stilts", "pads"});
 }
 
+// --physics mujoco: the same robot on the other engine stands on its whole soles too.
+TEST(CliStand, EachFootStandsOnItsWholeSoleOnMujoco) {
+  const auto r =
+      testing::run_gaitcoach("stand --seconds 10 --json --uncertainty none --physics mujoco");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["physics"], "mujoco");
+  expect_soles_stand(j);
+}
+
+TEST(CliStand, BadPhysicsIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --physics ode"),
+                        {"--physics", "ode", "mujoco"});
+}
+
 TEST(CliStand, OfficialUrdfWithPrimitivesStands) {
   const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
   if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;
