@@ -10,8 +10,8 @@
 #include "robot/model.hpp"
 #include "robot/observation.hpp"
 #include "sim/sim_config.hpp"
-#include "sim/uses.hpp"
 #include "sim/simulated_robot.hpp"
+#include "sim/uses.hpp"
 
 namespace gaitcoach::sim {
 
