@@ -22,6 +22,7 @@
 #include "sim/servo_law.hpp"
 #include "sim/sim_robot.hpp"
 #include "sim/sole_geometry.hpp"
+#include "sim/torso_attitude.hpp"
 #include "sim/uncertainty.hpp"
 #include "sim/uses.hpp"
 
@@ -647,12 +648,7 @@ GroundTruth MujocoRobot::ground_truth() const {
   g.right_sole_m = soles[1].translation();
   g.left_contact = s.foot_contact[0];
   g.right_contact = s.foot_contact[1];
-  const Eigen::Matrix3d& r = torso.linear();
-  g.torso_roll_rad = std::atan2(r(2, 1), r(2, 2));
-  g.torso_pitch_rad = std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2)));
-  g.torso_yaw_rad = std::atan2(r(1, 0), r(0, 0));
-  const double tilt = std::acos(std::clamp(r(2, 2), -1.0, 1.0));
-  g.fallen = tilt > s.config.fall_tilt_rad || torso.translation().z() < s.config.fall_height_m;
+  set_torso_attitude(g, torso, s.config.fall_tilt_rad, s.config.fall_height_m);
   for (const auto& info : joint_table())
     g.joint_position_rad[info.joint] = s.joint_position(info.joint);
   return g;
