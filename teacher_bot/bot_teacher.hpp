@@ -21,23 +21,20 @@ namespace gaitcoach::teacher {
 // (about X, > 0) moves the feet to the right (−Y).
 //
 // The slow part, on by default, keeps the robot upright: the tilt averaged over about a walk
-// cycle (the lean; the sway of the steps averages out) against what the robot looked like in
-// its first good seconds, lean_gain_mm_per_rad per radian beyond a deadband, on both feet. On
-// the simulated Nao the open-loop cycle falls after its mean pitch and roll have drifted for a
-// few seconds, which a person sees coming and a 0.25 s reaction delay does not spoil.
+// cycle (the lean; the sway of the steps averages out) against what the robot looked like when
+// it walked well, lean_gain_mm_per_rad per radian beyond a deadband, on both feet. A drifting
+// lean is what a person sees coming, and a reaction delay does not spoil a correction this slow.
 //
 // The fast part, off by default, is "catch it where it is going": it predicts the tilt a
 // moment ahead, p = (tilt − usual tilt) + tilt_rate · lookahead_s, and moves the feet
 // gain_mm_per_rad · (|p| − deadband_rad) when |p| exceeds the deadband: all of it for a free
 // foot, stepping under the torso, stance_roll_share of it for a foot on the floor. Its natural
 // gain is the Nao's lever (the centre of mass about 0.26 m above the soles: 260 mm/rad), but
-// the tilt it reacts to is mostly the walk's own sway, which leaves any deadband every step;
-// answered 0.25 s late it forced the gait out of its rhythm and the robot fell sooner than with
-// nobody correcting (docs/teacher.md). The usual tilt is what the robot looked like over the
-// last few seconds.
+// the tilt it reacts to is mostly the walk's own sway, which leaves any deadband every step. The
+// usual tilt is what the robot looked like over the last few seconds. Why it is off by default,
+// with the measurements: docs/teacher.md.
 struct BotTeacherOptions {
-  // Off by default (see the lean below and docs/teacher.md): behind a person's reaction delay
-  // this fast part did not catch the simulated Nao's falls, it shortened its runs.
+  // The fast part's gains; 0 (the default) switches it off.
   double roll_gain_mm_per_rad = 0.0;
   double pitch_gain_mm_per_rad = 0.0;
   double lookahead_s = 0.05;
@@ -59,12 +56,10 @@ struct BotTeacherOptions {
   // teacher saw while watching the walk before (lean_reference_roll_rad, _pitch_rad; know_walk
   // sets them) or, when it has not watched it, the mean tilt from lean_reference_start_s to
   // lean_reference_end_s of each run. The trim starts at lean_reference_start_s when the walk
-  // is known, at lean_reference_end_s when it is not. On the simulated
-  // Nao the first seconds are a poor reference: the ZMP walk's mean pitch often moves from
-  // about +0.01 to -0.06 rad after them. Beyond the deadband, the feet go lean_gain_mm_per_rad per
-  // radian toward the lean (the same directions as above; a negative gain reverses them). 0
-  // switches the trim off. The trim is what keeps the simulated Nao walking (docs/teacher.md has
-  // the measurements).
+  // is known, at lean_reference_end_s when it is not; a walk's first seconds can be a poor
+  // reference, which is why the teacher watches the walk first (docs/teacher.md). Beyond the
+  // deadband, the feet go lean_gain_mm_per_rad per radian toward the lean (the same directions
+  // as above; a negative gain reverses them). 0 switches the trim off.
   double lean_roll_gain_mm_per_rad = 500.0;
   double lean_pitch_gain_mm_per_rad = 500.0;
   double lean_s = 1.0;
@@ -83,9 +78,8 @@ struct BotTeacherOptions {
   // radian of handle roll or pitch. A hip roll or pitch offset turns the torso by as much the
   // other way while the feet stay on the floor, so a gain of 1 is what undoes the lean seen.
   // The AAMAS paper does not give its handles' scale. 0.2 is the feet interface's sensitivity
-  // in angle: gamma, 50 mm per radian, over the Nao's hip height of about 0.26 m. At 1 rad per
-  // rad the hands' imprecision alone (hand_noise_rad, 0.02 rad) shook the simulated Nao down
-  // in nearly every run (docs/teacher.md).
+  // in angle: gamma, 50 mm per radian, over the Nao's hip height of about 0.26 m; why not
+  // 1 rad per rad: docs/teacher.md.
   double lean_roll_joint_gain = 1.0;
   double lean_pitch_joint_gain = 1.0;
   double joint_rad_per_handle_rad = 0.2;
