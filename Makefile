@@ -15,8 +15,13 @@ SANITIZE_TIMEOUT ?= 1500
 deps:
 	./scripts/install-deps
 
+# A new build folder is made with Ninja (scripts/install-deps installs it): it keeps both cores
+# compiling across targets, where make waits for each library before the next. A folder made
+# earlier keeps its generator (CMake refuses to change it).
+GENERATOR = $$(test -f $(1)/CMakeCache.txt || echo -G Ninja)
+
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) $(call GENERATOR,$(BUILD_DIR)) -DCMAKE_BUILD_TYPE=Release
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -35,7 +40,7 @@ test: build odr-check
 # programs (each one more whole-program link, and their own compilation).
 ODR_TARGETS ?= gaitcoach
 odr-check: deps
-	cmake -S . -B $(ODR_DIR) -DCMAKE_BUILD_TYPE=None -DGAITCOACH_ODR_CHECK=ON
+	cmake -S . -B $(ODR_DIR) $(call GENERATOR,$(ODR_DIR)) -DCMAKE_BUILD_TYPE=None -DGAITCOACH_ODR_CHECK=ON
 	cmake --build $(ODR_DIR) -j $(JOBS) --target $(ODR_TARGETS)
 
 # Everything built with AddressSanitizer (and LeakSanitizer) and UndefinedBehaviorSanitizer in its

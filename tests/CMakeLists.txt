@@ -28,12 +28,17 @@ foreach(room robot sim controller cli teacher_bot reports end_to_end)
     if(room MATCHES "^(controller|cli|end_to_end)$")
       add_dependencies(test_${room} gaitcoach)
     endif()
+    # The slow test is given a high cost so that `ctest -j` starts it first, beside the fast ones,
+    # instead of last and alone.
     set(_label fast)
+    set(_cost 1)
     if(room STREQUAL "end_to_end")
       set(_label slow)
+      set(_cost 1000)
     endif()
     gtest_discover_tests(test_${room} DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS ${_label})
+      PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS ${_label}
+                 COST ${_cost})
   endif()
 endforeach()
 
