@@ -1,6 +1,6 @@
 # The controller's rooms (docs/architecture.md). cli/ is a library of its own below: the one place
 # that wires in the simulation.
-set(_rooms cycle walk capture playback advice demonstration policy evaluation study regress runtime)
+set(_rooms cycle loop walk capture playback advice demonstration policy evaluation study regress runtime)
 set(_sources)
 foreach(_room IN LISTS _rooms)
   file(GLOB _room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_room}/*.cpp)

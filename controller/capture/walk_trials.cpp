@@ -6,6 +6,7 @@
 
 #include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/parallel.hpp"
+#include "controller/loop/trial_loop.hpp"
 #include "controller/uses.hpp"
 #include "reports/results.hpp"
 
@@ -41,6 +42,46 @@ class SlipMeter {
 
 }  // namespace
 
+namespace {
+
+// A walk engine's trial: asked to stop once the torso has covered the distance (or at the time
+// limit), ended when it is back to standing (or the time to stop is up), or by a fall.
+class WalkTrialStop : public StopRule {
+ public:
+  WalkTrialStop(WalkEngine& engine, const WalkTrialSpec& spec, const Observation& start)
+      : truth(start), engine_(engine), spec_(spec), start_(start) {}
+
+  bool stop_after_read(const LoopCycle& cycle) override {
+    truth = *cycle.seen;
+    if (truth.fallen) {
+      fell = true;
+      return true;
+    }
+    const double covered = truth.torso_position_m.x() - start_.torso_position_m.x();
+    const double time_s = cycle.frame.time_s;
+    if (stop_requested_at < 0 && (covered >= spec_.distance_m || time_s >= spec_.max_time_s)) {
+      engine_.request_stop();
+      stop_requested_at = time_s;
+    }
+    return false;
+  }
+  bool stop_after_write(const LoopCycle& cycle) override {
+    return stop_requested_at >= 0 &&
+           (engine_.stopped() || cycle.frame.time_s - stop_requested_at > spec_.stop_time_s);
+  }
+
+  Observation truth;  // the last cycle's
+  bool fell = false;
+  double stop_requested_at = -1.0;
+
+ private:
+  WalkEngine& engine_;
+  const WalkTrialSpec& spec_;
+  const Observation& start_;
+};
+
+}  // namespace
+
 WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const WalkTrialSpec& spec,
                                 std::uint64_t seed) {
   WalkTrialOutcome out;
@@ -48,29 +89,18 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
   TrialRecorder recorder;
   SlipMeter slip[2];
   const Observation start = robot.observe();
-  double stop_requested_at = -1.0;
+  WalkTrialStop stop(engine, spec, start);
   double first_step_at = -1.0;
   double z_min = 1e9, z_max = -1e9;
   bool previous_single_support = false;
-  Observation truth = start;
-  while (true) {
-    const SensorFrame frame = robot.read();
-    truth = robot.observe();
-    if (truth.fallen) {
-      out.fell = true;
-      break;
-    }
-    const double covered = truth.torso_position_m.x() - start.torso_position_m.x();
-    if (stop_requested_at < 0 && (covered >= spec.distance_m || frame.time_s >= spec.max_time_s)) {
-      engine.request_stop();
-      stop_requested_at = frame.time_s;
-    }
-    const JointCommand command = engine.step(frame);
-    robot.write(command);
+  // The gait's measures, while the engine walks and has not been asked to stop.
+  const CycleObserver measure = [&](const LoopCycle& c) {
+    if (!c.written) return;
+    const Observation& truth = *c.seen;
     const auto phase = engine.phase();
-    if (phase && first_step_at < 0) first_step_at = frame.time_s;
-    if (spec.record) recorder.add(frame, command, phase, truth);
-    if (phase && stop_requested_at < 0) {
+    if (phase && first_step_at < 0) first_step_at = c.frame.time_s;
+    if (spec.record) recorder.add(c.frame, c.command, phase, truth);
+    if (phase && stop.stop_requested_at < 0) {
       z_min = std::min(z_min, truth.torso_position_m.z());
       z_max = std::max(z_max, truth.torso_position_m.z());
       slip[0].update(truth.left_contact, truth.left_sole_m);
@@ -79,11 +109,11 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
       if (single_support && !previous_single_support) ++out.single_support_phases;
       previous_single_support = single_support;
     }
-    if (stop_requested_at >= 0 &&
-        (engine.stopped() || frame.time_s - stop_requested_at > spec.stop_time_s)) {
-      break;
-    }
-  }
+  };
+  run_watched_trial_loop(robot, engine, stop, {measure});
+  const Observation& truth = stop.truth;
+  const double stop_requested_at = stop.stop_requested_at;
+  out.fell = stop.fell;
   slip[0].finish();
   slip[1].finish();
   out.duration_s = truth.time_s;

@@ -5,10 +5,21 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/uses.hpp"
+#include "controller/loop/trial_loop.hpp"
 #include "sim/sim_robot.hpp"
 
 namespace gaitcoach::cli {
 namespace {
+
+// The same command every control cycle: the standing posture held by the servos.
+class HoldCommand : public CycleController {
+ public:
+  explicit HoldCommand(const JointCommand& command) : command_(command) {}
+  JointCommand step(const SensorFrame&) override { return command_; }
+
+ private:
+  JointCommand command_;
+};
 
 int run_stand(const Args& args) {
   const double seconds = args.positive("seconds");
@@ -38,14 +49,15 @@ int run_stand(const Args& args) {
   bool fallen = false;
   double fell_at = -1;
   const auto wall_start = std::chrono::steady_clock::now();
-  for (long k = 0; k <= cycles; ++k) {
-    const SensorFrame frame = robot.read();
-    robot.write(command);
+  HoldCommand hold(command);
+  StopAfterCycles stop(cycles + 1);
+  const CycleObserver measure = [&](const LoopCycle& c) {
+    const SensorFrame& frame = c.frame;
     if (!fallen && robot.ground_truth().fallen) {
       fallen = true;
       fell_at = frame.time_s;
     }
-    if (k >= average_from) {
+    if (c.index >= average_from) {
       for (int a = 0; a < 3; ++a)
         accel[static_cast<std::size_t>(a)] += frame.accelerometer_mps2[static_cast<std::size_t>(a)];
       for (double v : frame.fsr_kg) fsr_total += v;
@@ -74,7 +86,8 @@ int run_stand(const Args& args) {
       com_sum += robot.com_world_m().head<2>();
       ++averaged;
     }
-  }
+  };
+  run_trial_loop(robot, hold, stop, {measure});
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   for (auto& a : accel) a /= static_cast<double>(averaged);

@@ -11,14 +11,21 @@
 
 namespace gaitcoach::controller {
 
-// The controller of one trial: called once per control cycle with that cycle's sensor frame,
-// returns the command to write.
+// The controller of one trial, the one interface the trial loop (loop/trial_loop.hpp) drives:
+// called once per control cycle with that cycle's sensor frame, returns the command to write.
+// A walk engine (walk/walk_engine.hpp), a cycle's playback and a closed loop are all one. The
+// queries below are for recordings (loop/trial_record.hpp); each has an answer for a controller
+// that does not do what it asks about.
 class CycleController {
  public:
   virtual ~CycleController() = default;
   virtual JointCommand step(const SensorFrame& frame) = 0;
-  // The walk-cycle position t of the last command, or -1 while coming from standing.
-  virtual int cycle_position() const = 0;
+  // The walk-cycle position t of the last command, or -1 while coming from standing (and for a
+  // controller that plays no recorded walk cycle, a walk engine).
+  virtual int cycle_position() const { return -1; }
+  // A walk engine's position in its own cycle, 0..1 (a cycle is two steps, left swing first),
+  // while walking; nullopt otherwise.
+  virtual std::optional<double> phase() const { return std::nullopt; }
   // How many of its control cycles so far sent a corrected command (the gate fired, or an
   // ungated correction was not zero); nullopt for a controller that never corrects.
   virtual std::optional<long> corrected_cycles() const { return std::nullopt; }

@@ -6,6 +6,7 @@
 
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/cycle/sensor_smoother.hpp"
+#include "controller/loop/trial_loop.hpp"
 #include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/foot_correction.hpp"
@@ -27,82 +28,167 @@ void check_spec(const WalkCycle& cycle, const DemonstrateSpec& spec) {
   }
 }
 
-// One run: until the robot falls, reaches the end of the field or the session runs out. Every
-// control cycle the teacher sees the robot; once the player has a cycle position, its correction
-// is applied to the cycle's command by apply(q, correction) and recorded in `out` as a Point
-// <t, S, C> with where it came from (time_to_fall_s filled in when the run falls). Sets
-// session_over when the run ended because the session's time ran out or the teacher ended the
-// session, recording_over when the teacher ended the recording.
+// What the teacher of a run sees and the run's clock, as the run's stop rule reads them after
+// each read; the teaching controller hands them to the teacher.
+struct RunSight {
+  const Observation* seen = nullptr;
+  double time_s = 0.0;  // since the run began
+};
+
+// The cycle played with the teacher's correction: every control cycle the teacher sees the
+// robot and corrects; once the player has a cycle position, the correction is applied to the
+// cycle's command by apply(q, correction) and recorded in `out` as a Point <t, S, C> with where
+// it came from. A cycle in which the teacher asks for anything records nothing (the run's stop
+// rule ends the run before its write).
+template <typename Point, typename AnyTeacher, typename Apply>
+class TeachingController : public CycleController {
+ public:
+  using Correction = decltype(Point::correction);
+  TeachingController(const WalkCycle& cycle, double cycle_s, const DemonstrateSpec& spec,
+                     AnyTeacher& teacher, const Apply& apply, const RunSight& sight,
+                     const DemonstrationRun& run, std::vector<Point>& out)
+      : player_(cycle, cycle_s, spec.playback),
+        smoother_(spec.smoothing_window),
+        teacher_(teacher),
+        apply_(apply),
+        sight_(sight),
+        run_(run),
+        out_(out) {}
+
+  JointCommand step(const SensorFrame& frame) override {
+    // S as Algorithm 1 smooths it when the policy runs: the same smoother, the same numbers.
+    const auto& mean = smoother_.add(sensor_channels(frame));
+    smoothed_ = {mean[kAccX], mean[kAccY]};
+    JointArray<double> q = player_.next(frame);
+    correction_ = teacher_.correct(*sight_.seen, sight_.time_s);
+    request_ = teacher_.request();
+    if (request_ == teacher::TeacherRequest::kNone && player_.position() >= 0) {
+      q = apply_(q, correction_);
+      Point d;
+      d.t = player_.position();
+      d.sensors = smoothed_;
+      d.correction = correction_;
+      d.session = run_.session;
+      d.run = run_.run;
+      d.time_s = sight_.time_s;
+      out_.push_back(d);
+    }
+    return full_stiffness(q);
+  }
+  int cycle_position() const override { return player_.position(); }
+
+  teacher::TeacherRequest request() const { return request_; }
+  const std::array<double, 2>& smoothed() const { return smoothed_; }
+  const Correction& correction() const { return correction_; }
+
+ private:
+  CyclePlayer player_;
+  SensorSmoother smoother_;
+  AnyTeacher& teacher_;
+  const Apply& apply_;
+  const RunSight& sight_;
+  const DemonstrationRun& run_;
+  std::vector<Point>& out_;
+  std::array<double, 2> smoothed_{};
+  Correction correction_;
+  teacher::TeacherRequest request_ = teacher::TeacherRequest::kNone;
+};
+
+// A run's end: the robot falls, reaches the end of the field, the session runs out, the sensor
+// stream fails, or the teacher asks. Keeps the run's log and what the teacher sees.
+class DemonstrationStop : public StopRule {
+ public:
+  DemonstrationStop(const DemonstrateSpec& spec, const Observation& start, double remaining_s,
+                    std::function<teacher::TeacherRequest()> request, DemonstrationRun& run,
+                    RunSight& sight, bool& session_over, bool& recording_over)
+      : spec_(spec),
+        start_(start),
+        remaining_s_(remaining_s),
+        request_(std::move(request)),
+        run_(run),
+        sight_(sight),
+        session_over_(session_over),
+        recording_over_(recording_over) {}
+
+  bool stop_after_read(const LoopCycle& cycle) override {
+    if (!started_) start_time_s_ = cycle.frame.time_s;
+    started_ = true;
+    const Observation& seen = *cycle.seen;
+    const double time_s = cycle.frame.time_s - start_time_s_;
+    sight_ = {cycle.seen, time_s};
+    run_.duration_s = time_s;
+    run_.distance_m = seen.torso_position_m.x() - start_.torso_position_m.x();
+    if (seen.fallen) {
+      run_.fell = true;
+      run_.fall_time_s = time_s;
+      return true;
+    }
+    if (run_.distance_m >= spec_.course_m) {
+      run_.reached_course_end = true;
+      return true;
+    }
+    if (time_s >= remaining_s_) {
+      session_over_ = true;
+      return true;
+    }
+    return cycle.frame.status != FrameStatus::kOk;
+  }
+  bool stop_before_write(const LoopCycle&) override {
+    const teacher::TeacherRequest request = request_();
+    if (request == teacher::TeacherRequest::kNone) return false;
+    run_.ended_by_teacher = true;
+    session_over_ = request != teacher::TeacherRequest::kEndRun;
+    recording_over_ = request == teacher::TeacherRequest::kEndRecording;
+    return true;
+  }
+
+ private:
+  const DemonstrateSpec& spec_;
+  const Observation& start_;
+  double remaining_s_;
+  std::function<teacher::TeacherRequest()> request_;
+  DemonstrationRun& run_;
+  RunSight& sight_;
+  bool& session_over_;
+  bool& recording_over_;
+  bool started_ = false;
+  double start_time_s_ = 0.0;
+};
+
+// One run: until the robot falls, reaches the end of the field or the session runs out
+// (DemonstrationStop), the cycle played by a TeachingController. The points it records carry
+// their time to the fall when the run falls. Sets session_over when the run ended because the
+// session's time ran out or the teacher ended the session, recording_over when the teacher ended
+// the recording.
 template <typename Point, typename AnyTeacher, typename Apply>
 DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeacher& teacher,
                           const Apply& apply, const DemonstrateSpec& spec, double remaining_s,
                           DemonstrationRun run, std::vector<Point>& out, bool& session_over,
                           bool& recording_over, const DemonstrateObserver& observe) {
-  CyclePlayer player(cycle, robot.cycle_s(), spec.playback);
-  SensorSmoother smoother(spec.smoothing_window);
   teacher.reset(run.seed);
   const std::size_t first_point = out.size();
   const Observation start = robot.observe();
-  bool started = false;
-  double start_time_s = 0.0;
-  while (true) {
-    const SensorFrame frame = robot.read();
-    const Observation seen = robot.observe();
-    if (!started) start_time_s = frame.time_s;
-    started = true;
-    const double time_s = frame.time_s - start_time_s;
-    run.duration_s = time_s;
-    run.distance_m = seen.torso_position_m.x() - start.torso_position_m.x();
-    if (seen.fallen) {
-      run.fell = true;
-      run.fall_time_s = time_s;
-      break;
-    }
-    if (run.distance_m >= spec.course_m) {
-      run.reached_course_end = true;
-      break;
-    }
-    if (time_s >= remaining_s) {
-      session_over = true;
-      break;
-    }
-    if (frame.status != FrameStatus::kOk) break;
-
-    // S as Algorithm 1 smooths it when the policy runs: the same smoother, the same numbers.
-    const auto& mean = smoother.add(sensor_channels(frame));
-    const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
-    JointArray<double> q = player.next(frame);
-    const auto correction = teacher.correct(seen, time_s);
-    if (const teacher::TeacherRequest request = teacher.request();
-        request != teacher::TeacherRequest::kNone) {
-      run.ended_by_teacher = true;
-      session_over = request != teacher::TeacherRequest::kEndRun;
-      recording_over = request == teacher::TeacherRequest::kEndRecording;
-      break;
-    }
-    if (player.position() >= 0) {
-      q = apply(q, correction);
-      Point d;
-      d.t = player.position();
-      d.sensors = smoothed;
-      d.correction = correction;
-      d.session = run.session;
-      d.run = run.run;
-      d.time_s = time_s;
-      out.push_back(d);
-    }
-    robot.write(full_stiffness(q));
-    if (observe) {
-      DemonstrateCycle c;
-      c.session = run.session;
-      c.run = run.run;
-      c.time_s = time_s;
-      c.t = player.position();
-      c.sensors = smoothed;
-      c.correction = correction.as_array();
-      observe(c);
-    }
+  RunSight sight;
+  TeachingController<Point, AnyTeacher, Apply> controller(cycle, robot.cycle_s(), spec, teacher,
+                                                          apply, sight, run, out);
+  DemonstrationStop stop(
+      spec, start, remaining_s, [&controller] { return controller.request(); }, run, sight,
+      session_over, recording_over);
+  std::vector<CycleObserver> observers;
+  if (observe) {
+    observers.push_back([&](const LoopCycle& c) {
+      if (!c.written) return;
+      DemonstrateCycle shown;
+      shown.session = run.session;
+      shown.run = run.run;
+      shown.time_s = sight.time_s;
+      shown.t = controller.cycle_position();
+      shown.sensors = controller.smoothed();
+      shown.correction = controller.correction().as_array();
+      observe(shown);
+    });
   }
+  run_watched_trial_loop(robot, controller, stop, observers);
   run.points = static_cast<long>(out.size() - first_point);
   if (run.fell) {
     for (std::size_t i = first_point; i < out.size(); ++i) {

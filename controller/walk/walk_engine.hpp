@@ -5,24 +5,22 @@
 #include <optional>
 #include <string>
 
+#include "controller/cycle/policy.hpp"
 #include "controller/uses.hpp"
 #include "robot/robot_interface.hpp"
 
 namespace gaitcoach::controller {
 
 // A walk algorithm as the papers use one: a black box that turns each cycle's sensor frame into
-// the joint command vector for walking straight forward. It starts from standing and stops
-// cleanly (back to standing) when asked.
-class WalkEngine {
+// the joint command vector for walking straight forward. It is a CycleController like any other
+// (step() gives the command for this cycle, the first call starts walking from standing; phase()
+// is its position in its cycle while walking), and it starts from standing and stops cleanly
+// (back to standing) when asked.
+class WalkEngine : public CycleController {
  public:
-  virtual ~WalkEngine() = default;
   virtual std::string name() const = 0;
   // The engine's parameters as it runs them, for recordings and cycle.json.
   virtual nlohmann::json parameters() const = 0;
-  // The command for this cycle. The first call starts walking from standing.
-  virtual JointCommand step(const SensorFrame& frame) = 0;
-  // Position in the walk cycle, 0..1 (a cycle is two steps, left swing first), while walking.
-  virtual std::optional<double> phase() const = 0;
   // Finish the step under way, then come back to standing.
   virtual void request_stop() = 0;
   virtual bool stopped() const = 0;
