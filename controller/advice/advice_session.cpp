@@ -139,10 +139,8 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T, d
       sum_sq(static_cast<std::size_t>(T));
   std::vector<long> count(static_cast<std::size_t>(T), 0);
   for (const auto& trial : trials) {
-    const CsvTable& r = trial.record;
-    if (r.rows.empty()) continue;
-    const std::size_t time_col = r.column("time_s");
-    const std::size_t t_col = r.column("t");
+    const std::vector<TrialRecord>& r = trial.record;
+    if (r.empty()) continue;
     const double end_s = trial.result.fell ? trial.result.time_s - before_fall_s
                                            : std::numeric_limits<double>::infinity();
     // The stable walk only, as a closed loop compares with it (CorrectionStart): from the end of
@@ -154,18 +152,18 @@ SensorModel fit_sensor_model(const std::vector<EvaluatedTrial>& trials, int T, d
     int previous = -1;
     long full_rows = 0;
     // Smoothed over every row, as the controller smooths from its first cycle.
-    const CsvTable smoothed = smoothed_sensor_rows(r, smoothing_window);
-    for (std::size_t i = 0; i < r.rows.size(); ++i) {
-      const auto& row = r.rows[i];
-      if (row[time_col] > end_s) break;
-      const int t = static_cast<int>(std::lround(row[t_col]));
+    const std::vector<SensorReading> smoothed =
+        smoothed_readings(sensor_readings(r), smoothing_window);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (r[i].time_s > end_s) break;
+      const int t = r[i].t;
       if (previous >= 0 && t >= 0 && t < previous) ++passes;
       previous = t;
       if (passes < ramp_passes || t < 0 || t >= T) continue;
       if (++full_rows < smoothing_window) continue;
       const auto k = static_cast<std::size_t>(t);
       for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
-        const double v = smoothed.rows[i][c];
+        const double v = smoothed[i][c];
         sum[k][c] += v;
         sum_sq[k][c] += v * v;
       }

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 
 #include "controller/cycle/sensor_smoother.hpp"
-#include "controller/cycle/trial_record.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "reports/results.hpp"
 #include "robot/error.hpp"
@@ -21,23 +22,33 @@ struct Segment {
   double end;    // and where the next one starts
 };
 
-// Linear interpolation of a column at a fractional row.
-double sample(const CsvTable& t, std::size_t column, double row) {
-  const double clamped = std::clamp(row, 0.0, static_cast<double>(t.rows.size() - 1));
+using Records = std::vector<TrialRecord>;
+
+double command_rad(const TrialRecord& r, Joint j) {
+  return r.command ? r.command->position_rad[j] : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Linear interpolation of a row's value at a fractional row.
+template <typename Row, typename Value>
+double sample(const std::vector<Row>& t, const Value& value, double row) {
+  const double clamped = std::clamp(row, 0.0, static_cast<double>(t.size() - 1));
   const auto lo = static_cast<std::size_t>(std::floor(clamped));
-  const auto hi = std::min(lo + 1, t.rows.size() - 1);
+  const auto hi = std::min(lo + 1, t.size() - 1);
   const double w = clamped - static_cast<double>(lo);
-  return (1.0 - w) * t.rows[lo][column] + w * t.rows[hi][column];
+  return (1.0 - w) * value(t[lo]) + w * value(t[hi]);
+}
+
+double phase_or_none(const TrialRecord& r) {
+  return r.phase.value_or(-1.0);
 }
 
 // Cycle boundaries where the phase wraps from near 1 back to near 0, at the fractional row
 // where the phase, unwrapped, crosses a whole number.
-std::vector<double> phase_boundaries(const CsvTable& t) {
-  const std::size_t c = t.column("phase");
+std::vector<double> phase_boundaries(const Records& t) {
   std::vector<double> out;
-  for (std::size_t i = 1; i < t.rows.size(); ++i) {
-    const double a = t.rows[i - 1][c];
-    const double b = t.rows[i][c];
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double a = phase_or_none(t[i - 1]);
+    const double b = phase_or_none(t[i]);
     if (a < 0 || b < 0) continue;
     if (b < a - 0.5) {  // wrapped
       const double span = (1.0 - a) + b;
@@ -48,43 +59,36 @@ std::vector<double> phase_boundaries(const CsvTable& t) {
   return out;
 }
 
-std::vector<std::size_t> paper_joint_columns(const CsvTable& t) {
-  std::vector<std::size_t> cols;
-  for (Joint j : paper_joints()) cols.push_back(t.column(command_column(j)));
-  return cols;
-}
-
 // The rows where the engine is stepping: commands not constant. Periodicity needs no phase.
-std::pair<std::size_t, std::size_t> active_range(const CsvTable& t,
-                                                 const std::vector<std::size_t>& cols) {
+std::pair<std::size_t, std::size_t> active_range(const Records& t) {
   auto moving = [&](std::size_t i) {
-    for (std::size_t c : cols) {
-      if (std::abs(t.rows[i][c] - t.rows[i - 1][c]) > 1e-6) return true;
+    for (Joint j : paper_joints()) {
+      if (std::abs(command_rad(t[i], j) - command_rad(t[i - 1], j)) > 1e-6) return true;
     }
     return false;
   };
-  std::size_t first = 1, last = t.rows.size() - 1;
-  while (first < t.rows.size() && !moving(first)) ++first;
+  std::size_t first = 1, last = t.size() - 1;
+  while (first < t.size() && !moving(first)) ++first;
   while (last > first && !moving(last)) --last;
   return {first, last};
 }
 
 // Period in rows from the autocorrelation of the mean-removed commands, refined to a fraction
 // of a row by a parabola through the peak.
-double autocorrelation_period(const CsvTable& t, const std::vector<std::size_t>& cols,
-                              std::size_t begin, std::size_t end) {
+double autocorrelation_period(const Records& t, std::size_t begin, std::size_t end) {
+  const auto& cols = paper_joints();
   const std::size_t n = end - begin;
   std::vector<double> mean(cols.size(), 0.0);
   for (std::size_t k = 0; k < cols.size(); ++k) {
-    for (std::size_t i = begin; i < end; ++i) mean[k] += t.rows[i][cols[k]];
+    for (std::size_t i = begin; i < end; ++i) mean[k] += command_rad(t[i], cols[k]);
     mean[k] /= static_cast<double>(n);
   }
   auto corr = [&](std::size_t lag) {
     double s = 0.0, e0 = 0.0, e1 = 0.0;
     for (std::size_t i = begin; i + lag < end; ++i) {
       for (std::size_t k = 0; k < cols.size(); ++k) {
-        const double a = t.rows[i][cols[k]] - mean[k];
-        const double b = t.rows[i + lag][cols[k]] - mean[k];
+        const double a = command_rad(t[i], cols[k]) - mean[k];
+        const double b = command_rad(t[i + lag], cols[k]) - mean[k];
         s += a * b;
         e0 += a * a;
         e1 += b * b;
@@ -116,16 +120,16 @@ double autocorrelation_period(const CsvTable& t, const std::vector<std::size_t>&
   return static_cast<double>(best) + (std::abs(denom) > 1e-12 ? 0.5 * (y0 - y2) / denom : 0.0);
 }
 
-std::vector<double> periodicity_boundaries(const CsvTable& t, double& period_rows) {
-  const auto cols = paper_joint_columns(t);
-  const auto [begin, end] = active_range(t, cols);
+std::vector<double> periodicity_boundaries(const Records& t, double& period_rows) {
+  const auto [begin, end] = active_range(t);
   if (end <= begin + 4) return {};
-  period_rows = autocorrelation_period(t, cols, begin, end);
+  period_rows = autocorrelation_period(t, begin, end);
   if (period_rows < 4) return {};
   auto distance = [&](double a, double b) {
     double s = 0.0;
-    for (std::size_t c : cols) {
-      const double d = sample(t, c, a) - sample(t, c, b);
+    for (Joint j : paper_joints()) {
+      const auto command = [j](const TrialRecord& r) { return command_rad(r, j); };
+      const double d = sample(t, command, a) - sample(t, command, b);
       s += d * d;
     }
     return s;
@@ -160,19 +164,14 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   std::vector<double> lengths;
   bool all_phase = options.use_phase;
   for (const auto& trial : trials) {
-    if (!trial.table.find_column("phase"))
-      all_phase = false;
-    else {
-      const std::size_t c = trial.table.column("phase");
-      bool any = false;
-      for (const auto& row : trial.table.rows) any = any || row[c] >= 0;
-      all_phase = all_phase && any;
-    }
+    bool any = false;
+    for (const auto& r : trial.records) any = any || phase_or_none(r) >= 0;
+    all_phase = all_phase && any;
   }
   result.method = all_phase ? "phase" : "periodicity";
   for (std::size_t i = 0; i < trials.size(); ++i) {
-    const CsvTable& t = trials[i].table;
-    if (t.rows.size() < 8) throw InputError("capture: " + trials[i].name + " has too few rows");
+    const Records& t = trials[i].records;
+    if (t.size() < 8) throw InputError("capture: " + trials[i].name + " has too few rows");
     double period_rows = 0.0;
     const std::vector<double> bounds =
         all_phase ? phase_boundaries(t) : periodicity_boundaries(t, period_rows);
@@ -200,10 +199,8 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   if (T < 4) throw InputError("capture: the cycle is shorter than 4 timesteps");
   result.cycles_averaged = static_cast<int>(kept.size());
 
-  const CsvTable& first = trials.front().table;
-  const std::size_t time_col = first.column("time_s");
-  const double dt =
-      first.rows.size() > 1 ? first.rows[1][time_col] - first.rows[0][time_col] : 0.02;
+  const Records& first = trials.front().records;
+  const double dt = first.size() > 1 ? first[1].time_s - first[0].time_s : 0.02;
   result.period_s = median_len * dt;
 
   // Columns by trial (every recording has the same header, but do not assume its order).
@@ -217,10 +214,11 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   const double n = static_cast<double>(kept.size());
   // The readings smoothed as Algorithm 1 smooths them, trial by trial from the first row.
   const bool smooth = options.smoothing_window > 1;
-  std::vector<CsvTable> smoothed_trials;
+  std::vector<std::vector<SensorReading>> smoothed_trials;
   if (smooth) {
     for (const auto& trial : trials) {
-      smoothed_trials.push_back(smoothed_sensor_rows(trial.table, options.smoothing_window));
+      smoothed_trials.push_back(
+          smoothed_readings(sensor_readings(trial.records), options.smoothing_window));
     }
   }
   SensorModel smoothed_model;
@@ -229,25 +227,24 @@ CaptureResult capture_cycle(const std::vector<RecordedTrial>& trials,
   std::vector<std::array<double, kSensorChannelCount>> smoothed_sum_sq(static_cast<std::size_t>(T));
   JointArray<double> overall{};
   for (const auto& s : kept) {
-    const CsvTable& t = trials[s.trial].table;
-    std::array<std::size_t, kJointCount> jc{};
-    for (const auto& info : joint_table()) jc[info.joint] = t.column(command_column(info.joint));
-    std::array<std::size_t, kSensorChannelCount> sc{};
-    for (std::size_t k = 0; k < sc.size(); ++k) sc[k] = t.column(sensor_channel_names()[k]);
+    const Records& t = trials[s.trial].records;
     for (int k = 0; k < T; ++k) {
       const double row = s.begin + (s.end - s.begin) * k / T;
       auto& q = cycle.commands[static_cast<std::size_t>(k)];
-      for (std::size_t j = 0; j < jc.size(); ++j) {
-        const double v = sample(t, jc[j], row);
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kJointCount); ++j) {
+        const double v = sample(
+            t, [j](const TrialRecord& r) { return command_rad(r, static_cast<Joint>(j)); }, row);
         q[j] += v / n;
         overall[j] += v / (n * T);
       }
-      for (std::size_t c = 0; c < sc.size(); ++c) {
-        const double v = sample(t, sc[c], row);
+      for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
+        const double v = sample(
+            t, [c](const TrialRecord& r) { return r.sensors[c]; }, row);
         model.mean[static_cast<std::size_t>(k)][c] += v / n;
         sum_sq[static_cast<std::size_t>(k)][c] += v * v;
         if (smooth) {
-          const double m = sample(smoothed_trials[s.trial], c, row);
+          const double m = sample(
+              smoothed_trials[s.trial], [c](const SensorReading& r) { return r[c]; }, row);
           smoothed_model.mean[static_cast<std::size_t>(k)][c] += m / n;
           smoothed_sum_sq[static_cast<std::size_t>(k)][c] += m * m;
         }
@@ -312,7 +309,7 @@ std::vector<RecordedTrial> load_completed_trials(const std::filesystem::path& di
       skipped.push_back(name + " (did not complete its distance)");
       continue;
     }
-    out.push_back({name, read_trial(name)});
+    out.push_back({name, read_trial_csv(name, TrialCsv::kWalk)});
   }
   return out;
 }

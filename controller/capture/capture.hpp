@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
-#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach::controller {
 
@@ -15,7 +15,7 @@ namespace gaitcoach::controller {
 //
 // Segmentation (docs/capture.md): a walk cycle starts at a configuration of the joints and ends
 // when the same configuration is reached again.
-//  - With the engine's phase (the recording's `phase` column, 0..1 per cycle), a cycle is the
+//  - With the engine's phase (the records' phase, 0..1 per cycle), a cycle is the
 //    stretch between two wraps of the phase.
 //  - Without it, the period comes from the autocorrelation of the 12 Joints' commands, and each
 //    cycle ends where the commands come back closest to the configuration it started at.
@@ -36,8 +36,8 @@ struct CaptureOptions {
 };
 
 struct RecordedTrial {
-  std::string name;  // for cycle.json and messages
-  CsvTable table;    // a recording, trial_record.hpp's columns
+  std::string name;                  // for cycle.json and messages
+  std::vector<TrialRecord> records;  // a walk engine's trial (TrialCsv::kWalk)
 };
 
 struct CaptureResult {

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "controller/cycle/trial_record.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "robot/io/atomic_write.hpp"
 
@@ -26,7 +26,7 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& o = outcomes[i];
     const std::string name = trial_csv_name(i);
-    if (!o.record.columns.empty()) write_csv(dir / name, o.record);
+    if (o.recorded) write_trial_csv(dir / name, o.record, TrialCsv::kWalk);
     nlohmann::ordered_json t;
     t["seed"] = o.seed;
     t["file"] = name;

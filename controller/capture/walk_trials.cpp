@@ -4,9 +4,9 @@
 #include <cmath>
 #include <mutex>
 
-#include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/loop/trial_loop.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "reports/results.hpp"
 
@@ -86,7 +86,7 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
                                 std::uint64_t seed) {
   WalkTrialOutcome out;
   out.seed = seed;
-  TrialRecorder recorder;
+  TrialRecorder recorder(engine);
   SlipMeter slip[2];
   const Observation start = robot.observe();
   WalkTrialStop stop(engine, spec, start);
@@ -99,7 +99,7 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
     const Observation& truth = *c.seen;
     const auto phase = engine.phase();
     if (phase && first_step_at < 0) first_step_at = c.frame.time_s;
-    if (spec.record) recorder.add(c.frame, c.command, phase, truth);
+    if (spec.record) out.record.push_back(recorder.record(c));
     if (phase && stop.stop_requested_at < 0) {
       z_min = std::min(z_min, truth.torso_position_m.z());
       z_max = std::max(z_max, truth.torso_position_m.z());
@@ -133,7 +133,7 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
     out.p95_foot_slip_mm = quantile(phases, 0.95);
   }
   out.torso_height_range_m = z_max > z_min ? z_max - z_min : 0.0;
-  if (spec.record) out.record = recorder.table();
+  out.recorded = spec.record;
   return out;
 }
 

@@ -4,9 +4,9 @@
 #include <functional>
 #include <vector>
 
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "controller/walk/walk_engine.hpp"
-#include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 
 namespace gaitcoach::controller {
@@ -32,7 +32,8 @@ struct WalkTrialOutcome {
   double median_foot_slip_mm = 0.0;  // per stance phase: how far the planted sole moved
   double p95_foot_slip_mm = 0.0;
   double torso_height_range_m = 0.0;  // max - min while walking
-  CsvTable record;
+  bool recorded = false;              // spec.record: every control cycle written is in `record`
+  std::vector<TrialRecord> record;    // written in the CSV form TrialCsv::kWalk
 };
 
 WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const WalkTrialSpec& spec,

@@ -7,9 +7,9 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
-#include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/parallel.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/study/build_info.hpp"
 #include "reports/evaluation_io.hpp"
@@ -77,8 +77,8 @@ int run_evaluate(const Args& args) {
   int timed_out = 0;
   for (std::size_t i = 0; i < run.trials.size(); ++i) {
     if (run.trials[i].timed_out) ++timed_out;
-    if (!run.trials[i].record.columns.empty()) {
-      write_csv(out / "trials" / trial_csv_name(i), run.trials[i].record);
+    if (const auto form = trial_csv_form(run.trials[i].recording)) {
+      write_trial_csv(out / "trials" / trial_csv_name(i), run.trials[i].record, *form);
     }
   }
   extra["timed_out"] = timed_out;

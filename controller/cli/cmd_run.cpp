@@ -7,10 +7,10 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/uses.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/runtime/lola_wire.hpp"
 #include "controller/runtime/run_loop.hpp"
-#include "controller/runtime/run_trajectory.hpp"
 #include "controller/runtime/safety.hpp"
 #include "controller/runtime/safety_leds.hpp"
 #include "robot/error.hpp"
@@ -118,9 +118,8 @@ int run_run(const Args& args) {
                        " does not exist");
     }
   }
-  std::vector<RunCycle> trajectory;
-  if (trajectory_path)
-    options.record = [&trajectory](const RunCycle& c) { trajectory.push_back(c); };
+  TrialRows trajectory(TrialCsv::kRun);
+  if (trajectory_path) options.record = [&trajectory](const TrialRecord& r) { trajectory.add(r); };
 
   RunRobot robot = make_run_robot(args);
   options.show_state = robot.show_state;
@@ -132,7 +131,7 @@ int run_run(const Args& args) {
             << cycle.cycle.T() << " x " << cycle.cycle.timestep_s * 1000.0 << " ms\n";
   const RunSummary summary = run_policy(*robot.robot, *policy, options);
 
-  if (trajectory_path) write_csv(*trajectory_path, trajectory_table(trajectory));
+  if (trajectory_path) write_csv(*trajectory_path, trajectory.table());
   std::cout << "run: stopped: " << summary.why() << "\n";
   if (robot.link_report) std::cout << robot.link_report() << "\n";
   return summary.end == RunEnd::kSafeState ? 3 : 0;

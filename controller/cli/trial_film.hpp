@@ -42,7 +42,7 @@ struct TrialFilm {
   long cycles = 0;
   int strip_frames = 0;
   long video_frames = 0;
-  CsvTable record;  // every cycle, with the sensors ("full")
+  std::vector<TrialRecord> record;  // every cycle, with the sensors ("full")
 };
 
 // The render shapes of a robot in the given link poses (world frame): each link's collision

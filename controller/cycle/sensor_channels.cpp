@@ -12,8 +12,8 @@ const std::array<std::string, kSensorChannelCount>& sensor_channel_names() {
   return names;
 }
 
-std::array<double, kSensorChannelCount> sensor_channels(const SensorFrame& f) {
-  std::array<double, kSensorChannelCount> v{};
+SensorReading sensor_channels(const SensorFrame& f) {
+  SensorReading v{};
   for (std::size_t k = 0; k < 3; ++k) {
     v[kAccX + k] = f.accelerometer_mps2[k];
     v[kGyroX + k] = f.gyroscope_radps[k];

@@ -30,8 +30,11 @@ enum SensorChannel : int {
   kFsrRRR,
 };
 
+// One reading of every channel, in the order above.
+using SensorReading = std::array<double, kSensorChannelCount>;
+
 // Column names with units: "acc_x_mps2", "gyro_y_radps", "angle_x_rad", "fsr_LFsrFL_kg", ...
 const std::array<std::string, kSensorChannelCount>& sensor_channel_names();
-std::array<double, kSensorChannelCount> sensor_channels(const SensorFrame& frame);
+SensorReading sensor_channels(const SensorFrame& frame);
 
 }  // namespace gaitcoach::controller

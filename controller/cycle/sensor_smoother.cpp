@@ -27,20 +27,12 @@ const std::array<double, kSensorChannelCount>& SensorSmoother::add(
   return mean_;
 }
 
-CsvTable smoothed_sensor_rows(const CsvTable& recording, int window) {
-  CsvTable out;
-  std::array<std::size_t, kSensorChannelCount> sc{};
-  for (std::size_t k = 0; k < sc.size(); ++k) {
-    sc[k] = recording.column(sensor_channel_names()[k]);
-    out.columns.push_back(sensor_channel_names()[k]);
-  }
+std::vector<SensorReading> smoothed_readings(const std::vector<SensorReading>& readings,
+                                             int window) {
   SensorSmoother smoother(window);
-  for (const auto& row : recording.rows) {
-    std::array<double, kSensorChannelCount> reading{};
-    for (std::size_t k = 0; k < sc.size(); ++k) reading[k] = row[sc[k]];
-    const auto& mean = smoother.add(reading);
-    out.rows.emplace_back(mean.begin(), mean.end());
-  }
+  std::vector<SensorReading> out;
+  out.reserve(readings.size());
+  for (const SensorReading& reading : readings) out.push_back(smoother.add(reading));
   return out;
 }
 

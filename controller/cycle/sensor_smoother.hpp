@@ -7,7 +7,6 @@
 
 #include "controller/cycle/sensor_channels.hpp"
 #include "controller/uses.hpp"
-#include "robot/io/csv_table.hpp"
 
 namespace gaitcoach::controller {
 
@@ -34,11 +33,10 @@ class SensorSmoother {
   std::array<double, kSensorChannelCount> mean_{};
 };
 
-// Every row's running mean over `window` rows (control cycles) of a recording's sensor
-// channels, as a SensorSmoother fed the rows from the first gives it: a table with one column per
-// channel (sensor_channel_names()) and a row per recording row. Throws InputError for a missing
-// channel column or a window below 1.
-CsvTable smoothed_sensor_rows(const CsvTable& recording, int window);
+// Every reading's running mean over `window` readings (control cycles), as a SensorSmoother fed
+// them from the first gives it. Throws InputError for a window below 1.
+std::vector<SensorReading> smoothed_readings(const std::vector<SensorReading>& readings,
+                                             int window);
 
 // A smoothing window as a JSON file records it: a positive integer of control cycles. Throws
 // InputError starting with `what` (the file and the key) for anything else.

@@ -3,42 +3,31 @@
 #include <cmath>
 #include <mutex>
 
-#include "controller/cycle/sensor_channels.hpp"
-#include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/loop/trial_loop.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "robot/error.hpp"
 
 namespace gaitcoach::controller {
-namespace {
-
-std::vector<std::string> record_columns(TrialRecording mode) {
-  std::vector<std::string> c{"time_s",          "t",
-                             "torso_x_m",       "torso_y_m",
-                             "torso_z_m",       "torso_roll_rad",
-                             "torso_pitch_rad", "torso_yaw_rad"};
-  if (mode == TrialRecording::kFull) {
-    for (Joint j : paper_joints()) c.push_back(command_column(j));
-    for (Joint j : paper_joints()) c.push_back(position_column(j));
-    for (const auto& name : sensor_channel_names()) c.push_back(name);
-    // What the policy did with the command (empty where a policy does not do it).
-    for (const char* name :
-         {"corrected", "gate_open", "correction_left_x_mm", "correction_left_y_mm",
-          "correction_right_x_mm", "correction_right_y_mm"}) {
-      c.push_back(name);
-    }
-  }
-  return c;
-}
-
-}  // namespace
 
 TrialRecording trial_recording_from_string(const std::string& word) {
   if (word == "none") return TrialRecording::kNone;
   if (word == "path") return TrialRecording::kPath;
   if (word == "full") return TrialRecording::kFull;
   throw InputError("evaluation: record must be none, path or full, not '" + word + "'");
+}
+
+std::optional<TrialCsv> trial_csv_form(TrialRecording recording) {
+  switch (recording) {
+    case TrialRecording::kNone:
+      return std::nullopt;
+    case TrialRecording::kPath:
+      return TrialCsv::kPath;
+    case TrialRecording::kFull:
+      return TrialCsv::kFull;
+  }
+  return std::nullopt;
 }
 
 FallDirection fall_direction(const Observation& o) {
@@ -116,40 +105,15 @@ class PerturbedController : public CycleController {
   std::optional<double>& applied_at_s_;
 };
 
-// The trial's record: with kPath the torso every 5th cycle and on the last, the one that ended
-// the trial; with kFull every cycle written, with what the controller did.
-CycleObserver trial_recorder(const EvaluationSpec& spec, const CycleController& controller,
-                             CsvTable& record, long& corrected_before) {
-  return [&spec, &controller, &record, &corrected_before](const LoopCycle& c) {
-    const bool done = !c.written;
-    if (!(spec.record == TrialRecording::kFull ||
-          (spec.record == TrialRecording::kPath && (c.index % 5 == 0 || done)))) {
-      return;
-    }
-    const Observation& o = *c.seen;
-    std::vector<double> row{o.time_s,
-                            static_cast<double>(controller.cycle_position()),
-                            o.torso_position_m.x(),
-                            o.torso_position_m.y(),
-                            o.torso_position_m.z(),
-                            o.torso_roll_rad,
-                            o.torso_pitch_rad,
-                            o.torso_yaw_rad};
-    if (spec.record == TrialRecording::kFull) {
-      for (Joint j : paper_joints()) row.push_back(done ? NAN : c.command.position_rad[j]);
-      for (Joint j : paper_joints()) row.push_back(c.frame.joint_position_rad[j]);
-      for (double v : sensor_channels(c.frame)) row.push_back(v);
-      const auto corrected = controller.corrected_cycles();
-      row.push_back(corrected ? static_cast<double>(*corrected > corrected_before) : NAN);
-      corrected_before = corrected.value_or(0);
-      const auto gate = controller.gate_open();
-      row.push_back(gate ? static_cast<double>(*gate) : NAN);
-      const auto C = controller.foot_correction();
-      for (double mm : C ? C->as_array() : std::array<double, 4>{NAN, NAN, NAN, NAN}) {
-        row.push_back(mm);
-      }
-    }
-    if (!done || spec.record == TrialRecording::kPath) record.rows.push_back(std::move(row));
+// The trial's record: with kPath every 5th cycle and the last, the one that ended the trial;
+// with kFull every cycle written.
+CycleObserver trial_recorder(TrialRecording recording, TrialRecorder& recorder,
+                             std::vector<TrialRecord>& record) {
+  return [recording, &recorder, &record](const LoopCycle& c) {
+    const bool kept = recording == TrialRecording::kFull
+                          ? c.written
+                          : recording == TrialRecording::kPath && (c.index % 5 == 0 || !c.written);
+    if (kept) record.push_back(recorder.record(c));
   };
 }
 
@@ -160,16 +124,16 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
                                     const TrialWatch& watch) {
   EvaluatedTrial out;
   out.result.seed = seed;
-  if (spec.record != TrialRecording::kNone) out.record.columns = record_columns(spec.record);
+  out.recording = spec.record;
   const Observation start = robot.observe();
   EvaluationStop stop(spec, start, out, watch);
   std::optional<PerturbedController> perturbed;
   if (spec.perturbation) perturbed.emplace(controller, *spec.perturbation, out.perturbed_at_s);
   CycleController& played = perturbed ? static_cast<CycleController&>(*perturbed) : controller;
-  long corrected_before = 0;
+  TrialRecorder recorder(controller);
   std::vector<CycleObserver> observers;
   if (spec.record != TrialRecording::kNone) {
-    observers.push_back(trial_recorder(spec, controller, out.record, corrected_before));
+    observers.push_back(trial_recorder(spec.record, recorder, out.record));
   }
   out.result.control_cycles = run_watched_trial_loop(robot, played, stop, observers);
   out.result.corrected_cycles = controller.corrected_cycles();

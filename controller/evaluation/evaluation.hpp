@@ -8,9 +8,9 @@
 
 #include "controller/cycle/policy.hpp"
 #include "controller/evaluation/joint_perturbation.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "reports/results.hpp"
-#include "robot/io/csv_table.hpp"
 #include "robot/observation.hpp"
 
 namespace gaitcoach::controller {
@@ -21,6 +21,8 @@ namespace gaitcoach::controller {
 enum class TrialRecording { kNone, kPath, kFull };
 // "none", "path", "full"; throws InputError on another word.
 TrialRecording trial_recording_from_string(const std::string& word);
+// The file a recording makes of a trial: kPath, kFull; none for kNone.
+std::optional<TrialCsv> trial_csv_form(TrialRecording recording);
 
 // The papers' yardstick: distance walked before falling, over seeded trials.
 struct EvaluationSpec {
@@ -41,7 +43,10 @@ struct EvaluatedTrial {
   // When the spec's perturbation was applied: the time of that control cycle; nullopt when
   // there is none or the trial ended before its time.
   std::optional<double> perturbed_at_s;
-  CsvTable record;
+  // What the spec's recording kept of the trial's control cycles, written in the CSV form
+  // trial_csv_form(recording).
+  TrialRecording recording = TrialRecording::kNone;
+  std::vector<TrialRecord> record;
 };
 
 struct EvaluationRun {

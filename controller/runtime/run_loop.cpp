@@ -167,18 +167,14 @@ RunSummary run_policy(RobotInterface& robot, const WalkPolicy& policy, const Run
   const std::unique_ptr<CycleController> controller = policy.start(summary.cycle_s);
   RunStop stop(safe, options, walk_limit, summary);
   SafetyGatedController gated(*controller, safe, stop.end);
+  TrialRecorder recorder(gated);
   std::vector<CycleObserver> observers;
   if (options.record) {
     observers.push_back([&](const LoopCycle& c) {
-      const JointCommand& sent = safe.last_forwarded();
-      RunCycle cycle;
-      cycle.index = c.index;
-      cycle.time_s = c.frame.time_s;
-      cycle.state = safe.state();
-      cycle.measured_rad = c.frame.joint_position_rad;
-      cycle.commanded_rad = sent.position_rad;
-      cycle.max_stiffness = *std::max_element(sent.stiffness.begin(), sent.stiffness.end());
-      options.record(cycle);
+      TrialRecord r = recorder.record(c);
+      r.command = safe.last_forwarded();
+      r.safety = safe.state();
+      options.record(r);
     });
   }
   run_trial_loop(safe, gated, stop, observers);

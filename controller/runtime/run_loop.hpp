@@ -7,21 +7,12 @@
 #include <string_view>
 
 #include "controller/cycle/policy.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/runtime/safety.hpp"
 #include "controller/uses.hpp"
 #include "robot/robot_interface.hpp"
 
 namespace gaitcoach::controller {
-
-// One control cycle of a run, as the run loop saw it.
-struct RunCycle {
-  long index = 0;                               // control cycles since the start, from 0
-  double time_s = 0.0;                          // the frame's time as the robot reported it
-  SafetyState state = SafetyState::kRampingUp;  // after this cycle's write
-  JointArray<double> measured_rad{};            // the frame's joint positions
-  JointArray<double> commanded_rad{};           // what the safety layer passed to the robot
-  double max_stiffness = 0.0;                   // the largest stiffness passed to the robot
-};
 
 // Why a run stopped walking. Every end ramps stiffness down before run_policy returns.
 enum class RunEnd : std::uint8_t {
@@ -40,8 +31,10 @@ struct RunOptions {
   // Called after every cycle's read, before the controller computes: what the robot should show
   // (a LoLA robot's LEDs through lola_led_state). Empty for a robot that shows nothing.
   std::function<void(SafetyState, SafetyReason)> show_state;
-  // Called after every cycle's write, e.g. to record the trajectory. May be empty.
-  std::function<void(const RunCycle&)> record;
+  // Called after every cycle's write with its record, e.g. for the trajectory file
+  // (TrialCsv::kRun): the command is what the safety layer passed to the robot, `safety` its
+  // state after the write. May be empty.
+  std::function<void(const TrialRecord&)> record;
   // Another thread sets it to stop the run as SIGINT would. May be null.
   const std::atomic<bool>* stop = nullptr;
 };

@@ -7,9 +7,9 @@
 #include "controller/capture/capture.hpp"
 #include "controller/capture/walk_recording.hpp"
 #include "controller/cycle/sensor_smoother.hpp"
-#include "controller/cycle/trial_record.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/evaluation/evaluation.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/train.hpp"
 #include "controller/study/build_info.hpp"
@@ -105,7 +105,8 @@ struct Stage {
     run.evaluation.uncertainty = options.uncertainty;
     const auto dir = layout.evaluation(label);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
-      write_csv(dir / "trials" / trial_csv_name(i), run.trials[i].record);
+      write_trial_csv(dir / "trials" / trial_csv_name(i), run.trials[i].record,
+                      *trial_csv_form(run.trials[i].recording));
     }
     nlohmann::json extra{
         {"label", label}, {"commit", git_commit()}, {"policy_options", policy.describe()}};

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "controller/cycle/sensor_channels.hpp"
-#include "controller/cycle/trial_record.hpp"
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/study/build_info.hpp"
 #include "controller/study/run_layout.hpp"
 #include "controller/uses.hpp"
@@ -248,7 +248,7 @@ void sensor_model(ReportBuilder& b) {
 }
 
 struct WalkSample {
-  CsvTable table;
+  std::vector<TrialRecord> records;
   WalkTrial trial;
   fs::path dir;
 };
@@ -258,7 +258,7 @@ std::optional<WalkSample> stable_walk(const fs::path& run_dir) {
     const fs::path dir = RunLayout{run_dir}.walks(engine);
     for (const auto& t : walk_trials(dir)) {
       if (!t.completed || t.fell) continue;
-      return WalkSample{read_trial(t.file), t, dir};
+      return WalkSample{read_trial_csv(t.file, TrialCsv::kWalk), t, dir};
     }
   }
   return std::nullopt;
@@ -270,10 +270,15 @@ void joint_tracking(ReportBuilder& b, const std::optional<WalkSample>& walk) {
     b.note("Joint command vs actual: the run has no completed walk recording in walks/.");
     return;
   }
-  const CsvTable& t = walk->table;
-  const auto time = t.column_values("time_s");
-  const auto cmd = t.column_values("cmd_" + joint + "_rad");
-  const auto pos = t.column_values("pos_" + joint + "_rad");
+  const std::optional<Joint> j = joint_by_name(joint);
+  if (!j)
+    throw InputError("report: no joint named '" + joint + "' for the command-vs-actual figure");
+  std::vector<double> time, cmd, pos;
+  for (const TrialRecord& r : walk->records) {
+    time.push_back(r.time_s);
+    cmd.push_back(r.command ? r.command->position_rad[*j] : NAN);
+    pos.push_back(r.measured_rad[*j]);
+  }
   const double mid = time.empty() ? 0.0 : time.back() / 2.0;
   const double t0 = std::max(0.0, mid - b.options().joint_window_s / 2.0);
   const auto w = time_window(time, t0, t0 + b.options().joint_window_s);
@@ -295,18 +300,31 @@ void joint_tracking(ReportBuilder& b, const std::optional<WalkSample>& walk) {
             "servo's one control cycle of latency shows as a lag.");
 }
 
+// Whether an evaluation's trial file was recorded with the sensors (in full).
 bool has_accelerometer(const CsvTable& t) {
   return t.find_column("acc_x_mps2") && t.find_column("acc_y_mps2") && t.find_column("time_s");
 }
 
-AccelerometerTrace acc_trace(const CsvTable& t, double t0, double t1, const std::string& title) {
-  const auto time = t.column_values("time_s");
+std::vector<double> record_times(const std::vector<TrialRecord>& records) {
+  std::vector<double> time;
+  for (const TrialRecord& r : records) time.push_back(r.time_s);
+  return time;
+}
+
+AccelerometerTrace acc_trace(const std::vector<TrialRecord>& records, double t0, double t1,
+                             const std::string& title) {
+  const auto time = record_times(records);
+  std::vector<double> acc_x, acc_y;
+  for (const TrialRecord& r : records) {
+    acc_x.push_back(r.sensors[kAccX]);
+    acc_y.push_back(r.sensors[kAccY]);
+  }
   const auto w = time_window(time, t0, t1);
   AccelerometerTrace a;
   a.title = title;
   a.time_s = slice(time, w);
-  a.acc_x_mps2 = slice(t.column_values("acc_x_mps2"), w);
-  a.acc_y_mps2 = slice(t.column_values("acc_y_mps2"), w);
+  a.acc_x_mps2 = slice(acc_x, w);
+  a.acc_y_mps2 = slice(acc_y, w);
   // The evaluation's last row (the fall) carries no command; keep only finite samples.
   AccelerometerTrace clean;
   clean.title = title;
@@ -322,7 +340,7 @@ AccelerometerTrace acc_trace(const CsvTable& t, double t0, double t1, const std:
 
 // A record that ends in a fall, with its sensors, and where it came from.
 struct FallRecord {
-  CsvTable table;
+  std::vector<TrialRecord> records;
   std::string source;
 };
 
@@ -333,20 +351,20 @@ void accelerometer(ReportBuilder& b, const std::optional<WalkSample>& walk,
   std::string caption =
       "Raw accelerometer readings AccX (forward) and AccY (left), the sensors the papers' "
       "correction policy reads. ";
-  if (walk && has_accelerometer(walk->table)) {
-    const auto time = walk->table.column_values("time_s");
+  if (walk) {
+    const auto time = record_times(walk->records);
     const double mid = time.empty() ? 0.0 : time.back() / 2.0;
     const double t0 = std::max(0.0, mid - window / 2.0);
-    traces.push_back(acc_trace(walk->table, t0, t0 + window, "a) stable walk"));
+    traces.push_back(acc_trace(walk->records, t0, t0 + window, "a) stable walk"));
     caption += "a) " + fixed(window, 0) + " s of a walk that did not fall: the walk recording " +
                shown_path(walk->trial.file, b.run()) + " (seed " +
                std::to_string(walk->trial.seed) + "), the engine walking. ";
   }
-  if (fall && has_accelerometer(fall->table)) {
-    const auto time = fall->table.column_values("time_s");
+  if (fall) {
+    const auto time = record_times(fall->records);
     const double end = time.empty() ? 0.0 : time.back();
     traces.push_back(
-        acc_trace(fall->table, std::max(0.0, end - window), end, "b) starts losing balance"));
+        acc_trace(fall->records, std::max(0.0, end - window), end, "b) starts losing balance"));
     caption += "b) the last " + fixed(window, 0) + " s before a fall: " + fall->source + ".";
   }
   for (auto it = traces.begin(); it != traces.end();) {
@@ -540,10 +558,14 @@ void torso_paths(ReportBuilder& b, const std::vector<RunPolicy>& policies) {
     for (std::size_t i = 0; i < p.evaluation.trials.size(); ++i) {
       const fs::path file = p.evaluation_dir / "trials" / trial_csv_name(i);
       if (!fs::is_regular_file(file)) continue;
-      const CsvTable t = read_csv(file, true);
-      const auto time = t.column_values("time_s");
-      const auto x = t.column_values("torso_x_m");
-      const auto y = t.column_values("torso_y_m");
+      // Recorded with path or in full: the path's columns are in both.
+      const std::vector<TrialRecord> records = read_trial_csv(file, TrialCsv::kPath);
+      std::vector<double> time, x, y;
+      for (const TrialRecord& r : records) {
+        time.push_back(r.time_s);
+        x.push_back(r.seen->torso_position_m.x());
+        y.push_back(r.seen->torso_position_m.y());
+      }
       TorsoPath path;
       path.index = static_cast<int>(i);
       path.seed = p.evaluation.trials[i].seed;
@@ -657,7 +679,7 @@ std::optional<FallRecord> films(ReportBuilder& b, const std::vector<RunPolicy>& 
       fig.png = file;
       fig.caption = caption;
       b.page.figures.push_back(std::move(fig));
-      if (out.fell && out.distance_cm < worst_fall_cm && has_accelerometer(out.record)) {
+      if (out.fell && out.distance_cm < worst_fall_cm) {
         worst_fall_cm = out.distance_cm;
         fall = FallRecord{out.record, "trial " + std::to_string(f.index) + " (seed " +
                                           std::to_string(r.seed) + ") of " + p.label +
@@ -677,16 +699,17 @@ std::optional<FallRecord> recorded_fall(const fs::path& run_dir,
       if (!p.evaluation.trials[i].fell) continue;
       const fs::path file = p.evaluation_dir / "trials" / trial_csv_name(i);
       if (!fs::is_regular_file(file)) continue;
-      CsvTable t = read_csv(file, true);
-      if (has_accelerometer(t)) {
-        return FallRecord{std::move(t), "the evaluation trial " + shown_path(file, run_dir)};
+      if (has_accelerometer(read_csv(file, true))) {
+        return FallRecord{read_trial_csv(file, TrialCsv::kFull),
+                          "the evaluation trial " + shown_path(file, run_dir)};
       }
     }
   }
   for (const char* engine : {"zmp", "sine"}) {
     for (const auto& w : walk_trials(RunLayout{run_dir}.walks(engine))) {
       if (w.fell) {
-        return FallRecord{read_trial(w.file), "the walk recording " + shown_path(w.file, run_dir)};
+        return FallRecord{read_trial_csv(w.file, TrialCsv::kWalk),
+                          "the walk recording " + shown_path(w.file, run_dir)};
       }
     }
   }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/loop/trial_record.hpp"
 #include "controller/uses.hpp"
 #include "robot/io/csv_table.hpp"
 
@@ -33,7 +34,7 @@ struct FilmOutcome {
   double time_s = 0.0;
   // Every cycle of the re-simulated trial with the sensor channels (the evaluation's "full"
   // record), for the accelerometer figure of a walk losing its balance.
-  CsvTable record;
+  std::vector<TrialRecord> record;
 };
 using TrialFilmer = std::function<FilmOutcome(const FilmRequest&)>;
 

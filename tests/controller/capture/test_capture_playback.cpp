@@ -6,8 +6,8 @@
 #include <random>
 
 #include "controller/capture/capture.hpp"
-#include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/evaluation.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/playback/playback.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
@@ -26,27 +26,25 @@ RecordedTrial synthetic_trial(double period_rows, int rows, bool with_phase, std
                               double noise_sigma) {
   RecordedTrial trial;
   trial.name = "synthetic-" + std::to_string(seed);
-  trial.table.columns = trial_columns();
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_sigma);
-  const auto& cols = trial.table.columns;
-  auto index = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
-  };
   for (int i = 0; i < rows; ++i) {
-    std::vector<double> row(cols.size(), 0.0);
+    TrialRecord r;
     const double phase = std::fmod(i / period_rows, 1.0);
-    row[index("time_s")] = 0.02 * i;
-    row[index("phase")] = with_phase ? phase : -1.0;
+    r.cycle = i;
+    r.time_s = 0.02 * i;
+    if (with_phase) r.phase = phase;
+    r.command.emplace();
     int k = 0;
     for (Joint j : paper_joints()) {
-      row[index(command_column(j))] = 0.1 * (k + 1) * std::sin(kTwoPi * phase + 0.3 * k);
+      r.command->position_rad[j] = 0.1 * (k + 1) * std::sin(kTwoPi * phase + 0.3 * k);
       ++k;
     }
-    row[index(command_column(LShoulderPitch))] = 1.4 + 0.05 * std::sin(kTwoPi * phase);
-    row[index("acc_x_mps2")] = 0.5 * std::sin(kTwoPi * phase) + noise(rng);
-    row[index("acc_z_mps2")] = 9.81 + noise(rng);
-    trial.table.rows.push_back(std::move(row));
+    r.command->position_rad[LShoulderPitch] = 1.4 + 0.05 * std::sin(kTwoPi * phase);
+    r.sensors[kAccX] = 0.5 * std::sin(kTwoPi * phase) + noise(rng);
+    r.sensors[kAccZ] = 9.81 + noise(rng);
+    r.seen.emplace();
+    trial.records.push_back(std::move(r));
   }
   return trial;
 }
@@ -71,10 +69,7 @@ TEST(Capture, LeavesOutTheCycleInWhichTheWalkWasAskedToStop) {
   // 20 cycles of 50 rows; the last complete one (rows 900-949, the tail after it is no whole
   // cycle) is the stop: the hip roll is 0.2 rad off there, at the usual length.
   RecordedTrial trial = synthetic_trial(50, 1000, true, 1, 0.0);
-  const auto& cols = trial.table.columns;
-  const auto hip = static_cast<std::size_t>(
-      std::find(cols.begin(), cols.end(), command_column(LHipRoll)) - cols.begin());
-  for (int i = 900; i < 950; ++i) trial.table.rows[i][hip] += 0.2;
+  for (int i = 900; i < 950; ++i) trial.records[i].command->position_rad[LHipRoll] += 0.2;
   const CaptureResult r = capture_cycle({trial}, {});
   CaptureOptions keep_last;
   keep_last.skip_last_cycles = 0;
@@ -272,7 +267,8 @@ TEST(Evaluation, IdenticalWithOneAndTwoThreads) {
     EXPECT_EQ(one.evaluation.trials[i].distance_cm, two.evaluation.trials[i].distance_cm);
     EXPECT_EQ(one.evaluation.trials[i].time_s, two.evaluation.trials[i].time_s);
     EXPECT_EQ(one.evaluation.trials[i].fell, two.evaluation.trials[i].fell);
-    EXPECT_EQ(one.trials[i].record.rows, two.trials[i].record.rows);
+    EXPECT_EQ(trial_table(one.trials[i].record, TrialCsv::kPath).rows,
+              trial_table(two.trials[i].record, TrialCsv::kPath).rows);
   }
 }
 
@@ -324,8 +320,9 @@ TEST(Evaluation, AFullRecordingSaysWhatThePolicyCorrectedEveryCycle) {
   spec.record = TrialRecording::kFull;
   ScriptedCorrector corrector;
   StillRobot robot;
-  const EvaluatedTrial t = run_evaluation_trial(corrector, robot, spec, 1);
-  const auto& cols = t.record.columns;
+  const EvaluatedTrial trial = run_evaluation_trial(corrector, robot, spec, 1);
+  const CsvTable t = trial_table(trial.record, TrialCsv::kFull);
+  const auto& cols = t.columns;
   auto col = [&](const std::string& name) {
     const auto it = std::find(cols.begin(), cols.end(), name);
     EXPECT_NE(it, cols.end()) << name;
@@ -333,10 +330,10 @@ TEST(Evaluation, AFullRecordingSaysWhatThePolicyCorrectedEveryCycle) {
   };
   const std::size_t corrected = col("corrected"), gate = col("gate_open"),
                     left_x = col("correction_left_x_mm"), right_y = col("correction_right_y_mm");
-  ASSERT_EQ(t.record.rows.size(), 50u);
+  ASSERT_EQ(t.rows.size(), 50u);
   double corrected_rows = 0;
-  for (std::size_t i = 0; i < t.record.rows.size(); ++i) {
-    const auto& row = t.record.rows[i];
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& row = t.rows[i];
     const bool on = (i + 1) % 3 == 0;
     EXPECT_EQ(row[corrected], on ? 1.0 : 0.0) << i;
     EXPECT_EQ(row[gate], on ? 1.0 : 0.0) << i;
@@ -344,7 +341,7 @@ TEST(Evaluation, AFullRecordingSaysWhatThePolicyCorrectedEveryCycle) {
     EXPECT_EQ(row[right_y], 0.0) << i;
     corrected_rows += row[corrected];
   }
-  EXPECT_EQ(t.result.corrected_cycles, std::optional<long>(static_cast<long>(corrected_rows)));
+  EXPECT_EQ(trial.result.corrected_cycles, std::optional<long>(static_cast<long>(corrected_rows)));
 
   // A policy that corrects nothing leaves the columns empty rather than claiming zeros.
   StillRobot still;
@@ -353,10 +350,11 @@ TEST(Evaluation, AFullRecordingSaysWhatThePolicyCorrectedEveryCycle) {
   wc.commands.assign(4, JointArray<double>{});
   OpenLoopPolicy open(wc);
   const auto controller = open.start(0.02);
-  const EvaluatedTrial o = run_evaluation_trial(*controller, still, spec, 1);
-  ASSERT_FALSE(o.record.rows.empty());
+  const CsvTable o =
+      trial_table(run_evaluation_trial(*controller, still, spec, 1).record, TrialCsv::kFull);
+  ASSERT_FALSE(o.rows.empty());
   for (const std::string name : {"corrected", "gate_open", "correction_left_x_mm"}) {
-    EXPECT_TRUE(std::isnan(o.record.rows.back()[col(name)])) << name;
+    EXPECT_TRUE(std::isnan(o.rows.back()[col(name)])) << name;
   }
 }
 
@@ -372,7 +370,7 @@ TEST(Evaluation, CountsTheControlCyclesAndNoCorrectionsForOpenLoop) {
   const EvaluationRun run = evaluate(policy, factory, spec);
   const TrialResult& t = run.evaluation.trials.at(0);
   // One recorded row per control cycle the policy ran.
-  EXPECT_EQ(t.control_cycles, static_cast<long>(run.trials.at(0).record.rows.size()));
+  EXPECT_EQ(t.control_cycles, static_cast<long>(run.trials.at(0).record.size()));
   EXPECT_GT(t.control_cycles, 50);
   EXPECT_FALSE(t.corrected_cycles.has_value());
 

@@ -23,13 +23,14 @@ constexpr int kT = 4;
 // `acc_x(row)`, every other channel 0, no fall.
 EvaluatedTrial watched(int cycles, const std::function<double(int)>& acc_x) {
   EvaluatedTrial trial;
-  CsvTable& r = trial.record;
-  r.columns = {"time_s", "t"};
-  for (const auto& name : sensor_channel_names()) r.columns.push_back(name);
+  trial.recording = TrialRecording::kFull;
   for (int row = 0; row < cycles * kT; ++row) {
-    std::vector<double> v{0.02 * row, static_cast<double>(row % kT)};
-    for (std::size_t c = 0; c < kSensorChannelCount; ++c) v.push_back(c == kAccX ? acc_x(row) : 0);
-    r.rows.push_back(v);
+    TrialRecord r;
+    r.cycle = row;
+    r.time_s = 0.02 * row;
+    r.t = row % kT;
+    r.sensors[kAccX] = acc_x(row);
+    trial.record.push_back(r);
   }
   trial.result.fell = false;
   trial.result.time_s = 0.02 * cycles * kT;

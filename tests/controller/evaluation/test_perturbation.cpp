@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/joint_perturbation.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/playback/playback.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
@@ -115,11 +115,11 @@ TEST(Perturbation, AddsTheDeltaToOneJointInExactlyOneCycleAtTheTime) {
   ASSERT_TRUE(kicked.trial.perturbed_at_s);
   EXPECT_NEAR(*kicked.trial.perturbed_at_s, 1.0, 1e-9);
   // The recording shows the command as written, perturbed.
-  const auto& columns = kicked.trial.record.columns;
-  const auto col = static_cast<std::size_t>(
-      std::find(columns.begin(), columns.end(), command_column(LHipPitch)) - columns.begin());
-  ASSERT_LT(col, columns.size());
-  EXPECT_NEAR(kicked.trial.record.rows[50][col] - plain.trial.record.rows[50][col], 0.05, 1e-12);
+  ASSERT_GT(kicked.trial.record.size(), 50u);
+  ASSERT_TRUE(kicked.trial.record[50].command && plain.trial.record[50].command);
+  EXPECT_NEAR(kicked.trial.record[50].command->position_rad[LHipPitch] -
+                  plain.trial.record[50].command->position_rad[LHipPitch],
+              0.05, 1e-12);
 }
 
 TEST(Perturbation, NeverAppliedWhenTheTrialEndsBeforeItsTime) {

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "controller/runtime/run_trajectory.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/runtime/safety_leds.hpp"
 #include "robot/error.hpp"
 #include "tests/support/uses.hpp"
@@ -313,26 +313,31 @@ TEST(RunLoop, RecordsEveryCycleWithWhatWasSentAndWhatWasMeasured) {
   ProbePolicy policy(probe, bent_knees());
   RunOptions options;
   options.seconds = 1.5;
-  std::vector<RunCycle> cycles;
-  options.record = [&cycles](const RunCycle& c) { cycles.push_back(c); };
+  std::vector<TrialRecord> cycles;
+  options.record = [&cycles](const TrialRecord& c) { cycles.push_back(c); };
   const RunSummary s = run_policy(robot, policy, options);
   ASSERT_EQ(cycles.size(), robot.written.size());
   for (std::size_t n = 0; n < cycles.size(); ++n) {
-    EXPECT_EQ(cycles[n].index, static_cast<long>(n));
+    EXPECT_EQ(cycles[n].cycle, static_cast<long>(n));
     EXPECT_EQ(cycles[n].time_s, static_cast<double>(n) * 0.012);
-    EXPECT_EQ(cycles[n].commanded_rad, robot.written[n].position_rad);
-    EXPECT_EQ(cycles[n].max_stiffness, max_stiffness(robot.written[n]));
+    ASSERT_TRUE(cycles[n].command);
+    EXPECT_EQ(cycles[n].command->position_rad, robot.written[n].position_rad);
+    EXPECT_EQ(cycles[n].command->stiffness, robot.written[n].stiffness);
     EXPECT_EQ(cycles[n].measured_rad[LHipRoll], 0.001 * static_cast<double>(n));
   }
-  EXPECT_EQ(cycles.front().state, SafetyState::kRampingUp);
-  EXPECT_EQ(cycles.back().state, SafetyState::kStopped);
+  EXPECT_EQ(cycles.front().safety, SafetyState::kRampingUp);
+  EXPECT_EQ(cycles.back().safety, SafetyState::kStopped);
 
-  const CsvTable table = trajectory_table(cycles);
+  const CsvTable table = trial_table(cycles, TrialCsv::kRun);
   ASSERT_EQ(table.rows.size(), cycles.size());
   EXPECT_EQ(table.columns.size(), 4u + 2u * kJointCount);
   const std::size_t cmd_knee = table.column("cmd_LKneePitch_rad");
   const std::size_t meas_roll = table.column("meas_LHipRoll_rad");
   const std::size_t state = table.column("safety_state");
+  const std::size_t stiffness = table.column("stiffness_max");
+  for (std::size_t n = 0; n < cycles.size(); ++n) {
+    EXPECT_EQ(table.rows[n][stiffness], max_stiffness(robot.written[n])) << n;
+  }
   const std::size_t last_walk = static_cast<std::size_t>(s.walk_cycles - 1);
   EXPECT_EQ(table.rows[last_walk][cmd_knee], robot.written[last_walk].position_rad[LKneePitch]);
   EXPECT_EQ(table.rows[7][meas_roll], 0.007);

@@ -15,8 +15,9 @@
 #include <set>
 #include <string>
 
-#include "controller/cycle/trial_record.hpp"
+#include "controller/cycle/sensor_channels.hpp"
 #include "controller/cycle/walk_cycle.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
@@ -33,21 +34,28 @@ using ::testing::HasSubstr;
 constexpr double kCourseCm = 200.0;
 
 // A walk recording of `rows` cycles; accelerometer swinging, wider when `falls`.
-CsvTable walk_table(int rows, bool falls) {
-  TrialRecorder r;
+std::vector<TrialRecord> walk_records(int rows, bool falls) {
+  std::vector<TrialRecord> records;
   for (int i = 0; i < rows; ++i) {
     SensorFrame f;
     f.time_s = 0.02 * i;
     const double grow = falls ? 1.0 + 4.0 * i / rows : 1.0;
     f.accelerometer_mps2 = {0.3 * grow * std::sin(0.3 * i), 0.5 * grow * std::cos(0.15 * i), 9.81};
     f.joint_position_rad[LAnkleRoll] = 0.05 * std::sin(0.15 * i - 0.2);
-    JointCommand c;
-    c.position_rad[LAnkleRoll] = 0.05 * std::sin(0.15 * i);
+    TrialRecord r;
+    r.cycle = i;
+    r.time_s = f.time_s;
+    r.phase = 0.0;
+    r.command.emplace();
+    r.command->position_rad[LAnkleRoll] = 0.05 * std::sin(0.15 * i);
+    r.measured_rad = f.joint_position_rad;
+    r.sensors = sensor_channels(f);
     Observation o;
     o.torso_position_m = {0.002 * i, 0.0, 0.3};
-    r.add(f, c, 0.0, o);
+    r.seen = o;
+    records.push_back(r);
   }
-  return r.table();
+  return records;
 }
 
 Evaluation evaluation(const std::vector<double>& distances) {
@@ -106,8 +114,10 @@ fs::path make_run(const std::string& name,
     q[RHipRoll] *= 0.5;
   }
   save_cycle_directory(run / "cycles" / "zmp-advised", advised);
-  write_csv(run / "walks" / "zmp" / "trial_000.csv", walk_table(400, false));
-  write_csv(run / "walks" / "zmp" / "trial_001.csv", walk_table(300, true));
+  write_trial_csv(run / "walks" / "zmp" / "trial_000.csv", walk_records(400, false),
+                  TrialCsv::kWalk);
+  write_trial_csv(run / "walks" / "zmp" / "trial_001.csv", walk_records(300, true),
+                  TrialCsv::kWalk);
   write_json(run / "walks" / "zmp" / "summary.json",
              {{"trials",
                {{{"seed", 1}, {"file", "trial_000.csv"}, {"fell", false}, {"completed", true}},

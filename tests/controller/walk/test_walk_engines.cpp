@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "controller/capture/walk_trials.hpp"
-#include "controller/cycle/trial_record.hpp"
+#include "controller/loop/trial_record.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
@@ -49,15 +49,14 @@ TEST_P(EngineWalks, StopsAndStands) {
   ASSERT_TRUE(o.completed);
   // The last half second is standing: no phase, both feet on the floor (contact is judged per
   // control cycle from the contact impulses, so allow a cycle or two without).
-  const CsvTable& t = o.record;
-  const auto phase = t.column("phase");
-  const auto lc = t.column("l_contact"), rc = t.column("r_contact");
-  ASSERT_GE(t.rows.size(), 25u);
+  const std::vector<TrialRecord>& t = o.record;
+  ASSERT_GE(t.size(), 25u);
   int left = 0, right = 0;
-  for (std::size_t i = t.rows.size() - 25; i < t.rows.size(); ++i) {
-    EXPECT_EQ(t.rows[i][phase], -1.0);
-    left += t.rows[i][lc] > 0 ? 1 : 0;
-    right += t.rows[i][rc] > 0 ? 1 : 0;
+  for (std::size_t i = t.size() - 25; i < t.size(); ++i) {
+    EXPECT_FALSE(t[i].phase);
+    ASSERT_TRUE(t[i].seen);
+    left += t[i].seen->left_contact ? 1 : 0;
+    right += t[i].seen->right_contact ? 1 : 0;
   }
   EXPECT_GE(left, 20);
   EXPECT_GE(right, 20);
@@ -90,12 +89,14 @@ TEST(WalkEngine, RefusesUnknownEnginesParametersAndSpeeds) {
 TEST(TrialCsv, RoundTripsExactly) {
   const WalkTrialOutcome o = walk_one_metre("sine", 5);
   const auto dir = testing::temp_dir("trial-csv");
-  write_csv(dir / "trial.csv", o.record);
-  const CsvTable back = read_trial(dir / "trial.csv");
-  ASSERT_EQ(back.columns, o.record.columns);
-  ASSERT_EQ(back.rows.size(), o.record.rows.size());
+  write_trial_csv(dir / "trial.csv", o.record, TrialCsv::kWalk);
+  const CsvTable written = trial_table(o.record, TrialCsv::kWalk);
+  const CsvTable back =
+      trial_table(read_trial_csv(dir / "trial.csv", TrialCsv::kWalk), TrialCsv::kWalk);
+  ASSERT_EQ(back.columns, written.columns);
+  ASSERT_EQ(back.rows.size(), written.rows.size());
   for (std::size_t i = 0; i < back.rows.size(); ++i) {
-    ASSERT_EQ(back.rows[i], o.record.rows[i]) << "row " << i;
+    ASSERT_EQ(back.rows[i], written.rows[i]) << "row " << i;
   }
 }
 
@@ -119,7 +120,7 @@ TEST(TrialCsv, BadInputNamesFileLineAndColumn) {
   EXPECT_THROW(read_csv(dir / "nan.csv"), InputError);
   EXPECT_THROW(read_csv(dir / "missing.csv"), InputError);
   { std::ofstream(dir / "cols.csv") << "a,b\n1,2\n"; }
-  EXPECT_THROW(read_trial(dir / "cols.csv"), InputError);
+  EXPECT_THROW(read_trial_csv(dir / "cols.csv", TrialCsv::kWalk), InputError);
 }
 
 }  // namespace
