@@ -9,9 +9,9 @@
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/parallel.hpp"
-#include "controller/loop/trial_record.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "reports/evaluation_io.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"
@@ -68,32 +68,22 @@ int run_evaluate(const Args& args) {
   run.evaluation.uncertainty = args.declared("uncertainty") ? args.str("uncertainty") : "default";
   if (const auto t = args.maybe("trained-on")) run.evaluation.trained_on = *t;
 
-  nlohmann::json extra = {{"gaitcoach", version()},
-                          {"commit", git_commit()},
-                          {"timed_out", 0},
-                          {"policy_options", policy->describe()},
-                          {"control_dt_s", config.control_dt_s},
-                          {"physics_dt_s", config.physics_dt_s}};
   int timed_out = 0;
-  for (std::size_t i = 0; i < run.trials.size(); ++i) {
-    if (run.trials[i].timed_out) ++timed_out;
-    if (const auto form = trial_csv_form(run.trials[i].recording)) {
-      write_trial_csv(out / "trials" / trial_csv_name(i), run.trials[i].record, *form);
-    }
-  }
-  extra["timed_out"] = timed_out;
+  for (const auto& t : run.trials) timed_out += t.timed_out ? 1 : 0;
+  TrialSetOutput output;
+  output.dir = out;
+  output.extra = {{"gaitcoach", version()},
+                  {"timed_out", timed_out},
+                  {"policy_options", policy->describe()},
+                  {"control_dt_s", config.control_dt_s},
+                  {"physics_dt_s", config.physics_dt_s}};
   if (spec.perturbation) {
     nlohmann::json perturbation = to_json(*spec.perturbation);
     int applied = 0;
     for (const auto& t : run.trials) applied += t.perturbed_at_s ? 1 : 0;
     perturbation["applied_trials"] = applied;  // a trial that ended before the time has none
-    extra["perturbation"] = perturbation;
+    output.extra["perturbation"] = perturbation;
   }
-  write_evaluation(out, run.evaluation, extra);
-
-  RunInfo info;
-  info.run_time = iso_now();
-  info.git_commit = git_commit();
   nlohmann::ordered_json cfg = {{"cycle", cycle_dir.string()},
                                 {"policy", policy_name},
                                 {"policy_dir", policy_dir ? policy_dir->string() : ""},
@@ -106,10 +96,11 @@ int run_evaluate(const Args& args) {
   add_to_config(cfg, tuning);
   // Only when given, so that the hash of an unperturbed run stays what it was before --perturb.
   if (spec.perturbation) cfg["perturb"] = to_json(*spec.perturbation);
-  info.config_hash = config_hash(cfg.dump());
-  info.scenario = args.str("scenario");
-  info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
-  const auto run_id = history.record(run.evaluation, info);
+  output.info.run_time = iso_now();
+  output.info.config_hash = config_hash(cfg.dump());
+  output.info.scenario = args.str("scenario");
+  output.info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
+  const auto run_id = write_trial_set(run, output, history);
 
   const DistanceSummary s = summarize(run.evaluation);
   std::cout << policy_name << " on " << cycle_dir.string() << ": median " << s.median_cm
@@ -119,7 +110,7 @@ int run_evaluate(const Args& args) {
   if (spec.perturbation) {
     std::cout << "perturbed " << joint_name(spec.perturbation->joint) << " by "
               << spec.perturbation->delta_rad << " rad at " << spec.perturbation->time_s << " s in "
-              << extra["perturbation"]["applied_trials"].get<int>() << " of " << spec.trials
+              << output.extra["perturbation"]["applied_trials"].get<int>() << " of " << spec.trials
               << " trials\n";
   }
   long cycles = 0, corrected = 0;

@@ -9,11 +9,11 @@
 #include "controller/cycle/sensor_smoother.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/evaluation/evaluation.hpp"
-#include "controller/loop/trial_record.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/train.hpp"
 #include "controller/study/build_info.hpp"
 #include "controller/study/run_layout.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "reports/evaluation_io.hpp"
@@ -103,24 +103,17 @@ struct Stage {
     run.evaluation.cycle = cycle_dir;
     run.evaluation.trained_on = trained_on;
     run.evaluation.uncertainty = options.uncertainty;
-    const auto dir = layout.evaluation(label);
-    for (std::size_t i = 0; i < run.trials.size(); ++i) {
-      write_trial_csv(dir / "trials" / trial_csv_name(i), run.trials[i].record,
-                      *trial_csv_form(run.trials[i].recording));
-    }
-    nlohmann::json extra{
-        {"label", label}, {"commit", git_commit()}, {"policy_options", policy.describe()}};
-    if (!policy_dir.empty()) extra["policy_dir"] = policy_dir;
-    if (options.control_dt_s) extra["control_dt_s"] = *options.control_dt_s;
-    if (options.physics_dt_s) extra["physics_dt_s"] = *options.physics_dt_s;
-    write_evaluation(dir, run.evaluation, extra);
-    RunInfo info;
-    info.run_time = options.run_time;
-    info.git_commit = git_commit();
-    info.config_hash = "pipeline";
-    info.scenario = "pipeline";
-    info.cell = label;
-    history.record(run.evaluation, info);
+    TrialSetOutput output;
+    output.dir = layout.evaluation(label);
+    output.extra = {{"label", label}, {"policy_options", policy.describe()}};
+    if (!policy_dir.empty()) output.extra["policy_dir"] = policy_dir;
+    if (options.control_dt_s) output.extra["control_dt_s"] = *options.control_dt_s;
+    if (options.physics_dt_s) output.extra["physics_dt_s"] = *options.physics_dt_s;
+    output.info.run_time = options.run_time;
+    output.info.config_hash = "pipeline";
+    output.info.scenario = "pipeline";
+    output.info.cell = label;
+    write_trial_set(run, output, history);
 
     const DistanceSummary s = summarize(run.evaluation);
     nlohmann::ordered_json p;
