@@ -18,7 +18,7 @@ void require_non_negative(double v, const char* name) {
 }
 
 constexpr int kFeet = 1;    // BotTeacher
-constexpr int kJoints = 2;  // BotJointTeacher
+constexpr int kJoints = 2;  // BotHipTeacher
 
 // Every option by the name the demonstration's log gives it.
 struct NamedOption {
@@ -210,7 +210,7 @@ LeanTrimOptions lean_trim_options(const BotTeacherOptions& options) {
   return o;
 }
 
-BotJointTeacher::BotJointTeacher(BotTeacherOptions options, std::uint64_t seed)
+BotHipTeacher::BotHipTeacher(BotTeacherOptions options, std::uint64_t seed)
     : options_(options),
       hands_(options.hands, HandleAngles{}, hand_seed(seed)),
       lean_trim_(lean_trim_options(options)) {
@@ -229,7 +229,7 @@ BotJointTeacher::BotJointTeacher(BotTeacherOptions options, std::uint64_t seed)
   }
 }
 
-void BotJointTeacher::reset(std::uint64_t seed) {
+void BotHipTeacher::reset(std::uint64_t seed) {
   hands_.reset(hand_seed(seed));
   lean_trim_.reset();
   last_time_s_ = 0.0;
@@ -237,7 +237,7 @@ void BotJointTeacher::reset(std::uint64_t seed) {
   wanted_ = {};
 }
 
-HipCorrection BotJointTeacher::correct(const Observation& seen, double time_s) {
+HipCorrection BotHipTeacher::correct(const Observation& seen, double time_s) {
   const bool first = !started_;
   const double dt_s = first ? 0.0 : std::max(0.0, time_s - last_time_s_);
   started_ = true;
@@ -259,7 +259,7 @@ HipCorrection BotJointTeacher::correct(const Observation& seen, double time_s) {
   return HipCorrection::from_array(held);
 }
 
-std::vector<std::pair<std::string, double>> BotJointTeacher::parameters() const {
+std::vector<std::pair<std::string, double>> BotHipTeacher::parameters() const {
   return named_parameters(options_, kJoints);
 }
 

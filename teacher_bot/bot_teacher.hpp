@@ -78,7 +78,7 @@ struct BotTeacherOptions {
   double lean_reference_pitch_rad = std::numeric_limits<double>::quiet_NaN();
   double gamma_mm_per_rad = kPaperGamma_mm_per_rad;
   HandOptions hands;
-  // The joints interface (BotJointTeacher, the AAMAS paper's): the lean trim bends both hips by
+  // The joints interface (BotHipTeacher, the AAMAS paper's): the lean trim bends both hips by
   // these many radians per radian of lean, and the handles turn the hips this many radians per
   // radian of handle roll or pitch. A hip roll or pitch offset turns the torso by as much the
   // other way while the feet stay on the floor, so a gain of 1 is what undoes the lean seen.
@@ -147,11 +147,11 @@ class BotTeacher : public Teacher {
 // lean_pitch_joint_gain (lean_roll_joint_gain) times the lean, which turns the torso back with
 // the feet planted. The same hands: reaction delay, noise, range and rate, in handle radians.
 // Deterministic for the seed of each run.
-class BotJointTeacher : public JointTeacher {
+class BotHipTeacher : public HipTeacher {
  public:
   // Throws InputError for a non-zero fast gain, a non-finite joint gain, a joint_rad_per_handle_rad
   // that is not positive, and every lean and hand option BotTeacher refuses.
-  explicit BotJointTeacher(BotTeacherOptions options = {}, std::uint64_t seed = 1);
+  explicit BotHipTeacher(BotTeacherOptions options = {}, std::uint64_t seed = 1);
 
   void reset(std::uint64_t seed) override;
   HipCorrection correct(const Observation& seen, double time_s) override;

@@ -164,21 +164,21 @@ std::vector<std::pair<std::string, double>> PersonTeacher::parameters() const {
           {"gamma_mm_per_rad", o.gamma_mm_per_rad}};
 }
 
-PersonJointTeacher::PersonJointTeacher(HandSource& source, PersonOptions options)
+PersonHipTeacher::PersonHipTeacher(HandSource& source, PersonOptions options)
     : hands_(source, options) {}
 
-void PersonJointTeacher::reset(std::uint64_t) {
+void PersonHipTeacher::reset(std::uint64_t) {
   run_start_s_ = clock_s_;
   hands_.restart();
 }
 
-HipCorrection PersonJointTeacher::correct(const Observation&, double time_s) {
+HipCorrection PersonHipTeacher::correct(const Observation&, double time_s) {
   clock_s_ = std::max(clock_s_, run_start_s_ + time_s);
   hands_.update(clock_s_);
   return hip_correction(hands_.applied(), hands_.options().joint_rad_per_handle_rad);
 }
 
-std::vector<std::pair<std::string, double>> PersonJointTeacher::parameters() const {
+std::vector<std::pair<std::string, double>> PersonHipTeacher::parameters() const {
   const PersonOptions& o = hands_.options();
   return {{"filter_s", o.filter_s},
           {"max_rate_radps", o.max_rate_radps},

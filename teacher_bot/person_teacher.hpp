@@ -26,7 +26,7 @@ struct PersonOptions {
   // (30 mm of foot at the paper's gamma).
   double range_rad = 0.6;
   double gamma_mm_per_rad = kPaperGamma_mm_per_rad;  // the feet interface
-  double joint_rad_per_handle_rad = 0.2;             // the joints interface, as BotJointTeacher
+  double joint_rad_per_handle_rad = 0.2;             // the joints interface, as BotHipTeacher
 };
 
 // Sets the option `name` (the names person_option_names() lists, as demo.json logs them);
@@ -121,9 +121,9 @@ class PersonTeacher : public Teacher {
 };
 
 // The same person through the AAMAS paper's interface: the handles bend the hips.
-class PersonJointTeacher : public JointTeacher {
+class PersonHipTeacher : public HipTeacher {
  public:
-  PersonJointTeacher(HandSource& source, PersonOptions options = {});
+  PersonHipTeacher(HandSource& source, PersonOptions options = {});
   void reset(std::uint64_t seed) override;
   HipCorrection correct(const Observation& seen, double time_s) override;
   std::string name() const override { return hands_.source().kind(); }

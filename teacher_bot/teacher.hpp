@@ -25,16 +25,18 @@ enum class TeacherRequest : std::uint8_t {
 // Whoever gives real-time corrections during a demonstration (phase 3): the synthetic teacher
 // (bot_teacher.hpp), or a person holding a real Wiimote (person_teacher.hpp). The recording loop
 // hands it what a watcher sees each control cycle and applies what it returns; it knows nothing
-// else of the controller.
-class Teacher {
+// else of the controller. Its corrections are in the interface it corrects through: Teacher
+// moves the feet (the RoboCup paper's), HipTeacher offsets the hip joints (the AAMAS paper's).
+template <typename Correction>
+class CorrectingTeacher {
  public:
-  virtual ~Teacher() = default;
+  virtual ~CorrectingTeacher() = default;
 
   // A new run begins on a fresh robot. `seed` is the run's seed, for a teacher with anything
   // random about it; a person ignores it.
   virtual void reset(std::uint64_t seed) = 0;
   // The correction the teacher gives at time_s (the run's clock), having seen `seen`.
-  virtual FootCorrection correct(const Observation& seen, double time_s) = 0;
+  virtual Correction correct(const Observation& seen, double time_s) = 0;
 
   virtual std::string name() const = 0;
   // Named numbers that describe the teacher, for the demonstration's log (units in the names).
@@ -43,16 +45,9 @@ class Teacher {
   virtual TeacherRequest request() const { return TeacherRequest::kNone; }
 };
 
-// The same, through the AAMAS paper's interface: the teacher's corrections are angle offsets on
-// the hip roll and hip pitch joints of each leg.
-class JointTeacher {
- public:
-  virtual ~JointTeacher() = default;
-  virtual void reset(std::uint64_t seed) = 0;
-  virtual HipCorrection correct(const Observation& seen, double time_s) = 0;
-  virtual std::string name() const = 0;
-  virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
-  virtual TeacherRequest request() const { return TeacherRequest::kNone; }
-};
+// C = {C_X^left, C_Y^left, C_X^right, C_Y^right}: each sole moved along the torso's X and Y, mm.
+using Teacher = CorrectingTeacher<FootCorrection>;
+// The hip roll and hip pitch offsets of each leg, rad.
+using HipTeacher = CorrectingTeacher<HipCorrection>;
 
 }  // namespace gaitcoach::teacher

@@ -80,7 +80,7 @@ int run_demonstrate(const Args& args) {
   }
   // Refuses bad options before any simulation.
   if (joints) {
-    BotJointTeacher{teacher_options};
+    BotHipTeacher{teacher_options};
   } else {
     BotTeacher{teacher_options};
   }
@@ -143,7 +143,7 @@ int run_demonstrate(const Args& args) {
     points = recording.demonstrations.size();
   };
   if (joints) {
-    BotJointTeacher teacher(teacher_options, spec.seed);
+    BotHipTeacher teacher(teacher_options, spec.seed);
     keep(record_joint_demonstrations(cycle.cycle, session_factory, teacher, spec, progress),
          teacher);
   } else {

@@ -236,7 +236,7 @@ int run_person_demonstrate(const Args& args) {
       };
     };
     if (joints) {
-      StoppableTeacher<PersonJointTeacher> teacher(*hands, options);
+      StoppableTeacher<PersonHipTeacher> teacher(*hands, options);
       const DemonstrateObserver observe = [&](const DemonstrateCycle& c) {
         status.show(c, teacher.hands());
       };
@@ -267,7 +267,7 @@ int run_person_demonstrate(const Args& args) {
     const RobotFactory factory =
         shown_robots(model, config, view.get(), wall_clock ? &wall : nullptr);
     if (joints) {
-      StoppableTeacher<PersonJointTeacher> teacher(*hands, options);
+      StoppableTeacher<PersonHipTeacher> teacher(*hands, options);
       const DemonstrateObserver observe = [&](const DemonstrateCycle& c) {
         status.show(c, teacher.hands());
       };

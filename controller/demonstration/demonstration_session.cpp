@@ -256,13 +256,13 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
   return recording;
 }
 
-JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
-                                                        const RobotFactory& factory,
-                                                        teacher::JointTeacher& teacher,
-                                                        const DemonstrateSpec& spec,
-                                                        const DemonstrateProgress& progress,
-                                                        const DemonstrateObserver& observe) {
-  JointDemonstrationRecording recording;
+HipDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
+                                                      const RobotFactory& factory,
+                                                      teacher::HipTeacher& teacher,
+                                                      const DemonstrateSpec& spec,
+                                                      const DemonstrateProgress& progress,
+                                                      const DemonstrateObserver& observe) {
+  HipDemonstrationRecording recording;
   recording.runs = record_sessions(cycle, factory, teacher, apply_hip_correction, spec, progress,
                                    observe, recording.demonstrations);
   return recording;
@@ -325,8 +325,8 @@ DemoDirectory demo_directory(const DemonstrationRecording& recording,
   return demo;
 }
 
-DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
-                             const teacher::JointTeacher& teacher, const DemonstrateSpec& spec,
+DemoDirectory demo_directory(const HipDemonstrationRecording& recording,
+                             const teacher::HipTeacher& teacher, const DemonstrateSpec& spec,
                              double control_dt_s, int T, const std::filesystem::path& cycle_dir) {
   DemoDirectory demo;
   demo.interface = DemoInterface::kJoints;

@@ -54,7 +54,7 @@ struct DemonstrationRecording {
 };
 
 // A recording through the AAMAS paper's interface (hip joint offsets).
-struct JointDemonstrationRecording {
+struct HipDemonstrationRecording {
   std::vector<HipDemonstration> demonstrations;  // in recording order
   std::vector<DemonstrationRun> runs;
   int falls() const { return controller::falls(runs); }
@@ -99,12 +99,12 @@ DemonstrationRecording record_demonstrations(const WalkCycle& cycle, const Robot
 // The same loop through the AAMAS paper's interface: the teacher's hip offsets are added to the
 // cycle's hip roll and hip pitch commands (apply_hip_correction) and recorded as
 // HipDemonstration points. The same runs, seeds, smoothing and recording rules.
-JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
-                                                        const RobotFactory& factory,
-                                                        teacher::JointTeacher& teacher,
-                                                        const DemonstrateSpec& spec,
-                                                        const DemonstrateProgress& progress = {},
-                                                        const DemonstrateObserver& observe = {});
+HipDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
+                                                      const RobotFactory& factory,
+                                                      teacher::HipTeacher& teacher,
+                                                      const DemonstrateSpec& spec,
+                                                      const DemonstrateProgress& progress = {},
+                                                      const DemonstrateObserver& observe = {});
 
 // The DEMO_DIR of a recording: its points, `cycle_dir` as demo.json is to hold it, and demo.json's
 // description (the teacher and its parameters, the spec, the control period, T, the simulated
@@ -112,8 +112,8 @@ JointDemonstrationRecording record_joint_demonstrations(const WalkCycle& cycle,
 DemoDirectory demo_directory(const DemonstrationRecording& recording,
                              const teacher::Teacher& teacher, const DemonstrateSpec& spec,
                              double control_dt_s, int T, const std::filesystem::path& cycle_dir);
-DemoDirectory demo_directory(const JointDemonstrationRecording& recording,
-                             const teacher::JointTeacher& teacher, const DemonstrateSpec& spec,
+DemoDirectory demo_directory(const HipDemonstrationRecording& recording,
+                             const teacher::HipTeacher& teacher, const DemonstrateSpec& spec,
                              double control_dt_s, int T, const std::filesystem::path& cycle_dir);
 
 // demo.json's teacher_watch: what the teacher watched of the walk before correcting it (runs, the

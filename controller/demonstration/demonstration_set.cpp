@@ -178,12 +178,6 @@ DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int 
   return set;
 }
 
-JointDemonstration joint_demonstration(const HipDemonstration& d) {
-  const HipCorrection& c = d.correction;
-  return {d.t, d.sensors[0], d.sensors[1], 0.5 * (c.left_roll_rad + c.right_roll_rad),
-          0.5 * (c.left_pitch_rad + c.right_pitch_rad)};
-}
-
 void write_joint_demonstrations_csv(const std::filesystem::path& path,
                                     const std::vector<HipDemonstration>& points) {
   CsvTable table;

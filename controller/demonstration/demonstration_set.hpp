@@ -17,39 +17,25 @@ namespace gaitcoach::controller {
 // A run that did not end in a fall: its points are infinitely far from a fall.
 inline constexpr double kNoFall = std::numeric_limits<double>::infinity();
 
-// One point of phase 3's demonstration data, the RoboCup paper's tuple <t, S, C> (Section 2.5),
-// with what the selection of good examples needs to know about where it came from.
-struct Demonstration {
+// One point of phase 3's demonstration data, the papers' tuple <t, S, C> (RoboCup paper, Section
+// 2.5), with what the selection of good examples needs to know about where it came from. C is in
+// the interface the teacher corrected through (teacher_bot/teacher.hpp): the feet
+// (Demonstration) or the hip joints (HipDemonstration).
+template <typename Correction>
+struct DemonstrationPoint {
   int t = 0;                        // position in the walk cycle when C was received
   std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
-  FootCorrection correction;        // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}, mm
+  Correction correction;            // C
   int session = 0;                  // demonstration session
   int run = 0;                      // a fall ends a run; the session goes on with a new one
   double time_s = 0.0;              // since the run began
   double time_to_fall_s = kNoFall;  // from this point to the fall that ended its run
 };
-
-// One point of a demonstration through the AAMAS paper's interface: the teacher's offsets on the
-// hip roll and hip pitch joints of each leg, with the same S and provenance as Demonstration.
-struct HipDemonstration {
-  int t = 0;
-  std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
-  HipCorrection correction;         // rad
-  int session = 0;
-  int run = 0;
-  double time_s = 0.0;
-  double time_to_fall_s = kNoFall;
-};
-
-// What the sensor-joint model is fitted on: a joint correction per joint group (hip roll and
-// hip pitch, the same offset on both legs), with the smoothed accelerometer.
-struct JointDemonstration {
-  int t = 0;
-  double acc_x = 0.0;  // smoothed AccX, m/s^2
-  double acc_y = 0.0;  // smoothed AccY, m/s^2
-  double hip_roll_correction_rad = 0.0;
-  double hip_pitch_correction_rad = 0.0;
-};
+// The RoboCup paper's: C = {C_X^left, C_Y^left, C_X^right, C_Y^right}, each sole moved along the
+// torso's X and Y, mm.
+using Demonstration = DemonstrationPoint<FootCorrection>;
+// The AAMAS paper's: C = the offsets of the hip roll and hip pitch joints of each leg, rad.
+using HipDemonstration = DemonstrationPoint<HipCorrection>;
 
 struct DemonstrationSet {
   std::vector<Demonstration> points;  // in recording order
@@ -71,10 +57,6 @@ void write_demonstrations_csv(const std::filesystem::path& path, const Demonstra
 // is not a number, a non-finite value (but time_to_fall_s may be inf), a t, session or run that
 // is not a non-negative whole number, or a negative time. With T > 0, t must also be < T.
 DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int T = 0);
-
-// A point through the AAMAS interface as the sensor-joint model takes it: each joint group's
-// offset averaged over the two legs.
-JointDemonstration joint_demonstration(const HipDemonstration& d);
 
 // joint_demonstrations.csv: t, acc_x_mps2, acc_y_mps2, left_hip_roll_rad, left_hip_pitch_rad,
 // right_hip_roll_rad, right_hip_pitch_rad, session, run, time_s, time_to_fall_s; written

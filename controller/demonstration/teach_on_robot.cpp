@@ -236,11 +236,11 @@ DemonstrationRecording record_demonstrations_on_robot(
   return recording;
 }
 
-JointDemonstrationRecording record_joint_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, teacher::JointTeacher& teacher,
+HipDemonstrationRecording record_joint_demonstrations_on_robot(
+    RobotInterface& robot, const WalkCycle& cycle, teacher::HipTeacher& teacher,
     const RobotDemonstrateSpec& spec, const WaitForRun& wait, const DemonstrateObserver& observe,
     RobotDemonstration* how) {
-  JointDemonstrationRecording recording;
+  HipDemonstrationRecording recording;
   const auto through_hips = [](const JointArray<double>& q, const HipCorrection& c) {
     return apply_hip_correction(q, c);
   };
@@ -252,7 +252,7 @@ JointDemonstrationRecording record_joint_demonstrations_on_robot(
 bool wait_for_teacher(teacher::Teacher& teacher, double poll_s) {
   return wait_for(teacher, poll_s);
 }
-bool wait_for_teacher(teacher::JointTeacher& teacher, double poll_s) {
+bool wait_for_teacher(teacher::HipTeacher& teacher, double poll_s) {
   return wait_for(teacher, poll_s);
 }
 

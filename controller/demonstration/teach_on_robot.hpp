@@ -41,8 +41,8 @@ DemonstrationRecording record_demonstrations_on_robot(
     RobotInterface& robot, const WalkCycle& cycle, teacher::Teacher& teacher,
     const NaoKinematics& kinematics, const RobotDemonstrateSpec& spec, const WaitForRun& wait,
     const DemonstrateObserver& observe = {}, RobotDemonstration* how = nullptr);
-JointDemonstrationRecording record_joint_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, teacher::JointTeacher& teacher,
+HipDemonstrationRecording record_joint_demonstrations_on_robot(
+    RobotInterface& robot, const WalkCycle& cycle, teacher::HipTeacher& teacher,
     const RobotDemonstrateSpec& spec, const WaitForRun& wait,
     const DemonstrateObserver& observe = {}, RobotDemonstration* how = nullptr);
 
@@ -52,6 +52,6 @@ JointDemonstrationRecording record_joint_demonstrations_on_robot(
 // true), for the session's or the recording's end, or a stop signal comes (false). The
 // teacher is reset first and, when a run begins, again: its clock goes on through the wait.
 bool wait_for_teacher(teacher::Teacher& teacher, double poll_s = 0.02);
-bool wait_for_teacher(teacher::JointTeacher& teacher, double poll_s = 0.02);
+bool wait_for_teacher(teacher::HipTeacher& teacher, double poll_s = 0.02);
 
 }  // namespace gaitcoach::controller

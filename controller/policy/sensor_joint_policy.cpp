@@ -145,15 +145,21 @@ double SensorJointCoupling::correction_rad(double reading_mps2) const {
   return levels[static_cast<std::size_t>(quantize_accelerometer(reading_mps2))].mean;
 }
 
-JointDemonstration joint_demonstration_from_feet(const NaoKinematics& kinematics,
-                                                 const WalkCycle& cycle, const Demonstration& d) {
+SensorJointExample sensor_joint_example(const HipDemonstration& d) {
+  const HipCorrection& c = d.correction;
+  return {d.t, d.sensors[0], d.sensors[1], 0.5 * (c.left_roll_rad + c.right_roll_rad),
+          0.5 * (c.left_pitch_rad + c.right_pitch_rad)};
+}
+
+SensorJointExample sensor_joint_example_from_feet(const NaoKinematics& kinematics,
+                                                  const WalkCycle& cycle, const Demonstration& d) {
   if (d.t < 0 || d.t >= cycle.T()) {
     throw InputError("joint demonstration: t = " + std::to_string(d.t) +
                      " is outside the walk cycle [0, " + std::to_string(cycle.T()) + ")");
   }
   const JointArray<double>& wc = cycle.at(d.t);
   const JointArray<double> q = apply_foot_correction(kinematics, wc, d.correction);
-  JointDemonstration j;
+  SensorJointExample j;
   j.t = d.t;
   j.acc_x = d.sensors[0];
   j.acc_y = d.sensors[1];
@@ -163,13 +169,13 @@ JointDemonstration joint_demonstration_from_feet(const NaoKinematics& kinematics
   return j;
 }
 
-std::vector<JointDemonstration> joint_demonstrations_from_feet(const NaoKinematics& kinematics,
-                                                               const WalkCycle& cycle,
-                                                               const DemonstrationSet& set) {
-  std::vector<JointDemonstration> out;
+std::vector<SensorJointExample> sensor_joint_examples_from_feet(const NaoKinematics& kinematics,
+                                                                const WalkCycle& cycle,
+                                                                const DemonstrationSet& set) {
+  std::vector<SensorJointExample> out;
   out.reserve(set.size());
   for (const auto& d : set.points)
-    out.push_back(joint_demonstration_from_feet(kinematics, cycle, d));
+    out.push_back(sensor_joint_example_from_feet(kinematics, cycle, d));
   return out;
 }
 
@@ -180,7 +186,7 @@ SensorJointModel empty_sensor_joint_model() {
   return m;
 }
 
-SensorJointModel fit_sensor_joint_model(const std::vector<JointDemonstration>& demonstrations) {
+SensorJointModel fit_sensor_joint_model(const std::vector<SensorJointExample>& demonstrations) {
   SensorJointModel m = empty_sensor_joint_model();
   std::vector<std::vector<double>> roll(kAccelerometerLevels), pitch(kAccelerometerLevels);
   for (std::size_t i = 0; i < demonstrations.size(); ++i) {

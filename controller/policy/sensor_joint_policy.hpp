@@ -53,21 +53,35 @@ struct SensorJointModel {
   std::size_t points = 0;
 };
 
+// What the sensor-joint model is fitted on: a correction per joint group (hip roll and hip pitch,
+// the same offset on both legs) with the smoothed accelerometer at t.
+struct SensorJointExample {
+  int t = 0;
+  double acc_x = 0.0;  // smoothed AccX, m/s^2
+  double acc_y = 0.0;  // smoothed AccY, m/s^2
+  double hip_roll_correction_rad = 0.0;
+  double hip_pitch_correction_rad = 0.0;
+};
+
+// A demonstration through the AAMAS paper's interface as the sensor-joint model takes it: each
+// joint group's offset averaged over the two legs.
+SensorJointExample sensor_joint_example(const HipDemonstration& d);
+
 // The RoboCup paper's bridge from foot displacements to joint corrections ("a simplified inverse
 // kinematics calculation"): the demonstration's C applied to wc(t) through FK/IK
 // (apply_foot_correction), and the resulting change of the hip roll and hip pitch joints,
 // averaged over the two legs, taken as the joint corrections. So the same teacher data can
 // train both the LWR policy and the sensor-joint one. Throws InputError for t outside the cycle.
-JointDemonstration joint_demonstration_from_feet(const NaoKinematics& kinematics,
-                                                 const WalkCycle& cycle, const Demonstration& d);
-std::vector<JointDemonstration> joint_demonstrations_from_feet(const NaoKinematics& kinematics,
-                                                               const WalkCycle& cycle,
-                                                               const DemonstrationSet& set);
+SensorJointExample sensor_joint_example_from_feet(const NaoKinematics& kinematics,
+                                                  const WalkCycle& cycle, const Demonstration& d);
+std::vector<SensorJointExample> sensor_joint_examples_from_feet(const NaoKinematics& kinematics,
+                                                                const WalkCycle& cycle,
+                                                                const DemonstrationSet& set);
 
 // An empty model with the two couplings set up (every level zero).
 SensorJointModel empty_sensor_joint_model();
 // Throws InputError for a non-finite value in a demonstration.
-SensorJointModel fit_sensor_joint_model(const std::vector<JointDemonstration>& demonstrations);
+SensorJointModel fit_sensor_joint_model(const std::vector<SensorJointExample>& demonstrations);
 
 // {"policy": "sensor-joint", "quantisation": ..., "couplings": [{"name", "sensor", "joints",
 // "levels": [{"level", "count", "mean_rad", "sigma_rad"}, ...only levels with data]}]}

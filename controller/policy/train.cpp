@@ -56,7 +56,7 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
     chosen.report.total = chosen.report.kept = demo.demonstrations.size();
   }
   const LwrPolicy policy(T, chosen.kept.points);
-  std::vector<JointDemonstration> joint_points;
+  std::vector<SensorJointExample> joint_points;
   if (joints) {
     const auto info = (joints->dir / "demo.json").string();
     if (joints->demo.interface != DemoInterface::kJoints) {
@@ -75,9 +75,9 @@ TrainOutcome train_policy(const DemoDirectory& demo, const std::filesystem::path
     const auto& points = joints->demo.joint_demonstrations;
     check_cycle_positions(points, joints->dir / "joint_demonstrations.csv", T, cycle_dir);
     joint_points.reserve(points.size());
-    for (const auto& d : points) joint_points.push_back(joint_demonstration(d));
+    for (const auto& d : points) joint_points.push_back(sensor_joint_example(d));
   } else {
-    joint_points = joint_demonstrations_from_feet(kinematics, cycle.cycle, demo.demonstrations);
+    joint_points = sensor_joint_examples_from_feet(kinematics, cycle.cycle, demo.demonstrations);
   }
   const SensorJointModel sensor_joint = fit_sensor_joint_model(joint_points);
 

@@ -246,8 +246,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
       std::to_string(recording.demonstrations.size()) + " points");
   // The same teacher through the AAMAS paper's interface, on the same seeds: hip offsets, for
   // the sensor-joint policy.
-  teacher::BotJointTeacher joint_teacher(teacher_options, demo_spec.seed);
-  const JointDemonstrationRecording joint_recording =
+  teacher::BotHipTeacher joint_teacher(teacher_options, demo_spec.seed);
+  const HipDemonstrationRecording joint_recording =
       record_joint_demonstrations(advised.cycle, factory, joint_teacher, demo_spec);
   const auto joint_demo_dir = layout.demos("zmp-joints");
   DemoDirectory joint_demo = demo_directory(

@@ -312,7 +312,7 @@ TEST(BotTeacher, OptionsAreSetByTheirLoggedNames) {
     }
   };
   check([](const BotTeacherOptions& options) { return BotTeacher(options, 1); });
-  check([](const BotTeacherOptions& options) { return BotJointTeacher(options, 1); });
+  check([](const BotTeacherOptions& options) { return BotHipTeacher(options, 1); });
   const auto all = bot_teacher_option_names();
   EXPECT_EQ(names, std::set<std::string>(all.begin(), all.end()));
   try {
@@ -385,7 +385,7 @@ BotTeacherOptions trimming_joint_teacher() {
   return o;
 }
 
-TEST(BotJointTeacher, BendsBothHipsAgainstALean) {
+TEST(BotHipTeacher, BendsBothHipsAgainstALean) {
   struct Case {
     const char* what;
     double roll_rad, pitch_rad;
@@ -401,7 +401,7 @@ TEST(BotJointTeacher, BendsBothHipsAgainstALean) {
                         {"leaning right", lean_rad, 0.0, 1.5 * lean_rad, 0.0},
                         {"leaning left", -lean_rad, 0.0, -1.5 * lean_rad, 0.0}};
   for (const Case& c : cases) {
-    BotJointTeacher teacher(o, 1);
+    BotHipTeacher teacher(o, 1);
     const auto seen = watch_for(teacher, o.lean_reference_end_s + 1.0, 5.0 * o.lean_s,
                                 [&](double t) { return tilted(t, c.roll_rad, c.pitch_rad); });
     const HipCorrection last = seen.back().second;
@@ -416,13 +416,13 @@ TEST(BotJointTeacher, BendsBothHipsAgainstALean) {
   }
 }
 
-TEST(BotJointTeacher, TheHandlesReachAndNoiseAreInHandleRadians) {
+TEST(BotHipTeacher, TheHandlesReachAndNoiseAreInHandleRadians) {
   BotTeacherOptions o = trimming_joint_teacher();
   o.lean_pitch_joint_gain = 2.0;
   o.hands.range_rad = 0.6;
   // Each hip radian takes two radians of handle: the reach of 0.6 rad is 0.3 rad of hip.
   o.joint_rad_per_handle_rad = 0.5;
-  BotJointTeacher teacher(o, 1);
+  BotHipTeacher teacher(o, 1);
   const auto seen = watch_for(teacher, o.lean_reference_end_s + 1.0, 5.0,
                               [](double t) { return tilted(t, 0.0, 0.25); });
   EXPECT_NEAR(teacher.wanted().left_pitch_rad, 0.5, 0.01);  // what the rule asked for
@@ -433,7 +433,7 @@ TEST(BotJointTeacher, TheHandlesReachAndNoiseAreInHandleRadians) {
   const auto spread = [](double scale) {
     BotTeacherOptions noisy;
     noisy.joint_rad_per_handle_rad = scale;
-    BotJointTeacher t(noisy, 3);
+    BotHipTeacher t(noisy, 3);
     double ss = 0.0;
     int n = 0;
     for (int k = 0; k < 5000; ++k) {
@@ -446,15 +446,15 @@ TEST(BotJointTeacher, TheHandlesReachAndNoiseAreInHandleRadians) {
   EXPECT_NEAR(spread(0.5) / spread(1.0), 0.5, 1e-9);
 }
 
-TEST(BotJointTeacher, IsDeterministicDescribesItselfAndRefusesBadOptions) {
-  auto run = [](BotJointTeacher& teacher) {
+TEST(BotHipTeacher, IsDeterministicDescribesItselfAndRefusesBadOptions) {
+  auto run = [](BotHipTeacher& teacher) {
     std::vector<double> v;
     for (const auto& [t, c] : watch(teacher, [](double t) { return tilted(t, 0.1, 0.05); })) {
       for (double x : c.as_array()) v.push_back(x);
     }
     return v;
   };
-  BotJointTeacher a(BotTeacherOptions{}, 5), b(BotTeacherOptions{}, 5), c(BotTeacherOptions{}, 6);
+  BotHipTeacher a(BotTeacherOptions{}, 5), b(BotTeacherOptions{}, 5), c(BotTeacherOptions{}, 6);
   const auto first = run(a);
   EXPECT_EQ(first, run(b));
   EXPECT_NE(first, run(c));
@@ -473,7 +473,7 @@ TEST(BotJointTeacher, IsDeterministicDescribesItselfAndRefusesBadOptions) {
 
   const auto refused = [](BotTeacherOptions bad, const std::string& mentions) {
     try {
-      BotJointTeacher{bad};
+      BotHipTeacher{bad};
       ADD_FAILURE() << "accepted; expected a refusal naming " << mentions;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(mentions), std::string::npos) << e.what();
@@ -493,7 +493,7 @@ TEST(BotJointTeacher, IsDeterministicDescribesItselfAndRefusesBadOptions) {
   refused(bad, "lean_s");
   bad = {};
   bad.hands.range_rad = 0;
-  EXPECT_THROW(BotJointTeacher{bad}, InputError);
+  EXPECT_THROW(BotHipTeacher{bad}, InputError);
 }
 
 }  // namespace

@@ -191,7 +191,7 @@ TEST(PersonTeacher, ContinuesItsClockAcrossRunsAndLogsItsOptions) {
   EXPECT_THROW(set_person_option(bad, "nope", 1.0), InputError);
 }
 
-TEST(PersonJointTeacher, BendsTheHipsTowardTheTurn) {
+TEST(PersonHipTeacher, BendsTheHipsTowardTheTurn) {
   namespace b = hand_button;
   Stream s;
   s.hold(0.0, 0.1, 0.0, 0.0, 0);
@@ -201,7 +201,7 @@ TEST(PersonJointTeacher, BendsTheHipsTowardTheTurn) {
   PersonOptions o;
   o.filter_s = 0.0;
   o.max_rate_radps = 100.0;
-  PersonJointTeacher teacher(source, o);
+  PersonHipTeacher teacher(source, o);
   teacher.reset(1);
   teacher.correct({}, 0.0);
   const HipCorrection h = teacher.correct({}, 0.9);

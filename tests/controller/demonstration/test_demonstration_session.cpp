@@ -230,7 +230,7 @@ TEST(Demonstrate, IsDeterministicForASeed) {
 }
 
 // Gives hip offsets that depend on what it saw and when.
-class ScriptedJointTeacher : public JointTeacher {
+class ScriptedJointTeacher : public HipTeacher {
  public:
   void reset(std::uint64_t seed) override { resets.push_back(seed); }
   HipCorrection correct(const Observation& seen, double time_s) override {

@@ -149,19 +149,6 @@ TEST(Demonstrations, JointDemonstrationCsvRoundTripIsExactAndBadCellsAreNamed) {
       << cell_error;
 }
 
-TEST(Demonstrations, AJointPointIsFittedOnTheMeanOfTheTwoLegs) {
-  HipDemonstration d;
-  d.t = 7;
-  d.sensors = {1.5, -0.5};
-  d.correction = {0.02, -0.04, 0.06, -0.08};
-  const JointDemonstration j = joint_demonstration(d);
-  EXPECT_EQ(j.t, 7);
-  EXPECT_EQ(j.acc_x, 1.5);
-  EXPECT_EQ(j.acc_y, -0.5);
-  EXPECT_DOUBLE_EQ(j.hip_roll_correction_rad, 0.04);
-  EXPECT_DOUBLE_EQ(j.hip_pitch_correction_rad, -0.06);
-}
-
 TEST(Demonstrations, AJointDemoDirectoryRoundTripsAndAnUnknownInterfaceIsRefused) {
   const auto dir = testing::temp_dir("joint-demo-dir");
   DemoDirectory demo;

@@ -39,7 +39,7 @@ TEST(SensorJoint, AccelerometerIsQuantisedTo256LevelsOverPlusMinus2g) {
 }
 
 TEST(SensorJoint, FitRecoversTheMeanAndSigmaOfEachLevel) {
-  std::vector<JointDemonstration> demos;
+  std::vector<SensorJointExample> demos;
   const double y100 = accelerometer_level_mps2(100), y150 = accelerometer_level_mps2(150);
   const double x120 = accelerometer_level_mps2(120);
   for (double c : {0.10, 0.20, 0.30}) demos.push_back({0, x120, y100, c, 0.01});
@@ -71,7 +71,7 @@ TEST(SensorJoint, FitRecoversTheMeanAndSigmaOfEachLevel) {
 }
 
 TEST(SensorJoint, ModelJsonRoundTrip) {
-  std::vector<JointDemonstration> demos{{0, 1.0, -2.0, 0.1, 0.2}, {0, 3.0, 4.0, -0.1, 0.0}};
+  std::vector<SensorJointExample> demos{{0, 1.0, -2.0, 0.1, 0.2}, {0, 3.0, 4.0, -0.1, 0.0}};
   const SensorJointModel m = fit_sensor_joint_model(demos);
   const auto path = testing::temp_dir("sensor-joint-json") / "model.json";
   save_sensor_joint_model(path, m);
@@ -90,7 +90,7 @@ TEST(SensorJoint, FootCorrectionsBecomeHipCorrectionsThroughIk) {
   d.t = 4;
   d.sensors = {0.3, -0.7};
   d.correction.left_y_mm = 10.0;  // the left foot 10 mm outward
-  const JointDemonstration j = joint_demonstration_from_feet(nao_kinematics(), wc, d);
+  const SensorJointExample j = sensor_joint_example_from_feet(nao_kinematics(), wc, d);
   EXPECT_EQ(j.t, 4);
   EXPECT_EQ(j.acc_x, 0.3);
   EXPECT_EQ(j.acc_y, -0.7);
@@ -101,10 +101,10 @@ TEST(SensorJoint, FootCorrectionsBecomeHipCorrectionsThroughIk) {
   EXPECT_NEAR(j.hip_roll_correction_rad, left_roll_change / 2, 1e-12);      // the right leg unmoved
   EXPECT_LT(std::abs(j.hip_pitch_correction_rad), 0.2 * left_roll_change);  // mostly roll
   d.correction = {10.0, 0.0, 10.0, 0.0};                                    // both feet forward
-  EXPECT_LT(joint_demonstration_from_feet(nao_kinematics(), wc, d).hip_pitch_correction_rad,
+  EXPECT_LT(sensor_joint_example_from_feet(nao_kinematics(), wc, d).hip_pitch_correction_rad,
             -0.01);  // the hips flex
   d.t = 10;
-  EXPECT_THROW(joint_demonstration_from_feet(nao_kinematics(), wc, d), InputError);
+  EXPECT_THROW(sensor_joint_example_from_feet(nao_kinematics(), wc, d), InputError);
 }
 
 SensorJointOptions no_ramp(int interval) {
@@ -120,7 +120,7 @@ TEST(SensorJoint, PolicyAddsTheLevelMeansEveryCorrectionInterval) {
   const int T = 12;
   const WalkCycle wc = synthetic_walk_cycle(T);
   const double acc_y = accelerometer_level_mps2(140), acc_x = accelerometer_level_mps2(110);
-  std::vector<JointDemonstration> demos{{0, acc_x, acc_y, 0.04, -0.03}};
+  std::vector<SensorJointExample> demos{{0, acc_x, acc_y, 0.04, -0.03}};
   const SensorJointPolicy policy(wc, fit_sensor_joint_model(demos), no_ramp(3));
   auto controller = policy.start(wc.timestep_s);
   int corrected = 0;
@@ -196,6 +196,19 @@ TEST(HandTuned, PolicyAddsTheCorrectionsToTheCycle) {
   HandTunedGains bad;
   bad.hip_pitch.a = NAN;
   EXPECT_THROW(HandTunedPolicy(wc, bad), InputError);
+}
+
+TEST(SensorJoint, AHipDemonstrationIsAnExampleOfTheMeanOfTheTwoLegs) {
+  HipDemonstration d;
+  d.t = 7;
+  d.sensors = {1.5, -0.5};
+  d.correction = {0.02, -0.04, 0.06, -0.08};
+  const SensorJointExample j = sensor_joint_example(d);
+  EXPECT_EQ(j.t, 7);
+  EXPECT_EQ(j.acc_x, 1.5);
+  EXPECT_EQ(j.acc_y, -0.5);
+  EXPECT_DOUBLE_EQ(j.hip_roll_correction_rad, 0.04);
+  EXPECT_DOUBLE_EQ(j.hip_pitch_correction_rad, -0.06);
 }
 
 }  // namespace
