@@ -602,67 +602,153 @@ const PixelMap& Axes::map() const {
 // ---------------------------------------------------------------------------------------------
 // Axes: layout and drawing
 
-void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
-  const Theme& th = *theme_;
-  texts_.clear();
-  legend_rect_.reset();
-  x_ticks_.clear();
-  y_ticks_.clear();
+namespace {
 
-  const bool has_boxes = !box_groups_.empty();
-  const bool cat_x = has_boxes && box_style_.orientation == Orientation::kVertical;
-  const bool cat_y = has_boxes && box_style_.orientation == Orientation::kHorizontal;
-  const int n_cat = static_cast<int>(box_groups_.size());
+// Resolves one numeric axis from explicit limits and the data. A value axis is padded and widened
+// to whole ticks; an x axis of lines (time, timesteps) spans exactly the data, so the curves use
+// the full width, padded only when `pad` (markers).
+Range resolve_axis(const Extent& e, std::optional<double> lo_fixed, std::optional<double> hi_fixed,
+                   bool value_axis, bool pad, int max_ticks, std::vector<double>& ticks,
+                   double& step) {
+  double lo = e.empty() ? 0.0 : e.lo;
+  double hi = e.empty() ? 1.0 : e.hi;
+  if (lo_fixed) lo = *lo_fixed;
+  if (hi_fixed) hi = *hi_fixed;
+  if (lo_fixed && !hi_fixed) hi = std::max(hi, lo);
+  if (hi_fixed && !lo_fixed) lo = std::min(lo, hi);
+  if (!(lo < hi)) {
+    const double d = lo != 0.0 ? std::abs(lo) * 0.1 : 1.0;
+    if (!lo_fixed) lo -= d;
+    if (!hi_fixed) hi += d;
+    if (!(lo < hi)) hi = lo + d;
+  }
+  if (value_axis || pad) {
+    const double span = hi - lo;
+    if (!lo_fixed) lo -= 0.04 * span;
+    if (!hi_fixed) hi += 0.04 * span;
+  }
+  const TickRange tr = widen(lo, hi, value_axis && !lo_fixed, value_axis && !hi_fixed, max_ticks);
+  step = tr.step;
+  ticks = multiples(tr.range.lo, tr.range.hi, tr.step);
+  return tr.range;
+}
 
-  // Data extents, per axis.
+constexpr int kSwatchW = 28, kSwatchGap = 8, kItemGap = 22;
+
+}  // namespace
+
+// Where render() puts everything of one panel in its cell, worked out step by step before
+// anything is drawn: the data's extents, the title and legend on top, the category labels, the
+// margins and ticks around the plot area.
+struct Axes::Layout {
+  cv::Rect cell;
+  bool has_boxes = false;
+  bool cat_x = false;  // categories along x (vertical boxes)
+  bool cat_y = false;  // categories along y (horizontal boxes)
+  int n_cat = 0;
+
   Extent ex, ey;
-  bool only_points = true;
-  bool markers = false;
-  for (const auto& s : series_) {
-    ex.add(s.x);
-    ey.add(s.y);
-    ey.add(s.lower);
-    ey.add(s.upper);
-    if (s.kind == Kind::kLine || s.kind == Kind::kBand) only_points = false;
-    if (s.marker != Marker::kNone) markers = true;
-  }
-  Extent& values = cat_y ? ex : ey;
-  for (const auto& g : box_groups_) {
-    values.add(g.stats.whisker_low);
-    values.add(g.stats.whisker_high);
-    values.add(g.stats.outliers);
-  }
-  for (const auto& r : rules_) (r.horizontal ? ey : ex).add(r.value);
-  for (const auto& n : notes_) {
-    ex.add(n.x);
-    ey.add(n.y);
-  }
+  bool only_points = true;  // no line or band: the x axis is padded like a value axis
+  bool markers = false;     // markers at the ends of a line: the x axis is padded
 
-  const Text tick_m = measure("0123456789.-", th.font, th.tick_scale, th.tick_thickness);
-  const int tick_h = tick_m.height();
-  const int line_h = tick_h + 2;  // a line of category label or note
+  int tick_h = 0;
+  int line_h = 0;  // a line of category label or note
 
-  // Top: the panel title.
-  double title_scale = th.title_scale;
-  std::string title = title_;
-  int top = th.pad_px;
-  if (!title.empty()) {
-    title = fit(title, th.font, title_scale, th.title_thickness, cell.width - 2 * th.pad_px);
-    top += measure(title, th.font, title_scale, th.title_thickness).height() + th.gap_px;
-  }
+  std::string title;  // fitted to the cell
+  double title_scale = 0.0;
+  int top = 0;
 
-  // Legend: rows of entries between the title and the plot, where they never hide data.
   struct LegendItem {
     const Series* series;
     std::string name;
     double scale;
     int width;
   };
-  constexpr int kSwatchW = 28, kSwatchGap = 8, kItemGap = 22;
   std::vector<std::vector<LegendItem>> legend_rows;
-  const int legend_row_h =
-      measure("Ag", th.font, th.legend_scale, th.legend_thickness).height() + 4;
-  const int legend_top = cell.y + top;
+  int legend_row_h = 0;
+  int legend_top = 0;
+
+  int cat_max_w = 0;
+  std::vector<std::vector<std::string>> cat_text;  // each category's label lines, then notes
+  std::vector<std::size_t> cat_label_lines;        // how many of them are the label's
+  int cat_lines = 1;
+
+  Range xr, yr;
+  std::vector<std::string> x_labels, y_labels;
+  int plot_w = 0, plot_h = 0;
+  cv::Rect area;
+};
+
+void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
+  texts_.clear();
+  legend_rect_.reset();
+  x_ticks_.clear();
+  y_ticks_.clear();
+
+  Layout l;
+  l.cell = cell;
+  measure_data(l);
+  place_title_and_legend(l);
+  wrap_category_labels(l);
+  place_plot_area(l);
+  map_ = PixelMap(l.area, l.xr, l.yr);
+  rendered_ = true;
+
+  draw_data(canvas, l);
+  draw_rule_labels(canvas, l);
+  draw_notes(canvas, l);
+  draw_ticks(canvas, l);
+  draw_category_labels(canvas, l);
+  draw_axis_labels_and_title(canvas, l);
+  draw_legend(canvas, l);
+}
+
+// The data's extents per axis, and what kind of axes the panel has.
+void Axes::measure_data(Layout& l) const {
+  l.has_boxes = !box_groups_.empty();
+  l.cat_x = l.has_boxes && box_style_.orientation == Orientation::kVertical;
+  l.cat_y = l.has_boxes && box_style_.orientation == Orientation::kHorizontal;
+  l.n_cat = static_cast<int>(box_groups_.size());
+  for (const auto& s : series_) {
+    l.ex.add(s.x);
+    l.ey.add(s.y);
+    l.ey.add(s.lower);
+    l.ey.add(s.upper);
+    if (s.kind == Kind::kLine || s.kind == Kind::kBand) l.only_points = false;
+    if (s.marker != Marker::kNone) l.markers = true;
+  }
+  Extent& values = l.cat_y ? l.ex : l.ey;
+  for (const auto& g : box_groups_) {
+    values.add(g.stats.whisker_low);
+    values.add(g.stats.whisker_high);
+    values.add(g.stats.outliers);
+  }
+  for (const auto& r : rules_) (r.horizontal ? l.ey : l.ex).add(r.value);
+  for (const auto& n : notes_) {
+    l.ex.add(n.x);
+    l.ey.add(n.y);
+  }
+}
+
+// Top: the panel title, then the legend in rows of entries between the title and the plot,
+// where they never hide data.
+void Axes::place_title_and_legend(Layout& l) const {
+  const Theme& th = *theme_;
+  const cv::Rect& cell = l.cell;
+  const Text tick_m = measure("0123456789.-", th.font, th.tick_scale, th.tick_thickness);
+  l.tick_h = tick_m.height();
+  l.line_h = l.tick_h + 2;
+
+  l.title_scale = th.title_scale;
+  l.title = title_;
+  l.top = th.pad_px;
+  if (!l.title.empty()) {
+    l.title = fit(l.title, th.font, l.title_scale, th.title_thickness, cell.width - 2 * th.pad_px);
+    l.top += measure(l.title, th.font, l.title_scale, th.title_thickness).height() + th.gap_px;
+  }
+
+  l.legend_row_h = measure("Ag", th.font, th.legend_scale, th.legend_thickness).height() + 4;
+  l.legend_top = cell.y + l.top;
   std::vector<const Series*> entries;
   for (const auto& s : series_) {
     if (s.name.empty()) continue;
@@ -674,136 +760,112 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
   if (legend_ && entries.size() >= 2) {
     const int max_w = cell.width - 2 * th.pad_px;
     int row_w = 0;
-    legend_rows.emplace_back();
+    l.legend_rows.emplace_back();
     for (const auto* e : entries) {
       double scale = th.legend_scale;
       std::string name =
           fit(e->name, th.font, scale, th.legend_thickness, max_w - kSwatchW - kSwatchGap);
       const int w =
           kSwatchW + kSwatchGap + measure(name, th.font, scale, th.legend_thickness).width;
-      if (!legend_rows.back().empty() && row_w + kItemGap + w > max_w) {
-        legend_rows.emplace_back();
+      if (!l.legend_rows.back().empty() && row_w + kItemGap + w > max_w) {
+        l.legend_rows.emplace_back();
         row_w = 0;
       }
       row_w += (row_w ? kItemGap : 0) + w;
-      legend_rows.back().push_back({e, std::move(name), scale, w});
+      l.legend_rows.back().push_back({e, std::move(name), scale, w});
     }
-    top += static_cast<int>(legend_rows.size()) * legend_row_h + th.gap_px;
+    l.top += static_cast<int>(l.legend_rows.size()) * l.legend_row_h + th.gap_px;
   }
-  top = std::max(top, th.pad_px + tick_h / 2 + 1);
+  l.top = std::max(l.top, th.pad_px + l.tick_h / 2 + 1);
+}
 
-  // Category labels, wrapped to the width a category gets (estimated before the margins are
-  // known: the plot takes about 90% of the cell), then their notes in grey.
-  const int cat_max_w = cat_x ? static_cast<int>(0.9 * cell.width / std::max(1, n_cat)) - 8
-                              : static_cast<int>(0.35 * cell.width);
-  std::vector<std::vector<std::string>> cat_text;
-  std::vector<std::size_t> cat_label_lines;
-  int cat_lines = 1;
+// Category labels, wrapped to the width a category gets (estimated before the margins are
+// known: the plot takes about 90% of the cell), then their notes in grey.
+void Axes::wrap_category_labels(Layout& l) const {
+  const Theme& th = *theme_;
+  l.cat_max_w = l.cat_x ? static_cast<int>(0.9 * l.cell.width / std::max(1, l.n_cat)) - 8
+                        : static_cast<int>(0.35 * l.cell.width);
   for (const auto& g : box_groups_) {
-    auto lines = wrap(g.label, th.font, th.tick_scale, th.tick_thickness, cat_max_w);
-    cat_label_lines.push_back(lines.size());
+    auto lines = wrap(g.label, th.font, th.tick_scale, th.tick_thickness, l.cat_max_w);
+    l.cat_label_lines.push_back(lines.size());
     for (const auto& note : g.notes) {
-      const auto more = wrap(note, th.font, th.tick_scale, th.tick_thickness, cat_max_w);
+      const auto more = wrap(note, th.font, th.tick_scale, th.tick_thickness, l.cat_max_w);
       lines.insert(lines.end(), more.begin(), more.end());
     }
-    cat_lines = std::max(cat_lines, static_cast<int>(lines.size()));
-    cat_text.push_back(std::move(lines));
+    l.cat_lines = std::max(l.cat_lines, static_cast<int>(lines.size()));
+    l.cat_text.push_back(std::move(lines));
   }
+}
 
-  // Bottom: x tick labels (or category labels and their notes) and the x label.
+// The margins and the ticks: bottom (x tick or category labels, the x label), left (the y label,
+// y tick or category labels), then right and the x ticks, which depend on each other through
+// the plot width. Throws InputError when no plot area is left.
+void Axes::place_plot_area(Layout& l) {
+  const Theme& th = *theme_;
+  const cv::Rect& cell = l.cell;
   const Text xlabel_m = measure(x_label_, th.font, th.label_scale, th.label_thickness);
   const Text ylabel_m = measure(y_label_, th.font, th.label_scale, th.label_thickness);
-  int bottom = th.pad_px + th.tick_len_px + th.gap_px + (cat_x ? cat_lines * line_h : tick_h);
+  int bottom =
+      th.pad_px + th.tick_len_px + th.gap_px + (l.cat_x ? l.cat_lines * l.line_h : l.tick_h);
   if (!x_label_.empty()) bottom += th.gap_px + xlabel_m.height();
 
-  const int plot_h = cell.height - top - bottom;
+  l.plot_h = cell.height - l.top - bottom;
 
-  // Resolves one numeric axis from explicit limits and the data. A value axis is padded and
-  // widened to whole ticks; an x axis of lines (time, timesteps) spans exactly the data, so the
-  // curves use the full width, padded only when `pad` (markers).
-  auto resolve = [&](const Extent& e, std::optional<double> lo_fixed,
-                     std::optional<double> hi_fixed, bool value_axis, bool pad, int max_ticks,
-                     std::vector<double>& ticks, double& step) {
-    double lo = e.empty() ? 0.0 : e.lo;
-    double hi = e.empty() ? 1.0 : e.hi;
-    if (lo_fixed) lo = *lo_fixed;
-    if (hi_fixed) hi = *hi_fixed;
-    if (lo_fixed && !hi_fixed) hi = std::max(hi, lo);
-    if (hi_fixed && !lo_fixed) lo = std::min(lo, hi);
-    if (!(lo < hi)) {
-      const double d = lo != 0.0 ? std::abs(lo) * 0.1 : 1.0;
-      if (!lo_fixed) lo -= d;
-      if (!hi_fixed) hi += d;
-      if (!(lo < hi)) hi = lo + d;
-    }
-    if (value_axis || pad) {
-      const double span = hi - lo;
-      if (!lo_fixed) lo -= 0.04 * span;
-      if (!hi_fixed) hi += 0.04 * span;
-    }
-    const TickRange tr = widen(lo, hi, value_axis && !lo_fixed, value_axis && !hi_fixed, max_ticks);
-    step = tr.step;
-    ticks = multiples(tr.range.lo, tr.range.hi, tr.step);
-    return tr.range;
-  };
-
-  // Left: the y label, then y tick labels (or category labels).
-  Range yr{-0.5, n_cat - 0.5};
+  l.yr = Range{-0.5, l.n_cat - 0.5};
   double y_step = 1.0;
-  std::vector<std::string> y_labels;
   int y_label_w = 0;
-  if (cat_y) {
-    for (const auto& lines : cat_text) {
-      for (const auto& l : lines) {
+  if (l.cat_y) {
+    for (const auto& lines : l.cat_text) {
+      for (const auto& text : lines) {
         y_label_w = std::max(
             y_label_w,
-            std::min(cat_max_w, measure(l, th.font, th.tick_scale, th.tick_thickness).width));
+            std::min(l.cat_max_w, measure(text, th.font, th.tick_scale, th.tick_thickness).width));
       }
     }
   } else {
-    const int max_ticks = std::clamp(plot_h / 35 + 1, 3, 11);
-    yr = resolve(ey, y_lo_, y_hi_, true, true, max_ticks, y_ticks_, y_step);
+    const int max_ticks = std::clamp(l.plot_h / 35 + 1, 3, 11);
+    l.yr = resolve_axis(l.ey, y_lo_, y_hi_, true, true, max_ticks, y_ticks_, y_step);
     for (double t : y_ticks_) {
-      y_labels.push_back(format_tick(t, y_step));
+      l.y_labels.push_back(format_tick(t, y_step));
       y_label_w = std::max(
-          y_label_w, measure(y_labels.back(), th.font, th.tick_scale, th.tick_thickness).width);
+          y_label_w, measure(l.y_labels.back(), th.font, th.tick_scale, th.tick_thickness).width);
     }
   }
   int left = th.pad_px + y_label_w + th.gap_px + th.tick_len_px;
   if (!y_label_.empty()) left += ylabel_m.height() + th.gap_px;
 
-  // Right and the x ticks, which depend on each other through the plot width: the last tick
-  // label is centred on the plot's right edge and must not leave the cell.
+  // The last x tick label is centred on the plot's right edge and must not leave the cell.
   int right = th.pad_px;
-  Range xr{-0.5, n_cat - 0.5};
+  l.xr = Range{-0.5, l.n_cat - 0.5};
   double x_step = 1.0;
-  std::vector<std::string> x_labels;
   const double cell_right = cell.x + cell.width;
-  for (int iteration = 0; iteration < 4 && !cat_x; ++iteration) {
+  for (int iteration = 0; iteration < 4 && !l.cat_x; ++iteration) {
     const int plot_w = cell.width - left - right;
     int max_ticks = std::clamp(plot_w / 90, 3, 11);
     for (;; --max_ticks) {
       // Markers at the ends of a line would be cut in half by the plot's edge.
-      xr = resolve(ex, x_lo_, x_hi_, cat_y || only_points, markers, max_ticks, x_ticks_, x_step);
-      x_labels.clear();
+      l.xr = resolve_axis(l.ex, x_lo_, x_hi_, l.cat_y || l.only_points, l.markers, max_ticks,
+                          x_ticks_, x_step);
+      l.x_labels.clear();
       int widest = 0;
       for (double t : x_ticks_) {
-        x_labels.push_back(format_tick(t, x_step));
+        l.x_labels.push_back(format_tick(t, x_step));
         widest = std::max(
-            widest, measure(x_labels.back(), th.font, th.tick_scale, th.tick_thickness).width);
+            widest, measure(l.x_labels.back(), th.font, th.tick_scale, th.tick_thickness).width);
       }
-      const double spacing_px = x_step / (xr.hi - xr.lo) * plot_w;
+      const double spacing_px = x_step / (l.xr.hi - l.xr.lo) * plot_w;
       if (spacing_px >= widest + 12 || max_ticks <= 2) break;
     }
-    const PixelMap trial(cv::Rect(cell.x + left, cell.y + top, plot_w, plot_h), xr, yr);
+    const PixelMap trial(cv::Rect(cell.x + left, cell.y + l.top, plot_w, l.plot_h), l.xr, l.yr);
     int need_right = th.pad_px, need_left = left;
     if (!x_ticks_.empty()) {
-      const int w_last = measure(x_labels.back(), th.font, th.tick_scale, th.tick_thickness).width;
+      const int w_last =
+          measure(l.x_labels.back(), th.font, th.tick_scale, th.tick_thickness).width;
       const double overhang =
           trial.col(x_ticks_.back()) + w_last / 2.0 + 2 - (cell_right - th.pad_px / 2.0);
       need_right = std::max(right, right + static_cast<int>(std::ceil(overhang)));
       const int w_first =
-          measure(x_labels.front(), th.font, th.tick_scale, th.tick_thickness).width;
+          measure(l.x_labels.front(), th.font, th.tick_scale, th.tick_thickness).width;
       const double underhang = cell.x + 2 - (trial.col(x_ticks_.front()) - w_first / 2.0);
       need_left = std::max(left, left + static_cast<int>(std::ceil(underhang)));
     }
@@ -812,17 +874,22 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
     left = need_left;
   }
 
-  const int plot_w = cell.width - left - right;
-  if (plot_w < 20 || plot_h < 20) {
+  l.plot_w = cell.width - left - right;
+  if (l.plot_w < 20 || l.plot_h < 20) {
     throw InputError(where("") + ": the panel is too small for its labels (" +
                      std::to_string(cell.width) + "x" + std::to_string(cell.height) + " px)");
   }
-  const cv::Rect area(cell.x + left, cell.y + top, plot_w, plot_h);
-  map_ = PixelMap(area, xr, yr);
-  rendered_ = true;
-  const PixelMap& m = map_;
+  l.area = cv::Rect(cell.x + left, cell.y + l.top, l.plot_w, l.plot_h);
+}
 
-  // Series are drawn into the plot area only: whatever lies beyond fixed limits is clipped.
+// Grid, bands, rules, boxes and series, drawn into the plot area only (whatever lies beyond
+// fixed limits is clipped), then the frame.
+void Axes::draw_data(cv::Mat& canvas, const Layout& l) const {
+  const Theme& th = *theme_;
+  const PixelMap& m = map_;
+  const cv::Rect& area = l.area;
+  const int plot_w = l.plot_w, plot_h = l.plot_h, n_cat = l.n_cat;
+  const bool cat_x = l.cat_x;
   cv::Mat roi = canvas(area);
   const cv::Point2d origin(area.x, area.y);
   auto at = [&](double x, double y) { return cv::Point2d(m.col(x), m.row(y)) - origin; };
@@ -863,7 +930,7 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
   }
 
   // Boxes: translucent fill, outline, whiskers with caps, median, outliers as plus signs.
-  if (has_boxes) {
+  if (l.has_boxes) {
     const BoxStyle& bs = box_style_;
     const double category_px = (cat_x ? plot_w : plot_h) / static_cast<double>(n_cat);
     const double half_px =
@@ -933,36 +1000,46 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
   }
 
   cv::rectangle(canvas, area, th.frame, 1);
+}
 
-  // Rule labels, inside the plot area at the line's far end.
+// Rule labels, inside the plot area at the line's far end.
+void Axes::draw_rule_labels(cv::Mat& canvas, const Layout& l) {
+  const Theme& th = *theme_;
+  const PixelMap& m = map_;
+  const cv::Rect& area = l.area;
   for (const auto& r : rules_) {
-    const Range& along = r.horizontal ? yr : xr;
+    const Range& along = r.horizontal ? l.yr : l.xr;
     if (r.label.empty() || r.value < along.lo || r.value > along.hi) continue;
     double scale = th.tick_scale;
-    const std::string label = fit(r.label, th.font, scale, th.tick_thickness, plot_w / 2);
+    const std::string label = fit(r.label, th.font, scale, th.tick_thickness, l.plot_w / 2);
     const Text t = measure(label, th.font, scale, th.tick_thickness);
     cv::Point org;
     if (r.horizontal) {
       const int row = cvRound(m.row(r.value));
-      org.x = area.x + plot_w - th.gap_px - t.width;
+      org.x = area.x + l.plot_w - th.gap_px - t.width;
       org.y = row - r.style.thickness_px - 2 - t.descent;
       if (org.y - t.ascent < area.y + 1) org.y = row + r.style.thickness_px + 2 + t.ascent;
     } else {
       const int col = cvRound(m.col(r.value));
       org.x = col + r.style.thickness_px + th.gap_px;
-      if (org.x + t.width > area.x + plot_w - 1)
+      if (org.x + t.width > area.x + l.plot_w - 1)
         org.x = col - r.style.thickness_px - th.gap_px - t.width;
       org.y = area.y + th.gap_px + t.ascent;
     }
     put_text(canvas, texts_, label, org, th.font, scale, th.tick_thickness, r.style.color);
   }
+}
 
-  // Notes: above and right of their point, kept inside the plot area.
+// Notes: above and right of their point, kept inside the plot area.
+void Axes::draw_notes(cv::Mat& canvas, const Layout& l) {
+  const Theme& th = *theme_;
+  const cv::Rect& area = l.area;
+  const int plot_w = l.plot_w, plot_h = l.plot_h;
   for (const auto& n : notes_) {
     double scale = th.tick_scale;
     const std::string s = fit(n.text, th.font, scale, th.tick_thickness, plot_w - 4);
     const Text t = measure(s, th.font, scale, th.tick_thickness);
-    const cv::Point p = m.pixel(n.x, n.y);
+    const cv::Point p = map_.pixel(n.x, n.y);
     cv::Point org(p.x + th.gap_px,
                   n.below ? p.y + th.gap_px + t.ascent : p.y - th.gap_px - t.descent);
     if (org.x + t.width > area.x + plot_w - 2) org.x = p.x - th.gap_px - t.width;
@@ -971,31 +1048,45 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
     put_text(canvas, texts_, s, org, th.font, scale, th.tick_thickness,
              n.color ? *n.color : th.text);
   }
+}
 
-  // Ticks and their labels.
-  const int tick_top = area.y + plot_h - 1;
+// The numeric ticks and their labels.
+void Axes::draw_ticks(cv::Mat& canvas, const Layout& l) {
+  const Theme& th = *theme_;
+  const PixelMap& m = map_;
+  const cv::Rect& area = l.area;
+  const int tick_top = area.y + l.plot_h - 1;
   for (std::size_t i = 0; i < y_ticks_.size(); ++i) {
     const int r = cvRound(m.row(y_ticks_[i]));
     cv::line(canvas, {area.x - th.tick_len_px, r}, {area.x - 1, r}, th.frame, 1);
-    const Text t = measure(y_labels[i], th.font, th.tick_scale, th.tick_thickness);
-    put_text(canvas, texts_, y_labels[i],
+    const Text t = measure(l.y_labels[i], th.font, th.tick_scale, th.tick_thickness);
+    put_text(canvas, texts_, l.y_labels[i],
              {area.x - th.tick_len_px - th.gap_px - t.width, r + (t.ascent - t.descent) / 2},
              th.font, th.tick_scale, th.tick_thickness, th.text);
   }
   for (std::size_t i = 0; i < x_ticks_.size(); ++i) {
     const int c = cvRound(m.col(x_ticks_[i]));
     cv::line(canvas, {c, tick_top + 1}, {c, tick_top + th.tick_len_px}, th.frame, 1);
-    const Text t = measure(x_labels[i], th.font, th.tick_scale, th.tick_thickness);
-    put_text(canvas, texts_, x_labels[i],
+    const Text t = measure(l.x_labels[i], th.font, th.tick_scale, th.tick_thickness);
+    put_text(canvas, texts_, l.x_labels[i],
              {c - t.width / 2, tick_top + th.tick_len_px + th.gap_px + t.ascent}, th.font,
              th.tick_scale, th.tick_thickness, th.text);
   }
-  if (cat_x) {
-    const int max_w = static_cast<int>(plot_w / static_cast<double>(n_cat)) - 6;
+}
+
+// The categories' ticks, labels and notes, under the plot (vertical boxes) or left of it.
+void Axes::draw_category_labels(cv::Mat& canvas, const Layout& l) {
+  const Theme& th = *theme_;
+  const PixelMap& m = map_;
+  const cv::Rect& area = l.area;
+  const int n_cat = l.n_cat, line_h = l.line_h;
+  const int tick_top = area.y + l.plot_h - 1;
+  if (l.cat_x) {
+    const int max_w = static_cast<int>(l.plot_w / static_cast<double>(n_cat)) - 6;
     for (int i = 0; i < n_cat; ++i) {
       const int c = cvRound(m.col(i));
       cv::line(canvas, {c, tick_top + 1}, {c, tick_top + th.tick_len_px}, th.frame, 1);
-      const auto& lines = cat_text[static_cast<std::size_t>(i)];
+      const auto& lines = l.cat_text[static_cast<std::size_t>(i)];
       int y = tick_top + th.tick_len_px + th.gap_px;
       for (std::size_t k = 0; k < lines.size(); ++k) {
         double scale = th.tick_scale;
@@ -1003,36 +1094,41 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
         const Text t = measure(s, th.font, scale, th.tick_thickness);
         put_text(canvas, texts_, s, {c - t.width / 2, y + t.ascent}, th.font, scale,
                  th.tick_thickness,
-                 k < cat_label_lines[static_cast<std::size_t>(i)] ? th.text : th.frame);
+                 k < l.cat_label_lines[static_cast<std::size_t>(i)] ? th.text : th.frame);
         y += line_h;
       }
     }
   }
-  if (cat_y) {
+  if (l.cat_y) {
     for (int i = 0; i < n_cat; ++i) {
       const int r = cvRound(m.row(n_cat - 1 - i));
       cv::line(canvas, {area.x - th.tick_len_px, r}, {area.x - 1, r}, th.frame, 1);
-      const auto& lines = cat_text[static_cast<std::size_t>(i)];
+      const auto& lines = l.cat_text[static_cast<std::size_t>(i)];
       int y = r - static_cast<int>(lines.size()) * line_h / 2;
       for (std::size_t k = 0; k < lines.size(); ++k) {
         double scale = th.tick_scale;
-        const std::string s = fit(lines[k], th.font, scale, th.tick_thickness, cat_max_w);
+        const std::string s = fit(lines[k], th.font, scale, th.tick_thickness, l.cat_max_w);
         const Text t = measure(s, th.font, scale, th.tick_thickness);
         put_text(canvas, texts_, s, {area.x - th.tick_len_px - th.gap_px - t.width, y + t.ascent},
                  th.font, scale, th.tick_thickness,
-                 k < cat_label_lines[static_cast<std::size_t>(i)] ? th.text : th.frame);
+                 k < l.cat_label_lines[static_cast<std::size_t>(i)] ? th.text : th.frame);
         y += line_h;
       }
     }
   }
+}
 
-  // Axis labels and title.
+// The x label under the plot, the y label up its left side, the title over it.
+void Axes::draw_axis_labels_and_title(cv::Mat& canvas, const Layout& l) {
+  const Theme& th = *theme_;
+  const cv::Rect& cell = l.cell;
+  const cv::Rect& area = l.area;
   if (!x_label_.empty()) {
     double scale = th.label_scale;
     const std::string s =
         fit(x_label_, th.font, scale, th.label_thickness, cell.width - 2 * th.pad_px);
     const Text t = measure(s, th.font, scale, th.label_thickness);
-    const int x = std::clamp(area.x + plot_w / 2 - t.width / 2, cell.x + th.pad_px,
+    const int x = std::clamp(area.x + l.plot_w / 2 - t.width / 2, cell.x + th.pad_px,
                              cell.x + cell.width - th.pad_px - t.width);
     put_text(canvas, texts_, s, {x, cell.y + cell.height - th.pad_px - t.descent}, th.font, scale,
              th.label_thickness, th.text);
@@ -1042,26 +1138,30 @@ void Axes::render(cv::Mat& canvas, const cv::Rect& cell) {
     const std::string s =
         fit(y_label_, th.font, scale, th.label_thickness, cell.height - 2 * th.pad_px);
     const Text t = measure(s, th.font, scale, th.label_thickness);
-    const int cy = std::clamp(area.y + plot_h / 2, cell.y + th.pad_px + t.width / 2 + 1,
+    const int cy = std::clamp(area.y + l.plot_h / 2, cell.y + th.pad_px + t.width / 2 + 1,
                               cell.y + cell.height - th.pad_px - t.width / 2 - 1);
     put_text_upwards(canvas, texts_, s, {cell.x + th.pad_px + t.height() / 2, cy}, th.font, scale,
                      th.label_thickness, th.text, th.background);
   }
-  if (!title.empty()) {
-    const Text t = measure(title, th.font, title_scale, th.title_thickness);
-    const int x = std::clamp(area.x + plot_w / 2 - t.width / 2, cell.x + th.pad_px,
+  if (!l.title.empty()) {
+    const Text t = measure(l.title, th.font, l.title_scale, th.title_thickness);
+    const int x = std::clamp(area.x + l.plot_w / 2 - t.width / 2, cell.x + th.pad_px,
                              cell.x + cell.width - th.pad_px - t.width);
-    put_text(canvas, texts_, title, {x, cell.y + th.pad_px + t.ascent}, th.font, title_scale,
+    put_text(canvas, texts_, l.title, {x, cell.y + th.pad_px + t.ascent}, th.font, l.title_scale,
              th.title_thickness, th.text);
   }
+}
 
-  // Legend rows, right-aligned over the plot.
-  for (std::size_t k = 0; k < legend_rows.size(); ++k) {
+// Legend rows, right-aligned over the plot.
+void Axes::draw_legend(cv::Mat& canvas, const Layout& l) {
+  const Theme& th = *theme_;
+  const int legend_row_h = l.legend_row_h;
+  for (std::size_t k = 0; k < l.legend_rows.size(); ++k) {
     int row_w = 0;
-    for (const auto& item : legend_rows[k]) row_w += (row_w ? kItemGap : 0) + item.width;
-    int x = std::max(cell.x + th.pad_px, area.x + plot_w - row_w);
-    const int cy = legend_top + static_cast<int>(k) * legend_row_h + legend_row_h / 2;
-    for (const auto& item : legend_rows[k]) {
+    for (const auto& item : l.legend_rows[k]) row_w += (row_w ? kItemGap : 0) + item.width;
+    int x = std::max(l.cell.x + th.pad_px, l.area.x + l.plot_w - row_w);
+    const int cy = l.legend_top + static_cast<int>(k) * legend_row_h + legend_row_h / 2;
+    for (const auto& item : l.legend_rows[k]) {
       const Series& e = *item.series;
       const cv::Point2d a(x, cy), b(x + kSwatchW, cy);
       const cv::Point2d c = (a + b) * 0.5;

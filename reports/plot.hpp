@@ -263,7 +263,20 @@ class Axes {
   void check_series(const std::string& name, std::initializer_list<const std::vector<double>*> v,
                     std::initializer_list<const char*> names) const;
   Color auto_color(const std::string& name, const std::optional<Color>& explicit_color) const;
+  // Drawing a panel, step by step (plot.cpp): the layout first, then the drawing on it.
+  struct Layout;
   void render(cv::Mat& canvas, const cv::Rect& cell);
+  void measure_data(Layout& l) const;
+  void place_title_and_legend(Layout& l) const;
+  void wrap_category_labels(Layout& l) const;
+  void place_plot_area(Layout& l);
+  void draw_data(cv::Mat& canvas, const Layout& l) const;
+  void draw_rule_labels(cv::Mat& canvas, const Layout& l);
+  void draw_notes(cv::Mat& canvas, const Layout& l);
+  void draw_ticks(cv::Mat& canvas, const Layout& l);
+  void draw_category_labels(cv::Mat& canvas, const Layout& l);
+  void draw_axis_labels_and_title(cv::Mat& canvas, const Layout& l);
+  void draw_legend(cv::Mat& canvas, const Layout& l);
 
   const std::string* figure_title_;
   const Theme* theme_;
