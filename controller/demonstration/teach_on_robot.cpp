@@ -72,14 +72,8 @@ class TeachingController : public CycleController {
     }
     if (player_.position() >= 0) {
       q = apply_(q, correction);
-      Point d;
-      d.t = player_.position();
-      d.sensors = smoothed;
-      d.correction = correction;
-      d.session = run_.session;
-      d.run = run_.run;
-      d.time_s = time_s;
-      out_.push_back(d);
+      out_.push_back(
+          {player_.position(), smoothed, correction, run_.session, run_.run, time_s, kNoFall});
     }
     if (observe_) {
       DemonstrateCycle c;
@@ -236,11 +230,11 @@ DemonstrationRecording record_demonstrations_on_robot(
   return recording;
 }
 
-JointDemonstrationRecording record_joint_demonstrations_on_robot(
-    RobotInterface& robot, const WalkCycle& cycle, teacher::JointTeacher& teacher,
+HipDemonstrationRecording record_joint_demonstrations_on_robot(
+    RobotInterface& robot, const WalkCycle& cycle, teacher::HipTeacher& teacher,
     const RobotDemonstrateSpec& spec, const WaitForRun& wait, const DemonstrateObserver& observe,
     RobotDemonstration* how) {
-  JointDemonstrationRecording recording;
+  HipDemonstrationRecording recording;
   const auto through_hips = [](const JointArray<double>& q, const HipCorrection& c) {
     return apply_hip_correction(q, c);
   };
@@ -252,7 +246,7 @@ JointDemonstrationRecording record_joint_demonstrations_on_robot(
 bool wait_for_teacher(teacher::Teacher& teacher, double poll_s) {
   return wait_for(teacher, poll_s);
 }
-bool wait_for_teacher(teacher::JointTeacher& teacher, double poll_s) {
+bool wait_for_teacher(teacher::HipTeacher& teacher, double poll_s) {
   return wait_for(teacher, poll_s);
 }
 

@@ -7,13 +7,13 @@
 #include "controller/capture/capture.hpp"
 #include "controller/capture/walk_recording.hpp"
 #include "controller/cycle/sensor_smoother.hpp"
-#include "controller/cycle/trial_record.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/train.hpp"
 #include "controller/study/build_info.hpp"
 #include "controller/study/run_layout.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "controller/uses.hpp"
 #include "controller/walk/gait_common.hpp"
 #include "reports/evaluation_io.hpp"
@@ -103,23 +103,17 @@ struct Stage {
     run.evaluation.cycle = cycle_dir;
     run.evaluation.trained_on = trained_on;
     run.evaluation.uncertainty = options.uncertainty;
-    const auto dir = layout.evaluation(label);
-    for (std::size_t i = 0; i < run.trials.size(); ++i) {
-      write_csv(dir / "trials" / trial_csv_name(i), run.trials[i].record);
-    }
-    nlohmann::json extra{
-        {"label", label}, {"commit", git_commit()}, {"policy_options", policy.describe()}};
-    if (!policy_dir.empty()) extra["policy_dir"] = policy_dir;
-    if (options.control_dt_s) extra["control_dt_s"] = *options.control_dt_s;
-    if (options.physics_dt_s) extra["physics_dt_s"] = *options.physics_dt_s;
-    write_evaluation(dir, run.evaluation, extra);
-    RunInfo info;
-    info.run_time = options.run_time;
-    info.git_commit = git_commit();
-    info.config_hash = "pipeline";
-    info.scenario = "pipeline";
-    info.cell = label;
-    history.record(run.evaluation, info);
+    TrialSetOutput output;
+    output.dir = layout.evaluation(label);
+    output.extra = {{"label", label}, {"policy_options", policy.describe()}};
+    if (!policy_dir.empty()) output.extra["policy_dir"] = policy_dir;
+    if (options.control_dt_s) output.extra["control_dt_s"] = *options.control_dt_s;
+    if (options.physics_dt_s) output.extra["physics_dt_s"] = *options.physics_dt_s;
+    output.info.run_time = options.run_time;
+    output.info.config_hash = "pipeline";
+    output.info.scenario = "pipeline";
+    output.info.cell = label;
+    write_trial_set(run, output, history);
 
     const DistanceSummary s = summarize(run.evaluation);
     nlohmann::ordered_json p;
@@ -252,8 +246,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
       std::to_string(recording.demonstrations.size()) + " points");
   // The same teacher through the AAMAS paper's interface, on the same seeds: hip offsets, for
   // the sensor-joint policy.
-  teacher::BotJointTeacher joint_teacher(teacher_options, demo_spec.seed);
-  const JointDemonstrationRecording joint_recording =
+  teacher::BotHipTeacher joint_teacher(teacher_options, demo_spec.seed);
+  const HipDemonstrationRecording joint_recording =
       record_joint_demonstrations(advised.cycle, factory, joint_teacher, demo_spec);
   const auto joint_demo_dir = layout.demos("zmp-joints");
   DemoDirectory joint_demo = demo_directory(
