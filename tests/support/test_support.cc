@@ -20,9 +20,33 @@ std::filesystem::path shared_dir() {
   return GAITCOACH_SHARED_DIR;
 }
 
-std::filesystem::path temp_dir(const std::string& name) {
+namespace {
+
+std::filesystem::path process_temp_root() {
   const char* base = std::getenv("GAITCOACH_TEST_TMP");
-  std::filesystem::path dir = std::filesystem::path(base ? base : "/tmp/gaitcoach-test") / name;
+  return std::filesystem::path(base ? base : "/tmp/gaitcoach-test") / std::to_string(::getpid());
+}
+
+// The process's folder is removed when every test in it passed, and kept to be looked at when one
+// failed.
+class RemoveTempRootWhenPassed : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    std::error_code ignored;
+    std::filesystem::remove_all(process_temp_root(), ignored);
+  }
+};
+
+[[maybe_unused]] ::testing::Environment* const remove_temp_root =
+    ::testing::AddGlobalTestEnvironment(new RemoveTempRootWhenPassed);
+
+}  // namespace
+
+std::filesystem::path temp_dir(const std::string& name) {
+  // ctest runs each test in a process of its own, two at a time, and a suite's set-up runs again
+  // in each: the folder is this process's, so that one test's set-up cannot remove another's files.
+  const std::filesystem::path dir = process_temp_root() / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -38,8 +62,7 @@ std::string read_file(const std::filesystem::path& path) {
 RunResult run_gaitcoach(const std::string& args) {
   // Tests run in processes of their own, two at a time: the folder is this process's, and gone
   // once the output is read.
-  const auto dir = temp_dir("run-" + std::to_string(::getpid()) + "-" +
-                            std::to_string(std::hash<std::string>{}(args)));
+  const auto dir = temp_dir("run-" + std::to_string(std::hash<std::string>{}(args)));
   const auto out = dir / "stdout";
   const auto err = dir / "stderr";
   const std::string command = std::string("'") + GAITCOACH_BINARY + "' " + args + " >'" +
