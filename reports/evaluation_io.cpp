@@ -71,6 +71,11 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
                      : "";
   e.cycle = j.contains("cycle") && j["cycle"].is_string() ? j["cycle"].get<std::string>() : "";
   e.course_cm = field<double>(j, "course_cm", source);
+  // A course of at most a kilometre (1e999 parses as infinity).
+  if (!(e.course_cm > 0.0 && e.course_cm <= 1.0e5)) {
+    throw InputError(source + ": course_cm = " + j["course_cm"].dump() +
+                     " is not a course length (more than 0, at most 100000 cm)");
+  }
   e.seed = j.contains("seed") ? field<std::uint64_t>(j, "seed", source) : 0;
   e.uncertainty = j.contains("uncertainty") && j["uncertainty"].is_string()
                       ? j["uncertainty"].get<std::string>()
@@ -88,8 +93,16 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
     }
     r.distance_cm = t["distance_cm"].get<double>();
     if (!std::isfinite(r.distance_cm)) throw InputError(where + ": distance_cm is not finite");
+    // A trial ends at the course's end or in a fall, which moves the torso by less than a metre.
+    if (std::abs(r.distance_cm) > e.course_cm + 100.0) {
+      throw InputError(where + ": distance_cm = " + t["distance_cm"].dump() +
+                       " is beyond the course of " + j["course_cm"].dump() + " cm");
+    }
     r.fell = field<bool>(t, "fell", where);
     r.time_s = field<double>(t, "time_s", where);
+    if (!(r.time_s >= 0.0 && std::isfinite(r.time_s))) {
+      throw InputError(where + ": time_s = " + t["time_s"].dump() + " is not a time (>= 0)");
+    }
     r.fall_direction = fall_direction_from_string(field<std::string>(t, "fall_direction", where));
     // Absent from older files and for policies that never correct.
     if (t.contains("control_cycles")) r.control_cycles = field<long>(t, "control_cycles", where);
@@ -119,7 +132,8 @@ void write_evaluation(const std::filesystem::path& dir, const Evaluation& e,
 }
 
 std::filesystem::path evaluation_json_path(const std::filesystem::path& dir) {
-  return std::filesystem::is_directory(dir) ? dir / "evaluation.json" : dir;
+  std::error_code ignored;
+  return std::filesystem::is_directory(dir, ignored) ? dir / "evaluation.json" : dir;
 }
 
 nlohmann::json read_evaluation_json(const std::filesystem::path& dir) {

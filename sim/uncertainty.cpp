@@ -10,6 +10,7 @@
 
 #include "robot/error.hpp"
 #include "robot/io/json_file.hpp"
+#include "robot/io/text_file.hpp"
 #include "sim/uses.hpp"
 
 namespace gaitcoach::sim {
@@ -102,14 +103,14 @@ void check_effective(const UncertaintyConfig& c, const std::string& where) {
 }
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError("--uncertainty: cannot read '" + path +
-                     "' (expected none, default or a JSON file)");
+  try {
+    return read_text_file(path);
+  } catch (const InputError& e) {
+    // read_text_file says "<path>: <why>"; this sentence names the path once.
+    const std::string why = std::string(e.what()).substr(path.size() + 2);
+    throw InputError("--uncertainty: cannot read '" + path + "': " + why +
+                     " (expected none, default or a JSON file)");
   }
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::string type_name(const nlohmann::json& j) {

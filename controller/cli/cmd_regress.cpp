@@ -42,6 +42,22 @@ void check_writable_parent(const fs::path& file, const char* flag) {
   }
 }
 
+// The folder --out names is made only when the results are written, so that bad input leaves
+// none behind; until then its nearest existing ancestor must be a writable directory.
+void check_creatable_dir(const fs::path& dir, const char* flag) {
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  if (!fs::is_directory(p, ec)) {
+    throw InputError(std::string("--") + flag + " " + dir.string() + ": '" + p.string() +
+                     "' is not a directory");
+  }
+  if (access(p.c_str(), W_OK) != 0) {
+    throw InputError(std::string("--") + flag + " " + dir.string() + ": the directory '" +
+                     p.string() + "' is not writable");
+  }
+}
+
 // --power: for each cell, how large a drop the comparison flags 9 times in 10 at the cell's
 // number of trials, resampling the cell's baseline.
 int run_power(const Scenario& scenario, const History& history, const BaselineSpec& spec,
@@ -105,8 +121,7 @@ int run_regress_command(const Args& args) {
 
   const std::optional<std::string> out = args.maybe("out");
   const std::optional<std::string> junit = args.maybe("junit");
-  if (out) fs::create_directories(*out);
-  if (out) check_writable_parent(fs::path(*out) / "regress.json", "out");
+  if (out) check_creatable_dir(*out, "out");
   if (junit) check_writable_parent(*junit, "junit");
 
   const RobotModel model = load_model(args);

@@ -12,6 +12,17 @@
 
 namespace gaitcoach::controller {
 
+namespace {
+
+// What a loaded cycle may hold: a joint angle within a full turn, a reading within what any of
+// the Nao's sensors can report (m/s^2, rad/s, rad, kg), a control period of at most a second.
+// Beyond them a file is corrupt, and a simulation fed with it would fail far from the cause.
+constexpr double kMaxJointAngleRad = 6.283185307179586;
+constexpr double kMaxSensorValue = 1.0e4;
+constexpr double kMaxTimestepS = 1.0;
+
+}  // namespace
+
 const JointArray<double>& WalkCycle::at(int t) const {
   const int n = T();
   return commands[static_cast<std::size_t>(((t % n) + n) % n)];
@@ -44,10 +55,14 @@ SensorModel read_sensor_model(const std::filesystem::path& file, int T) {
                      " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
   }
   std::vector<std::size_t> mean_cols, sigma_cols;
+  std::vector<std::string> known{"t"};
   for (const auto& name : sensor_channel_names()) {
     mean_cols.push_back(sensors.column("mean_" + name));
     sigma_cols.push_back(sensors.column("sigma_" + name));
+    known.push_back("mean_" + name);
+    known.push_back("sigma_" + name);
   }
+  sensors.expect_only_columns(known);
   SensorModel model;
   for (int t = 0; t < T; ++t) {
     std::array<double, kSensorChannelCount> m{}, s{};
@@ -57,6 +72,12 @@ SensorModel read_sensor_model(const std::filesystem::path& file, int T) {
       if (s[k] < 0) {
         throw InputError(file.string() + ":" + std::to_string(t + 2) + ": sigma of " +
                          sensor_channel_names()[k] + " is negative");
+      }
+      if (std::abs(m[k]) > kMaxSensorValue || s[k] > kMaxSensorValue) {
+        throw InputError(
+            file.string() + ":" + std::to_string(t + 2) + ": " + sensor_channel_names()[k] + ": " +
+            format_number(std::abs(m[k]) > kMaxSensorValue ? m[k] : s[k]) +
+            " is beyond any sensor's range (at most " + format_number(kMaxSensorValue) + ")");
       }
     }
     model.mean.push_back(m);
@@ -111,7 +132,7 @@ void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory
 }
 
 CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
-  if (!std::filesystem::is_directory(dir)) {
+  if (std::error_code ignored; !std::filesystem::is_directory(dir, ignored)) {
     throw InputError(dir.string() + ": not a cycle directory (missing folder)");
   }
   CycleDirectory c;
@@ -126,6 +147,10 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
   if (T <= 0 || !(c.cycle.timestep_s > 0)) {
     throw InputError(info_path.string() + ": T and timestep_s must be positive");
   }
+  if (!(c.cycle.timestep_s <= kMaxTimestepS)) {
+    throw InputError(info_path.string() + ": timestep_s = " + format_number(c.cycle.timestep_s) +
+                     " s is not a control period (at most " + format_number(kMaxTimestepS) + " s)");
+  }
 
   const CsvTable cycle = read_csv(dir / "walk_cycle.csv");
   if (static_cast<int>(cycle.rows.size()) != T) {
@@ -133,12 +158,22 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
                      " rows, cycle.json says T = " + std::to_string(T) + " (truncated file?)");
   }
   std::vector<std::size_t> columns;
-  for (const auto& info : joint_table())
+  std::vector<std::string> known{"t"};
+  for (const auto& info : joint_table()) {
     columns.push_back(cycle.column(cycle_joint_column(info.joint)));
+    known.push_back(cycle_joint_column(info.joint));
+  }
+  cycle.expect_only_columns(known);
   for (int t = 0; t < T; ++t) {
     JointArray<double> q{};
-    for (std::size_t j = 0; j < columns.size(); ++j)
+    for (std::size_t j = 0; j < columns.size(); ++j) {
       q[j] = cycle.rows[static_cast<std::size_t>(t)][columns[j]];
+      if (std::abs(q[j]) > kMaxJointAngleRad) {
+        throw InputError((dir / "walk_cycle.csv").string() + ":" + std::to_string(t + 2) +
+                         ": column '" + cycle.columns[columns[j]] + "': " + format_number(q[j]) +
+                         " rad is beyond a full turn, not a joint angle");
+      }
+    }
     c.cycle.commands.push_back(q);
   }
 

@@ -46,12 +46,23 @@ class CheckedTable {
   CheckedTable(const std::filesystem::path& path, const std::vector<std::string>& names)
       : path_(path), table_(read_csv(path, /*allow_non_finite=*/true)) {
     for (const auto& n : names) index_[n] = table_.column(n);
+    table_.expect_only_columns(names);
   }
   std::size_t rows() const { return table_.rows.size(); }
 
   double finite(std::size_t row, const std::string& name) const {
     const double v = cell(row, name);
     if (!std::isfinite(v)) fail(row, name, "'" + format_number(v) + "' is not a finite number");
+    return v;
+  }
+  // A finite number of at most `limit` in magnitude: beyond it the file is corrupt.
+  double bounded(std::size_t row, const std::string& name, double limit, const char* unit) const {
+    const double v = finite(row, name);
+    if (std::abs(v) > limit) {
+      fail(row, name,
+           format_number(v) + " " + unit + " is out of range (at most " + format_number(limit) +
+               " " + unit + " either way)");
+    }
     return v;
   }
   double non_negative(std::size_t row, const std::string& name) const {
@@ -86,6 +97,18 @@ class CheckedTable {
   CsvTable table_;
   std::map<std::string, std::size_t> index_;
 };
+
+// The ranges a demonstration's values can have: an accelerometer reading, a foot displaced by
+// at most a metre, a hip offset within a full turn.
+double acc(const CheckedTable& t, std::size_t row, const std::string& name) {
+  return t.bounded(row, name, 1.0e4, "m/s^2");
+}
+double foot(const CheckedTable& t, std::size_t row, const std::string& name) {
+  return t.bounded(row, name, 1000.0, "mm");
+}
+double hip(const CheckedTable& t, std::size_t row, const std::string& name) {
+  return t.bounded(row, name, 6.283185307179586, "rad");
+}
 
 double deviation(const Demonstration& d, const SensorModel& model, double sigma_floor) {
   const auto& mu = model.mean[static_cast<std::size_t>(d.t)];
@@ -169,9 +192,9 @@ DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int 
   for (std::size_t r = 0; r < table.rows(); ++r) {
     Demonstration d;
     d.t = table.index(r, "t", T);
-    d.sensors = {table.finite(r, "acc_x_mps2"), table.finite(r, "acc_y_mps2")};
-    d.correction = {table.finite(r, "left_x_mm"), table.finite(r, "left_y_mm"),
-                    table.finite(r, "right_x_mm"), table.finite(r, "right_y_mm")};
+    d.sensors = {acc(table, r, "acc_x_mps2"), acc(table, r, "acc_y_mps2")};
+    d.correction = {foot(table, r, "left_x_mm"), foot(table, r, "left_y_mm"),
+                    foot(table, r, "right_x_mm"), foot(table, r, "right_y_mm")};
     read_provenance(table, r, d);
     set.points.push_back(d);
   }
@@ -207,9 +230,9 @@ std::vector<HipDemonstration> read_joint_demonstrations_csv(const std::filesyste
   for (std::size_t r = 0; r < table.rows(); ++r) {
     HipDemonstration d;
     d.t = table.index(r, "t", T);
-    d.sensors = {table.finite(r, "acc_x_mps2"), table.finite(r, "acc_y_mps2")};
-    d.correction = {table.finite(r, "left_hip_roll_rad"), table.finite(r, "left_hip_pitch_rad"),
-                    table.finite(r, "right_hip_roll_rad"), table.finite(r, "right_hip_pitch_rad")};
+    d.sensors = {acc(table, r, "acc_x_mps2"), acc(table, r, "acc_y_mps2")};
+    d.correction = {hip(table, r, "left_hip_roll_rad"), hip(table, r, "left_hip_pitch_rad"),
+                    hip(table, r, "right_hip_roll_rad"), hip(table, r, "right_hip_pitch_rad")};
     read_provenance(table, r, d);
     out.push_back(d);
   }
@@ -274,7 +297,7 @@ int demonstration_smoothing_window(const DemoDirectory& demo, const std::filesys
 }
 
 DemoDirectory load_demo_directory(const std::filesystem::path& dir) {
-  if (!std::filesystem::is_directory(dir)) {
+  if (std::error_code ignored; !std::filesystem::is_directory(dir, ignored)) {
     throw InputError(dir.string() + ": not a demonstration directory (missing folder)");
   }
   DemoDirectory demo;

@@ -206,7 +206,7 @@ void save_policy_directory(const std::filesystem::path& dir, const LwrPolicy& po
 }
 
 nlohmann::json load_policy_info(const std::filesystem::path& dir) {
-  if (!std::filesystem::is_directory(dir)) {
+  if (std::error_code ignored; !std::filesystem::is_directory(dir, ignored)) {
     throw InputError(dir.string() + ": not a policy directory (missing folder)");
   }
   const auto path = dir / "policy.json";

@@ -263,6 +263,13 @@ SensorJointModel sensor_joint_model_from_json(const nlohmann::json& j, const std
       f.count = lj["count"].get<std::size_t>();
       f.mean = lj["mean_rad"].get<double>();
       f.sigma = lj["sigma_rad"].get<double>();
+      // A joint correction within a full turn, its spread too (1e999 parses as infinity).
+      constexpr double kFullTurnRad = 6.283185307179586;
+      if (!(std::abs(f.mean) <= kFullTurnRad) || !(f.sigma >= 0.0 && f.sigma <= kFullTurnRad)) {
+        throw InputError(at + ", level " + std::to_string(level) + ": mean_rad " +
+                         lj["mean_rad"].dump() + " and sigma_rad " + lj["sigma_rad"].dump() +
+                         " must be within a full turn (sigma_rad >= 0)");
+      }
     }
   }
   return m;

@@ -61,7 +61,8 @@ BaselineSpec parse_baseline_spec(const std::string& text) {
     spec.run_id = std::stoll(text);
     return spec;
   }
-  if (text.empty() || !fs::exists(text)) {
+  std::error_code ignored;  // a path that cannot be looked at is no baseline either
+  if (text.empty() || !fs::exists(text, ignored)) {
     throw InputError("--baseline '" + text +
                      "' is neither latest, marked, a history run id nor an existing regress.json");
   }

@@ -128,7 +128,8 @@ nlohmann::ordered_json regress_to_json(const RegressReport& r) {
 
 RegressFileCells read_regress_json(const std::filesystem::path& given) {
   RegressFileCells out;
-  out.path = std::filesystem::is_directory(given) ? given / "regress.json" : given;
+  std::error_code ignored;  // a path that cannot be looked at is read, and refused, as a file
+  out.path = std::filesystem::is_directory(given, ignored) ? given / "regress.json" : given;
   const std::string source = "baseline file '" + out.path.string() + "'";
   const nlohmann::json j = read_json_file(out.path, "the baseline regress.json");
   if (!j.is_object() || !j.contains("format") || j["format"] != kRegressFormat) {

@@ -13,6 +13,7 @@
 #include "controller/policy/policy_factory.hpp"
 #include "controller/uses.hpp"
 #include "robot/error.hpp"
+#include "robot/io/text_file.hpp"
 
 namespace gaitcoach::controller {
 namespace {
@@ -150,7 +151,8 @@ ScenarioCell read_cell(const YAML::Node& node, std::size_t index, const fs::path
   if (!fields.count("cycle")) throw InputError(r.where(node) + " has no 'cycle' directory");
 
   cell.cycle = r.path(fields["cycle"], "cycle");
-  if (!fs::is_directory(cell.cycle)) {
+  std::error_code ignored;  // a path that cannot be looked at (a symlink loop) does not exist
+  if (!fs::is_directory(cell.cycle, ignored)) {
     throw InputError(r.where(fields["cycle"], "cycle") + ": the cycle directory '" +
                      cell.cycle.string() + "' does not exist");
   }
@@ -164,7 +166,7 @@ ScenarioCell read_cell(const YAML::Node& node, std::size_t index, const fs::path
   }
   if (fields.count("policy_dir") && !fields["policy_dir"].IsNull()) {
     cell.policy_dir = r.path(fields["policy_dir"], "policy_dir");
-    if (!fs::is_directory(*cell.policy_dir)) {
+    if (!fs::is_directory(*cell.policy_dir, ignored)) {
       throw InputError(r.where(fields["policy_dir"], "policy_dir") + ": the policy directory '" +
                        cell.policy_dir->string() + "' does not exist");
     }
@@ -176,7 +178,7 @@ ScenarioCell read_cell(const YAML::Node& node, std::size_t index, const fs::path
       cell.uncertainty = spec;
     } else {
       const fs::path p = r.path(u, "uncertainty");
-      if (!fs::is_regular_file(p)) {
+      if (!fs::is_regular_file(p, ignored)) {
         throw InputError(r.where(u, "uncertainty") + " is neither none, default nor a file ('" +
                          p.string() + "' does not exist)");
       }
@@ -272,14 +274,15 @@ Scenario parse_scenario(const std::string& text, const fs::path& file) {
 }
 
 Scenario load_scenario(const fs::path& file) {
-  if (fs::is_directory(file)) {
-    throw InputError("scenario file '" + file.string() + "' is a directory, not a file");
+  std::string text;
+  try {
+    text = read_text_file(file);
+  } catch (const InputError& e) {
+    // read_text_file says "<file>: <why>"; the scenario's sentence names the file once.
+    const std::string why = std::string(e.what()).substr(file.string().size() + 2);
+    throw InputError("cannot read scenario file '" + file.string() + "': " + why);
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError("cannot read scenario file '" + file.string() + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), file);
+  return parse_scenario(text, file);
 }
 
 }  // namespace gaitcoach::controller

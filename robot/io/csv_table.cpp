@@ -1,5 +1,6 @@
 #include "robot/io/csv_table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -7,6 +8,7 @@
 
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
+#include "robot/io/text_file.hpp"
 
 namespace gaitcoach::robot {
 
@@ -32,6 +34,21 @@ std::vector<double> CsvTable::column_values(const std::string& name) const {
   out.reserve(rows.size());
   for (const auto& row : rows) out.push_back(row[c]);
   return out;
+}
+
+void CsvTable::expect_only_columns(const std::vector<std::string>& known) const {
+  const std::string where = source.empty() ? std::string("table") : source;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (std::find(known.begin(), known.end(), columns[i]) == known.end()) {
+      throw InputError(where + ": unexpected column '" + columns[i] + "' (column " +
+                       std::to_string(i + 1) + "; not one of this file's " +
+                       std::to_string(known.size()) + ")");
+    }
+    if (std::find(columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(i), columns[i]) !=
+        columns.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw InputError(where + ": column '" + columns[i] + "' appears twice");
+    }
+  }
 }
 
 std::string format_number(double value) {
@@ -65,8 +82,7 @@ void write_csv(const std::filesystem::path& path, const CsvTable& table) {
 }
 
 CsvTable read_csv(const std::filesystem::path& path, bool allow_non_finite) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open (missing file?)");
+  std::istringstream in(read_text_file(path));
   CsvTable table;
   table.source = path.string();
   std::string line;

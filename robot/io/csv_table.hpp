@@ -18,6 +18,9 @@ struct CsvTable {
   std::size_t column(const std::string& name) const;
   std::optional<std::size_t> find_column(const std::string& name) const;
   std::vector<double> column_values(const std::string& name) const;
+  // Throws InputError naming the source for a column not among `known` (a file of another
+  // format, or a column added by hand) or a column named twice.
+  void expect_only_columns(const std::vector<std::string>& known) const;
   std::string source;  // where it was read from, for error messages
 };
 

@@ -1,9 +1,7 @@
 #include "robot/io/json_file.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "robot/error.hpp"
+#include "robot/io/text_file.hpp"
 
 namespace gaitcoach::robot {
 
@@ -16,15 +14,7 @@ nlohmann::json parse_json(std::string_view text, const std::string& source) {
 }
 
 nlohmann::json read_json_file(const std::filesystem::path& path, std::string_view missing_hint) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::string message = path.string() + ": missing";
-    if (!missing_hint.empty()) message += " (" + std::string(missing_hint) + ")";
-    throw InputError(message);
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_json(text.str(), path.string());
+  return parse_json(read_text_file(path, missing_hint), path.string());
 }
 
 }  // namespace gaitcoach::robot
