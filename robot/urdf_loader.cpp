@@ -10,9 +10,12 @@
 #include <cmath>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "robot/error.hpp"
+#include "robot/io/csv_table.hpp"
+#include "robot/io/text_file.hpp"
 #include "robot/model.hpp"
 
 namespace gaitcoach::robot {
@@ -38,6 +41,34 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
                    .toRotationMatrix();
   return t;
 }
+
+// urdfdom (3.0) writes some of its error messages with console_bridge, passing text built from
+// the file as the printf format: a '%' in an attribute ("%s", "%n") would make it read or write
+// memory it does not own (AddressSanitizer saw "%]" reach the printf interceptor when fuzzing).
+// XML comments never reach those messages; anywhere else a '%' is refused before urdfdom runs.
+struct TextPosition {
+  int line = 1;
+};
+std::optional<TextPosition> printf_directive_outside_comments(const std::string& xml) {
+  TextPosition p;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      const std::size_t end = xml.find("-->", i + 4);
+      if (end == std::string::npos) return std::nullopt;  // unterminated: urdfdom refuses it
+      p.line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
+                                            xml.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+      i = end + 2;
+      continue;
+    }
+    if (xml[i] == '\n') ++p.line;
+    if (xml[i] == '%') return p;
+  }
+  return std::nullopt;
+}
+
+// The largest collision shape a robot's link can have: a bigger one is a corrupt file (and a
+// Bullet world a few hundred metres wide loses its precision).
+constexpr double kMaxSizeM = 100.0;
 
 bool finite(const Eigen::Isometry3d& t) {
   return t.matrix().allFinite();
@@ -85,9 +116,14 @@ std::vector<Eigen::Vector3d> load_mesh_points(const std::filesystem::path& file,
                                               const Eigen::Vector3d& scale,
                                               const std::string& source,
                                               const std::string& link_name) {
-  if (!std::filesystem::exists(file)) {
+  if (std::error_code ignored; !std::filesystem::exists(file, ignored)) {
     throw InputError(source + ": link '" + link_name + "': collision mesh '" + file.string() +
                      "' does not exist (use --collision primitives to replace meshes)");
+  }
+  // A directory, a device or a pipe is no mesh, and reading one may never end.
+  if (std::error_code ignored; !std::filesystem::is_regular_file(file, ignored)) {
+    throw InputError(source + ": link '" + link_name + "': collision mesh '" + file.string() +
+                     "' is not a regular file");
   }
   Assimp::Importer importer;
   const aiScene* scene =
@@ -115,16 +151,18 @@ CollisionShape convert_geometry(const urdf::Geometry& geometry, const urdf::Pose
       const auto& box = static_cast<const urdf::Box&>(geometry);
       shape.kind = CollisionShape::Kind::kBox;
       shape.box_size_m = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-      if (!(shape.box_size_m.array() > 0).all()) {
-        throw InputError(source + ": link '" + link_name + "': box collision size must be > 0");
+      if (!(shape.box_size_m.array() > 0).all() || !(shape.box_size_m.array() <= kMaxSizeM).all()) {
+        throw InputError(source + ": link '" + link_name +
+                         "': box collision size must be > 0 and at most 100 m");
       }
       break;
     }
     case urdf::Geometry::SPHERE: {
       shape.kind = CollisionShape::Kind::kSphere;
       shape.radius_m = static_cast<const urdf::Sphere&>(geometry).radius;
-      if (!(shape.radius_m > 0)) {
-        throw InputError(source + ": link '" + link_name + "': sphere radius must be > 0");
+      if (!(shape.radius_m > 0 && shape.radius_m <= kMaxSizeM)) {
+        throw InputError(source + ": link '" + link_name +
+                         "': sphere radius must be > 0 and at most 100 m");
       }
       break;
     }
@@ -133,9 +171,10 @@ CollisionShape convert_geometry(const urdf::Geometry& geometry, const urdf::Pose
       shape.kind = CollisionShape::Kind::kCylinder;
       shape.radius_m = cylinder.radius;
       shape.length_m = cylinder.length;
-      if (!(shape.radius_m > 0 && shape.length_m > 0)) {
+      if (!(shape.radius_m > 0 && shape.length_m > 0 && shape.radius_m <= kMaxSizeM &&
+            shape.length_m <= kMaxSizeM)) {
         throw InputError(source + ": link '" + link_name +
-                         "': cylinder radius and length must be > 0");
+                         "': cylinder radius and length must be > 0 and at most 100 m");
       }
       break;
     }
@@ -172,15 +211,16 @@ std::pair<std::string, std::filesystem::path> parse_package_path(const std::stri
 }
 
 RobotModel load_urdf_file(const std::filesystem::path& path, const LoadOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open URDF file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return load_urdf_string(buffer.str(), path.string(), path.parent_path(), options);
+  return load_urdf_string(read_text_file(path), path.string(), path.parent_path(), options);
 }
 
 RobotModel load_urdf_string(const std::string& xml, const std::string& source_name,
                             const std::filesystem::path& base_dir, const LoadOptions& options) {
+  if (const auto at = printf_directive_outside_comments(xml)) {
+    throw InputError(source_name + ": line " + std::to_string(at->line) +
+                     ": a '%' outside a comment; urdfdom would take it as a printf format in its "
+                     "error messages, so it is refused (a URDF needs none)");
+  }
   urdf::ModelInterfaceSharedPtr parsed;
   {
     static std::mutex console_mutex;  // console_bridge's handler is process-global
@@ -190,8 +230,11 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
     parsed = urdf::parseURDF(xml);
     console_bridge::restorePreviousOutputHandler();
     if (!parsed) {
+      std::string why = handler.first_error;
+      std::replace_if(
+          why.begin(), why.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
       throw InputError(source_name + ": not a valid URDF" +
-                       (handler.first_error.empty() ? std::string() : ": " + handler.first_error));
+                       (why.empty() ? std::string() : ": " + why));
     }
   }
   if (!parsed->getRoot()) throw InputError(source_name + ": URDF has no root link");
@@ -218,9 +261,12 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
     out.name = link->name;
     if (link->inertial) {
       const auto& in = *link->inertial;
-      if (!std::isfinite(in.mass) || in.mass < 0) {
+      // At most a tonne: a humanoid's link is far lighter, and a huge mass is a corrupt file.
+      if (!std::isfinite(in.mass) || in.mass < 0 || in.mass > 1000.0) {
         throw InputError(source_name + ": link '" + link->name + "' has mass " +
-                         std::to_string(in.mass) + " kg; a mass must be finite and >= 0");
+                         format_number(in.mass) +
+                         " kg; a mass must be finite, >= 0 and at most "
+                         "1000 kg");
       }
       out.mass_kg = in.mass;
       Eigen::Matrix3d inertia;
