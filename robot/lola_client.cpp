@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "robot/error.hpp"
@@ -48,6 +49,15 @@ SensorFrame LolaClient::read() {
     return latest_frame_;
   }
   ++stats_.lost_reads;
+  // Why the stream is lost, once: the run's last lines then say which it was.
+  if (!lost_logged_) {
+    lost_logged_ = true;
+    char text[96];
+    std::snprintf(text, sizeof text, "no sensor message for %.3f s (a stalled robot?)",
+                  options_.read_timeout_s);
+    log_line(closed_ ? std::string("lola client: the robot closed the socket")
+                     : "lola client: " + std::string(text));
+  }
   SensorFrame lost = last_good_frame_;
   lost.status = FrameStatus::kLost;
   return lost;
@@ -101,15 +111,17 @@ void LolaClient::flush_locked() {
   }
 }
 
-void LolaClient::log_once(const LolaDecodeError& error) {
-  if (!logged_.insert({error.kind, error.key}).second) return;
-  const std::string line =
-      "lola client: " + error.message + " (further errors of this kind are not shown)";
+void LolaClient::log_line(const std::string& line) {
   if (options_.log) {
     options_.log(line);
   } else {
     std::cerr << line << '\n';
   }
+}
+
+void LolaClient::log_once(const LolaDecodeError& error) {
+  if (!logged_.insert({error.kind, error.key}).second) return;
+  log_line("lola client: " + error.message + " (further errors of this kind are not shown)");
 }
 
 void LolaClient::on_message(LolaDecoded<LolaSensorMessage> decoded) {

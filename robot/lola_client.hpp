@@ -73,6 +73,7 @@ class LolaClient final : public RobotInterface {
   void io_loop();
   void on_message(LolaDecoded<LolaSensorMessage> decoded);
   void log_once(const LolaDecodeError& error);
+  void log_line(const std::string& line);
   void send_locked(const JointCommand& command);
   void flush_locked();
   JointCommand fallback_locked() const;
@@ -96,6 +97,7 @@ class LolaClient final : public RobotInterface {
   std::vector<std::uint8_t> outbox_;
   LolaClientStats stats_;
   std::set<std::pair<LolaErrorKind, std::string>> logged_;
+  bool lost_logged_ = false;
 
   std::thread io_thread_;  // last: starts once everything above exists
 };
