@@ -54,13 +54,25 @@ option(GAITCOACH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(GAITCOACH_SANITIZE)
   if(GAITCOACH_FUZZ)
     message(FATAL_ERROR "GAITCOACH_SANITIZE=ON and GAITCOACH_FUZZ=ON cannot be combined: the "
-                        "fuzzer build instruments only the decoder, with its own flags; use "
+                        "fuzzer build is clang's, with libFuzzer's own flags; use "
                         "separate build directories (`make sanitize`, `make fuzz`).")
   endif()
   set(_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_compile_options(${_sanitize_flags} -O1 -g)
   add_link_options(${_sanitize_flags})
+endif()
+# The fuzz build (`make fuzz`, clang): every library instrumented for libFuzzer's coverage and
+# checked by AddressSanitizer and UBSan, so a finding anywhere under a reader stops the fuzzer;
+# the fuzz targets link libFuzzer itself (tests/CMakeLists.txt).
+if(GAITCOACH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GAITCOACH_FUZZ=ON needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}; "
+                        "use a fresh build directory.")
+  endif()
+  set(_fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link ${_fuzz_flags})
+  add_link_options(${_fuzz_flags})
 endif()
 
 # ODR check: everything compiled for link-time optimisation, and every link fails on a One

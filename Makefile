@@ -44,7 +44,7 @@ odr-check: deps
 SANITIZER_ENV = \
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
-  LSAN_OPTIONS=report_objects=1
+  LSAN_OPTIONS=report_objects=1:suppressions=$(CURDIR)/tests/sanitizers/lsan.supp
 
 sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DGAITCOACH_SANITIZE=ON
@@ -55,17 +55,27 @@ sanitize: deps
 bench: build
 	./scripts/run-benchmarks $(BUILD_DIR)
 
-# The LoLA decoder under libFuzzer and AddressSanitizer, in its own clang build directory; the
-# corpus it grows stays in $(FUZZ_DIR)/corpus for the next run.
+# Every reader under libFuzzer, AddressSanitizer and UBSan (tests/fuzz/), in its own clang build
+# directory, each target for FUZZ_SECONDS: the committed seeds (tests/fuzz/corpus/<target>) and
+# what earlier runs found ($(FUZZ_DIR)/corpus/<target>, kept for the next run). A crash is saved
+# as $(FUZZ_DIR)/artifacts/<target>-crash-...; commit it under tests/fuzz/corpus/<target>/ once
+# fixed, and `make test` replays it. FUZZ_TARGETS chooses some.
+FUZZ_TARGETS ?= lola_decoder_fuzz urdf_fuzz uncertainty_fuzz cycle_dir_fuzz demo_dir_fuzz \
+  policy_dir_fuzz scenario_fuzz baseline_fuzz
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAITCOACH_FUZZ=ON
-	cmake --build $(FUZZ_DIR) --target lola_decoder_fuzz -j $(JOBS)
-	mkdir -p $(FUZZ_DIR)/corpus/lola_decoder
-	./$(FUZZ_DIR)/fuzz/lola_decoder_fuzz -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
-	  $(FUZZ_DIR)/corpus/lola_decoder
+	cmake --build $(FUZZ_DIR) --target $(FUZZ_TARGETS) -j $(JOBS)
+	set -e; export LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp; \
+	for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_DIR)/corpus/$$t $(FUZZ_DIR)/artifacts; \
+	  echo "== $$t"; \
+	  ./$(FUZZ_DIR)/fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    -print_final_stats=1 -artifact_prefix=$(FUZZ_DIR)/artifacts/$$t- \
+	    $(FUZZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t; \
+	done
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(ODR_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(ODR_DIR) $(FUZZ_DIR)

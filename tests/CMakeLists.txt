@@ -46,25 +46,41 @@ foreach(_b IN LISTS _benches)
   set_target_properties(${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
 
-# libFuzzer target for the LoLA decoders, built only with clang and -DGAITCOACH_FUZZ=ON
-# (`make fuzz` configures build-fuzz that way). gaitcoach_robot is instrumented for coverage
-# and AddressSanitizer; only the fuzzer itself links libFuzzer's main. The option is declared in
-# the top-level CMakeLists.txt.
-if(GAITCOACH_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "GAITCOACH_FUZZ=ON needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}; "
-                        "use a fresh build directory.")
+# Fuzz targets (tests/fuzz/): one per thing gaitcoach reads from a user or a robot, each an
+# LLVMFuzzerTestOneInput over the reader, with a committed seed corpus in
+# tests/fuzz/corpus/<target>/. Every build links each into a replay driver that feeds it every
+# committed corpus file, a fast test (fuzz.replay.<target>), so a fixed crash stays fixed without
+# clang. With clang and -DGAITCOACH_FUZZ=ON (`make fuzz`, build-fuzz/) they are also linked with
+# libFuzzer as fuzz/<target>; the top-level CMakeLists.txt instruments every library for it.
+set(_fuzz_libs_lola_decoder_fuzz gaitcoach_robot)
+set(_fuzz_libs_urdf_fuzz gaitcoach_robot)
+set(_fuzz_libs_uncertainty_fuzz gaitcoach_sim)
+set(_fuzz_libs_cycle_dir_fuzz gaitcoach_controller)
+set(_fuzz_libs_demo_dir_fuzz gaitcoach_controller)
+set(_fuzz_libs_policy_dir_fuzz gaitcoach_controller)
+set(_fuzz_libs_scenario_fuzz gaitcoach_controller)
+set(_fuzz_libs_baseline_fuzz gaitcoach_controller)
+set(GAITCOACH_FUZZ_TARGETS lola_decoder_fuzz urdf_fuzz uncertainty_fuzz cycle_dir_fuzz
+    demo_dir_fuzz policy_dir_fuzz scenario_fuzz baseline_fuzz)
+foreach(_t IN LISTS GAITCOACH_FUZZ_TARGETS)
+  set(_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${_t}.cc)
+  set(_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_t})
+  if(GAITCOACH_FUZZ)
+    add_executable(${_t} ${_src})
+    target_compile_options(${_t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${_t} PRIVATE -fsanitize=fuzzer)
+    target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${_t} PRIVATE ${_fuzz_libs_${_t}} gaitcoach_warnings)
+    set_target_properties(${_t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   endif()
-  target_compile_options(gaitcoach_robot PRIVATE -fsanitize=fuzzer-no-link,address)
-  target_link_options(gaitcoach_robot INTERFACE -fsanitize=address)
-  add_executable(lola_decoder_fuzz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lola_decoder_fuzz.cc)
-  target_include_directories(lola_decoder_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_options(lola_decoder_fuzz PRIVATE -fsanitize=fuzzer,address)
-  target_link_options(lola_decoder_fuzz PRIVATE -fsanitize=fuzzer,address)
-  target_link_libraries(lola_decoder_fuzz PRIVATE gaitcoach_robot gaitcoach_warnings)
-  set_target_properties(lola_decoder_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY
-                                                     ${PROJECT_BINARY_DIR}/fuzz)
-endif()
+  add_executable(${_t}_replay ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cc)
+  target_include_directories(${_t}_replay PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${_t}_replay PRIVATE ${_fuzz_libs_${_t}} gaitcoach_warnings)
+  set_target_properties(${_t}_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                ${PROJECT_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz.replay.${_t} COMMAND ${_t}_replay ${_corpus})
+  set_tests_properties(fuzz.replay.${_t} PROPERTIES LABELS fast)
+endforeach()
 
 # The include-direction check (docs/architecture.md): every room's #include lines against the
 # arrows; and the same script on a tree with deliberate violations, where it must fail.

@@ -1,0 +1,1 @@
+<robot name="p"><link name="a%s%n"/></robot>
