@@ -35,15 +35,17 @@ std::string read_file(const std::filesystem::path& path) {
   return s.str();
 }
 
-RunResult run_gaitcoach(const std::string& args) {
+RunResult run_gaitcoach(const std::string& args, double timeout_s) {
   // Tests run in processes of their own, two at a time: the folder is this process's, and gone
   // once the output is read.
   const auto dir = temp_dir("run-" + std::to_string(::getpid()) + "-" +
                             std::to_string(std::hash<std::string>{}(args)));
   const auto out = dir / "stdout";
   const auto err = dir / "stderr";
-  const std::string command = std::string("'") + GAITCOACH_BINARY + "' " + args + " >'" +
-                              out.string() + "' 2>'" + err.string() + "'";
+  const std::string limit =
+      timeout_s > 0 ? "timeout -k 5 " + std::to_string(timeout_s) + " " : std::string();
+  const std::string command = limit + "'" + GAITCOACH_BINARY + "' " + args + " >'" + out.string() +
+                              "' 2>'" + err.string() + "'";
   const int raw = std::system(command.c_str());
   RunResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);

@@ -11,13 +11,14 @@ namespace gaitcoach::testing {
 std::filesystem::path temp_dir(const std::string& name);
 
 // Runs the gaitcoach binary with arguments (a shell command line after the binary); returns the
-// exit status and fills stdout/stderr.
+// exit status and fills stdout/stderr. With timeout_s > 0 the run is killed after that long
+// (coreutils' timeout) and the status is 124.
 struct RunResult {
   int status = -1;
   std::string out;
   std::string err;
 };
-RunResult run_gaitcoach(const std::string& args);
+RunResult run_gaitcoach(const std::string& args, double timeout_s = 0.0);
 
 std::filesystem::path source_dir();
 std::filesystem::path shared_dir();
