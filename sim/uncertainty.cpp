@@ -113,6 +113,12 @@ std::string read_text(const std::string& path) {
   }
 }
 
+// A key from the file as JSON writes it, quoted and escaped: a key holding a line break (JSON's
+// "\n") would otherwise split the one-line error (found by uncertainty_fuzz).
+std::string quoted_key(const std::string& key) {
+  return nlohmann::json(key).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 std::string type_name(const nlohmann::json& j) {
   return j.type_name();
 }
@@ -148,7 +154,8 @@ void check_read_only(const std::string& spec, const std::string& key, const nloh
   }
   for (const auto& [name, value] : given.items()) {
     const auto it = actual.find(name);
-    if (it == actual.end()) throw InputError(spec + ": unknown key '" + key + "." + name + "'");
+    if (it == actual.end())
+      throw InputError(spec + ": unknown key " + quoted_key(key + "." + name));
     if (!value.is_number() || value != *it) {
       throw InputError(spec + ": '" + key + "." + name + "' is " + value.dump() +
                        " but the simulation's is " + it->dump() + "; '" + key +
@@ -223,14 +230,14 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
       assign(*f, value);
       continue;
     }
-    if (!is_section(key)) throw InputError(spec + ": unknown key '" + key + "'");
+    if (!is_section(key)) throw InputError(spec + ": unknown key " + quoted_key(key));
     if (!value.is_object()) {
       throw InputError(spec + ": '" + key + "' must be an object of parameters, not " +
                        type_name(value));
     }
     for (const auto& [inner, v] : value.items()) {
       Field* f = find(key, inner);
-      if (f == nullptr) throw InputError(spec + ": unknown key '" + key + "." + inner + "'");
+      if (f == nullptr) throw InputError(spec + ": unknown key " + quoted_key(key + "." + inner));
       assign(*f, v);
     }
   }

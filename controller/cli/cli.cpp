@@ -2,6 +2,8 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
+#include <string_view>
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/uses.hpp"
@@ -42,6 +44,25 @@ void print_overview(std::ostream& out) {
          "  --version     print the version and commit\n";
 }
 
+// An error is one line: a message quoting a file's text (a key, a cell, a parser's excerpt)
+// may hold a line break or another control character, shown escaped instead.
+std::string one_line(std::string_view message) {
+  std::string out;
+  out.reserve(message.size());
+  for (const char c : message) {
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      out += '?';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -69,10 +90,10 @@ int run(int argc, char** argv) {
       parsed.parse(rest);
       return command.run(parsed);
     } catch (const InputError& e) {
-      std::cerr << "error: " << e.what() << "\n";
+      std::cerr << "error: " << one_line(e.what()) << "\n";
       return 2;
     } catch (const std::exception& e) {
-      std::cerr << "error: gaitcoach " << command.name << ": " << e.what() << "\n";
+      std::cerr << "error: gaitcoach " << command.name << ": " << one_line(e.what()) << "\n";
       return 1;
     }
   }

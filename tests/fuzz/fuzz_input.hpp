@@ -82,16 +82,15 @@ inline void write_parts(const std::filesystem::path& dir, const std::vector<std:
   }
 }
 
-// Runs `read`. Bad input must give an InputError with a message (one line: the command line
-// prints it as the one line of its error); any other exception escapes, and libFuzzer reports
-// it as a crash; an InputError with an empty or multi-line message traps.
+// Runs `read`. Bad input must give an InputError with a message; any other exception escapes,
+// and libFuzzer reports it as a crash; an InputError without a message traps. (A message may
+// quote a line break from the file: the command line prints every error as one line.)
 template <typename Read>
 void expect_clear_error(Read&& read) {
   try {
     read();
   } catch (const robot::InputError& e) {
-    const std::string_view message = e.what();
-    if (message.empty() || message.find('\n') != std::string_view::npos) __builtin_trap();
+    if (std::string_view(e.what()).empty()) __builtin_trap();
   }
 }
 
