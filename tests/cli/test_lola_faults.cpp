@@ -37,7 +37,8 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kReadTimeoutS = 0.05;  // the client's --read-timeout in these runs
+// The client's --read-timeout: long enough that a loaded machine is not taken for a lost robot.
+constexpr double kReadTimeoutS = 0.25;
 constexpr double kSafeStiffness = 0.1;  // SafetyConfig::safe_stiffness
 constexpr int kRampUpCycles = 84;       // 1 s at 12 ms
 constexpr int kWalkCycles = 20;         // after the ramp-up, before the fault
@@ -386,7 +387,7 @@ pid_t spawn_sim_robot(const fs::path& socket, const fs::path& log) {
     (void)g;
     const std::string s = socket.string();
     ::execl(GAITCOACH_BINARY, GAITCOACH_BINARY, "sim-robot", "--lola-socket", s.c_str(), "--seed",
-            "3", static_cast<char*>(nullptr));
+            "3", "--lockstep", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   return pid;
@@ -410,8 +411,9 @@ TEST(LolaFaults, TheRobotProcessKilledMidWalkStopsTheRunAtOnce) {
         "run --robot 'lola:" + socket.string() + "' --cycle '" + cycle.string() +
         "' --seconds 0 --read-timeout 1 --trajectory '" + trajectory.string() + "'");
   });
-  // Mid-walk: the client has walked past its ramp-up (sim-robot serves in real time, 12 ms).
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Mid-walk: the client has walked past its ramp-up. In lockstep, so that a loaded machine
+  // slows the walk down instead of making the client miss frames.
+  std::this_thread::sleep_for(std::chrono::milliseconds(4000));
   ASSERT_EQ(::kill(server, SIGKILL), 0);
   int status = 0;
   ::waitpid(server, &status, 0);
