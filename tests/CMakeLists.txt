@@ -38,7 +38,13 @@ foreach(room robot sim controller cli teacher_bot reports end_to_end)
 endforeach()
 
 # Benchmarks (Google Benchmark): built with everything, run by `make bench`, never by ctest.
-file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+# `make sanitize` leaves them out (GAITCOACH_BENCHMARKS=OFF): they are no test, and an
+# instrumented benchmark measures the sanitizers.
+option(GAITCOACH_BENCHMARKS "Build the benchmarks (tests/bench/)" ON)
+set(_benches)
+if(GAITCOACH_BENCHMARKS)
+  file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+endif()
 foreach(_b IN LISTS _benches)
   get_filename_component(_name ${_b} NAME_WE)
   add_executable(${_name} ${_b})
