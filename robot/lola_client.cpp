@@ -46,7 +46,11 @@ SensorFrame LolaClient::read() {
   if (received_ > delivered_) {
     stats_.frames_skipped += received_ - delivered_ - 1;
     delivered_ = received_;
-    return latest_frame_;
+    SensorFrame frame = latest_frame_;
+    // A malformed message that a good one followed before this read is not skipped unseen.
+    if (malformed_unread_) frame.status = FrameStatus::kMalformed;
+    malformed_unread_ = false;
+    return frame;
   }
   ++stats_.lost_reads;
   // Why the stream is lost, once: the run's last lines then say which it was.
@@ -141,6 +145,7 @@ void LolaClient::on_message(LolaDecoded<LolaSensorMessage> decoded) {
     latest_frame_ = frame;
   } else {
     ++stats_.malformed;
+    malformed_unread_ = true;
     log_once(decoded.error);
     latest_frame_ = last_good_frame_;
     latest_frame_.time_s = time_s;

@@ -98,6 +98,7 @@ class LolaClient final : public RobotInterface {
   LolaClientStats stats_;
   std::set<std::pair<LolaErrorKind, std::string>> logged_;
   bool lost_logged_ = false;
+  bool malformed_unread_ = false;  // a malformed message arrived since the last read()
 
   std::thread io_thread_;  // last: starts once everything above exists
 };

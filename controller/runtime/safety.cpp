@@ -371,7 +371,10 @@ void SafeRobot::write(const JointCommand& command) {
     }
   }
 
-  const bool crouch = posture_known_ && !hold_on_fault_;
+  // A cycle whose read found the stream lost is no cycle of the robot's: what is written now may
+  // never reach it, so the posture holds, and the next command it does get is within one cycle's
+  // step of the last (a moving crouch over unsent cycles arrived as one jump; test_lola_faults).
+  const bool crouch = posture_known_ && !hold_on_fault_ && last_frame_.status != FrameStatus::kLost;
   switch (state_) {
     case SafetyState::kRampingUp:
     case SafetyState::kActive:

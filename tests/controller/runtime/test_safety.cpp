@@ -298,6 +298,19 @@ INSTANTIATE_TEST_SUITE_P(
                 SafetyReason::kBatteryLow, "battery low: charge 0.04 below 0.10"}),
     [](const ::testing::TestParamInfo<Trigger>& info) { return std::string(info.param.name); });
 
+TEST(SafeRobot, HoldsThePostureWhileTheStreamIsLost) {
+  FakeRobot robot;
+  SafeRobot safe(robot);
+  run_until_active(safe, robot);
+  const JointArray<double> held = robot.written.back().position_rad;
+  robot.next.status = FrameStatus::kLost;
+  for (int i = 0; i < 20; ++i) {
+    const JointCommand& out = cycle(safe, robot, command_at(standing()));
+    EXPECT_EQ(out.position_rad, held) << "cycle " << i << ": no robot cycle, no step";
+    EXPECT_LE(max_stiffness(out), 0.1);
+  }
+}
+
 TEST(SafeRobot, TiltWithinTheFallAngleIsNoFall) {
   FakeRobot robot;
   SafeRobot safe(robot);
@@ -416,7 +429,7 @@ TEST(SafeRobot, MovesToTheCrouchAtTheRateLimitOfTheSlowestJoint) {
   FakeRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
-  robot.next.status = FrameStatus::kLost;
+  robot.next.status = FrameStatus::kMalformed;  // frames still arrive: each cycle is the robot's
   JointArray<double> previous = robot.written.back().position_rad;
   const JointArray<double> crouch = crouch_posture();
   for (int i = 0; i < 100; ++i) {
