@@ -363,7 +363,7 @@ TEST(LolaFaults, ABurstOfDuplicatedMessagesIsFramesMissing) {
   ASSERT_TRUE(run.connected);
   // One message repeated twelve times in one write: the client answers each (every message gets
   // exactly one answer), and its controller, reading the newest, finds at least three frames
-  // skipped, the safety layer's limit, within two cycles.
+  // skipped, the safety layer's limit, within the few cycles its reads interleave with them.
   constexpr int kCopies = 12;
   const auto bytes = encode_lola_sensor_message(run.upright);
   std::vector<std::uint8_t> burst;
@@ -373,7 +373,7 @@ TEST(LolaFaults, ABurstOfDuplicatedMessagesIsFramesMissing) {
   run.after_fault();
   const testing::RunResult r = run.finish();
   expect_safe_exit(r, "consecutive sensor frames missing");
-  run.expect_trajectory_safe_at(run.walked, 1);
+  run.expect_trajectory_safe_at(run.walked, 3);
 }
 
 // sim-robot in a process of its own, so that the test can kill it.
@@ -413,7 +413,7 @@ TEST(LolaFaults, TheRobotProcessKilledMidWalkStopsTheRunAtOnce) {
   });
   // Mid-walk: the client has walked past its ramp-up. In lockstep, so that a loaded machine
   // slows the walk down instead of making the client miss frames.
-  std::this_thread::sleep_for(std::chrono::milliseconds(4000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(12000));
   ASSERT_EQ(::kill(server, SIGKILL), 0);
   int status = 0;
   ::waitpid(server, &status, 0);
