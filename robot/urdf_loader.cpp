@@ -7,10 +7,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <sstream>
 
 #include "robot/error.hpp"
@@ -62,6 +64,32 @@ std::optional<TextPosition> printf_directive_outside_comments(const std::string&
     }
     if (xml[i] == '\n') ++p.line;
     if (xml[i] == '%') return p;
+  }
+  return std::nullopt;
+}
+
+// urdfdom (3.0) does not refuse a mass or inertia it cannot read ("1.0\xb1", "nan", "inf"): the
+// link loads with a made-up value (test_bad_input). Every such attribute must be a plain finite
+// number; returns the first that is not, with its line.
+std::optional<std::pair<int, std::string>> unreadable_inertial_number(const std::string& xml) {
+  static const std::regex any_attribute(
+      R"re(\b(value|ixx|ixy|ixz|iyy|iyz|izz)\s*=\s*["']([^"']*)["'])re");
+  static const std::regex element(R"re(<(mass|inertia)\b[^>]*>)re");
+  for (auto e = std::sregex_iterator(xml.begin(), xml.end(), element); e != std::sregex_iterator();
+       ++e) {
+    const std::string tag = e->str();
+    for (auto a = std::sregex_iterator(tag.begin(), tag.end(), any_attribute);
+         a != std::sregex_iterator(); ++a) {
+      const std::string text = (*a)[2].str();
+      double value = 0.0;
+      const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() ||
+          !std::isfinite(value)) {
+        const int line =
+            1 + static_cast<int>(std::count(xml.begin(), xml.begin() + e->position(), '\n'));
+        return std::make_pair(line, (*e)[1].str() + " " + (*a)[1].str() + "=\"" + text + "\"");
+      }
+    }
   }
   return std::nullopt;
 }
@@ -220,6 +248,10 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& source_na
     throw InputError(source_name + ": line " + std::to_string(at->line) +
                      ": a '%' outside a comment; urdfdom would take it as a printf format in its "
                      "error messages, so it is refused (a URDF needs none)");
+  }
+  if (const auto bad = unreadable_inertial_number(xml)) {
+    throw InputError(source_name + ": line " + std::to_string(bad->first) + ": " + bad->second +
+                     " is not a finite number");
   }
   urdf::ModelInterfaceSharedPtr parsed;
   {
