@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "robot/error.hpp"
@@ -45,9 +46,22 @@ SensorFrame LolaClient::read() {
   if (received_ > delivered_) {
     stats_.frames_skipped += received_ - delivered_ - 1;
     delivered_ = received_;
-    return latest_frame_;
+    SensorFrame frame = latest_frame_;
+    // A malformed message that a good one followed before this read is not skipped unseen.
+    if (malformed_unread_) frame.status = FrameStatus::kMalformed;
+    malformed_unread_ = false;
+    return frame;
   }
   ++stats_.lost_reads;
+  // Why the stream is lost, once: the run's last lines then say which it was.
+  if (!lost_logged_) {
+    lost_logged_ = true;
+    char text[96];
+    std::snprintf(text, sizeof text, "no sensor message for %.3f s (a stalled robot?)",
+                  options_.read_timeout_s);
+    log_line(closed_ ? std::string("lola client: the robot closed the socket")
+                     : "lola client: " + std::string(text));
+  }
   SensorFrame lost = last_good_frame_;
   lost.status = FrameStatus::kLost;
   return lost;
@@ -101,15 +115,17 @@ void LolaClient::flush_locked() {
   }
 }
 
-void LolaClient::log_once(const LolaDecodeError& error) {
-  if (!logged_.insert({error.kind, error.key}).second) return;
-  const std::string line =
-      "lola client: " + error.message + " (further errors of this kind are not shown)";
+void LolaClient::log_line(const std::string& line) {
   if (options_.log) {
     options_.log(line);
   } else {
     std::cerr << line << '\n';
   }
+}
+
+void LolaClient::log_once(const LolaDecodeError& error) {
+  if (!logged_.insert({error.kind, error.key}).second) return;
+  log_line("lola client: " + error.message + " (further errors of this kind are not shown)");
 }
 
 void LolaClient::on_message(LolaDecoded<LolaSensorMessage> decoded) {
@@ -129,6 +145,7 @@ void LolaClient::on_message(LolaDecoded<LolaSensorMessage> decoded) {
     latest_frame_ = frame;
   } else {
     ++stats_.malformed;
+    malformed_unread_ = true;
     log_once(decoded.error);
     latest_frame_ = last_good_frame_;
     latest_frame_.time_s = time_s;

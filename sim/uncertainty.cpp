@@ -10,6 +10,7 @@
 
 #include "robot/error.hpp"
 #include "robot/io/json_file.hpp"
+#include "robot/io/text_file.hpp"
 #include "sim/uses.hpp"
 
 namespace gaitcoach::sim {
@@ -102,14 +103,20 @@ void check_effective(const UncertaintyConfig& c, const std::string& where) {
 }
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError("--uncertainty: cannot read '" + path +
-                     "' (expected none, default or a JSON file)");
+  try {
+    return read_text_file(path);
+  } catch (const InputError& e) {
+    // read_text_file says "<path>: <why>"; this sentence names the path once.
+    const std::string why = std::string(e.what()).substr(path.size() + 2);
+    throw InputError("--uncertainty: cannot read '" + path + "': " + why +
+                     " (expected none, default or a JSON file)");
   }
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+}
+
+// A key from the file as JSON writes it, quoted and escaped: a key holding a line break (JSON's
+// "\n") would otherwise split the one-line error (found by uncertainty_fuzz).
+std::string quoted_key(const std::string& key) {
+  return nlohmann::json(key).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string type_name(const nlohmann::json& j) {
@@ -147,7 +154,8 @@ void check_read_only(const std::string& spec, const std::string& key, const nloh
   }
   for (const auto& [name, value] : given.items()) {
     const auto it = actual.find(name);
-    if (it == actual.end()) throw InputError(spec + ": unknown key '" + key + "." + name + "'");
+    if (it == actual.end())
+      throw InputError(spec + ": unknown key " + quoted_key(key + "." + name));
     if (!value.is_number() || value != *it) {
       throw InputError(spec + ": '" + key + "." + name + "' is " + value.dump() +
                        " but the simulation's is " + it->dump() + "; '" + key +
@@ -222,14 +230,14 @@ UncertaintyConfig load_uncertainty(const std::string& spec) {
       assign(*f, value);
       continue;
     }
-    if (!is_section(key)) throw InputError(spec + ": unknown key '" + key + "'");
+    if (!is_section(key)) throw InputError(spec + ": unknown key " + quoted_key(key));
     if (!value.is_object()) {
       throw InputError(spec + ": '" + key + "' must be an object of parameters, not " +
                        type_name(value));
     }
     for (const auto& [inner, v] : value.items()) {
       Field* f = find(key, inner);
-      if (f == nullptr) throw InputError(spec + ": unknown key '" + key + "." + inner + "'");
+      if (f == nullptr) throw InputError(spec + ": unknown key " + quoted_key(key + "." + inner));
       assign(*f, v);
     }
   }
