@@ -128,8 +128,7 @@ void LolaClient::log_once(const LolaDecodeError& error) {
   log_line("lola client: " + error.message + " (further errors of this kind are not shown)");
 }
 
-void LolaClient::on_message(LolaDecoded<LolaSensorMessage> decoded) {
-  std::lock_guard lock(mutex_);
+void LolaClient::on_message_locked(LolaDecoded<LolaSensorMessage> decoded) {
   const double time_s = static_cast<double>(received_) * kLolaCycleS;
   ++received_;
   ++stats_.messages;
@@ -151,7 +150,6 @@ void LolaClient::on_message(LolaDecoded<LolaSensorMessage> decoded) {
     latest_frame_.time_s = time_s;
     latest_frame_.status = FrameStatus::kMalformed;
   }
-  arrived_.notify_all();
 }
 
 void LolaClient::io_loop() {
@@ -177,7 +175,18 @@ void LolaClient::io_loop() {
         result = receive_some(fd_.get(), chunk, &received);
         stream.append(std::span(chunk).first(received));
       }
-      while (auto decoded = stream.next()) on_message(std::move(*decoded));
+      // Every message that arrived in one receive is taken in under one lock and announced once:
+      // the controller then reads the newest of them, and the others count as frames skipped,
+      // whatever the threads' timing (a burst of duplicates is not a run of fresh frames).
+      {
+        std::lock_guard lock(mutex_);
+        bool any = false;
+        while (auto decoded = stream.next()) {
+          on_message_locked(std::move(*decoded));
+          any = true;
+        }
+        if (any) arrived_.notify_all();
+      }
       if (result == IoResult::kClosed) {
         std::lock_guard lock(mutex_);
         closed_ = true;

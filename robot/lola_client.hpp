@@ -71,7 +71,7 @@ class LolaClient final : public RobotInterface {
 
  private:
   void io_loop();
-  void on_message(LolaDecoded<LolaSensorMessage> decoded);
+  void on_message_locked(LolaDecoded<LolaSensorMessage> decoded);  // mutex_ held
   void log_once(const LolaDecodeError& error);
   void log_line(const std::string& line);
   void send_locked(const JointCommand& command);

@@ -106,7 +106,7 @@ GoodFiles write_good_files(const fs::path& root) {
   save_demo_directory(g.demos, demo);
 
   g.policy = root / "policy";
-  std::vector<JointDemonstration> joints;
+  std::vector<SensorJointExample> joints;
   for (const auto& d : demo.demonstrations.points) {
     joints.push_back({d.t, d.sensors[0], d.sensors[1], 0.001 * d.correction.left_x_mm,
                       -0.001 * d.correction.left_y_mm});

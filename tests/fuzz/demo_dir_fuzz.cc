@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "controller/demonstration/demonstration_set.hpp"
+#include "controller/policy/sensor_joint_policy.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (controller::demonstration_smoothing_window(demo, dir) <= 0) __builtin_trap();
     (void)controller::resolved_cycle_dir(dir, demo);
     (void)controller::median_correction_speed_mm_per_s(demo.demonstrations);
-    for (const auto& p : demo.joint_demonstrations) (void)controller::joint_demonstration(p);
+    for (const auto& p : demo.joint_demonstrations) (void)controller::sensor_joint_example(p);
   });
   return 0;
 }

@@ -296,7 +296,7 @@ TEST(UrdfLoader, MissingFileNamesTheFile) {
   const fs::path path = testing::temp_dir("missing-file") / "absent.urdf";
   const std::string message = load_error(path);
   EXPECT_THAT(message, HasSubstr(path.string()));
-  EXPECT_THAT(message, HasSubstr("cannot open"));
+  EXPECT_THAT(message, HasSubstr(": missing"));
 }
 
 TEST(UrdfLoader, MissingMeshNamesTheMeshAndTheLink) {

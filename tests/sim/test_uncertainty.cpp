@@ -170,9 +170,9 @@ TEST(UncertaintyFile, PresetsAndSubsets) {
 
 TEST(UncertaintyFile, BadFilesAreRefusedNamingFileAndKey) {
   const auto unknown = write_json("unknown.json", R"({"servo": {"backlash": 0.01}})");
-  EXPECT_EQ(refusal(unknown), unknown + ": unknown key 'servo.backlash'");
+  EXPECT_EQ(refusal(unknown), unknown + ": unknown key \"servo.backlash\"");
   const auto section = write_json("section.json", R"({"wind": {}})");
-  EXPECT_EQ(refusal(section), section + ": unknown key 'wind'");
+  EXPECT_EQ(refusal(section), section + ": unknown key \"wind\"");
   const auto type = write_json("type.json", R"({"pushes": {"force_n": "strong"}})");
   EXPECT_EQ(refusal(type), type + ": 'pushes.force_n' must be a number, not string");
   const auto flag = write_json("flag.json", R"({"floor": {"enabled": 1}})");
