@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <random>
 
 #include "reports/uses.hpp"
 #include "robot/error.hpp"
@@ -89,6 +90,8 @@ PairedComparison compare_paired(const std::vector<TrialResult>& baseline,
     ++c.pairs;
     da.push_back(ta->distance_cm);
     db.push_back(tb.distance_cm);
+    c.baseline_cm.push_back(ta->distance_cm);
+    c.candidate_cm.push_back(tb.distance_cm);
     const double diff = tb.distance_cm - ta->distance_cm;
     if (diff >= tie_cm && diff > 0.0) {
       ++c.further;
@@ -117,6 +120,40 @@ PairedComparison compare_paired(const std::vector<TrialResult>& baseline,
   c.finishing =
       sign_test(c.finished_only_candidate, c.finished_only_candidate + c.finished_only_baseline);
   return c;
+}
+
+BootstrapInterval bootstrap_median_difference(const PairedComparison& c, int resamples,
+                                              double level, std::uint64_t seed) {
+  if (resamples < 100) {
+    throw InputError("bootstrap: need at least 100 resamples, got " + std::to_string(resamples));
+  }
+  if (!(level > 0.0 && level < 1.0)) {
+    throw InputError("bootstrap: the interval's level must be in (0, 1), got " +
+                     number_text(level));
+  }
+  const std::size_t n = c.baseline_cm.size();
+  if (n == 0 || c.candidate_cm.size() != n) {
+    throw InputError("bootstrap: no paired trials to resample");
+  }
+  BootstrapInterval b;
+  b.level = level;
+  b.resamples = resamples;
+  b.estimate_cm = quantile(c.candidate_cm, 0.5) - quantile(c.baseline_cm, 0.5);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  std::vector<double> diffs, xa(n), xb(n);
+  diffs.reserve(static_cast<std::size_t>(resamples));
+  for (int r = 0; r < resamples; ++r) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = pick(rng);
+      xa[i] = c.baseline_cm[k];
+      xb[i] = c.candidate_cm[k];
+    }
+    diffs.push_back(quantile(xb, 0.5) - quantile(xa, 0.5));
+  }
+  b.low_cm = quantile(diffs, (1.0 - level) / 2.0);
+  b.high_cm = quantile(diffs, 1.0 - (1.0 - level) / 2.0);
+  return b;
 }
 
 std::optional<std::string> pairing_mismatch(const std::vector<nlohmann::json>& documents,

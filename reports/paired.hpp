@@ -52,6 +52,9 @@ struct PairedComparison {
   int finished_only_baseline = 0;
   SignTest finishing;  // exact McNemar test: the sign test over the discordant pairs
   double tie_cm = kDefaultTieCm;
+  // The paired distances, in seed order.
+  std::vector<double> baseline_cm;
+  std::vector<double> candidate_cm;
 };
 
 // Pairs the trials of `baseline` and `candidate` by seed (each side may pool several
@@ -60,6 +63,21 @@ struct PairedComparison {
 PairedComparison compare_paired(const std::vector<TrialResult>& baseline,
                                 const std::vector<TrialResult>& candidate,
                                 double tie_cm = kDefaultTieCm);
+
+// A percentile bootstrap interval of median(candidate) - median(baseline) over the pairs of
+// `c`: the pairs resampled with replacement (both sides of a pair together, so that the
+// seed-to-seed spread the pairing removes stays removed), `resamples` times, from a generator
+// seeded with `seed`, so the interval is the same on every run. Throws InputError for fewer than
+// 100 resamples or a level outside (0, 1).
+struct BootstrapInterval {
+  double estimate_cm = 0.0;  // the difference of the medians over all the pairs
+  double low_cm = 0.0;
+  double high_cm = 0.0;
+  double level = 0.95;
+  int resamples = 0;
+};
+BootstrapInterval bootstrap_median_difference(const PairedComparison& c, int resamples,
+                                              double level = 0.95, std::uint64_t seed = 1);
 
 // Why evaluations cannot be paired by seed, or nullopt when they can: they must share the
 // course length, the uncertainty and, where their evaluation.json records them, the physics and

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "controller/cli/command.hpp"
@@ -93,6 +94,11 @@ int run_compare(const Args& args) {
     throw InputError("gaitcoach compare: cannot pair trials by seed: " + *why);
   }
   const PairedComparison c = compare_paired(baseline.trials, candidate.trials, tie_cm);
+  std::optional<BootstrapInterval> interval;
+  if (args.has("bootstrap")) {
+    interval =
+        bootstrap_median_difference(c, static_cast<int>(args.integer("bootstrap", 100, 10000000)));
+  }
 
   std::ostringstream out;
   out << "baseline:  " << baseline.description << "\n"
@@ -113,6 +119,14 @@ int run_compare(const Args& args) {
       << "finished by one side only: candidate " << c.finished_only_candidate << ", baseline "
       << c.finished_only_baseline << "; exact McNemar " << p_is(c.finishing.p_two_sided)
       << " two-sided\n";
+  if (interval) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "median difference: %+.1f cm, bootstrap 95 %% interval [%+.1f, %+.1f] (%d "
+                  "resamples of the pairs)\n",
+                  interval->estimate_cm, interval->low_cm, interval->high_cm, interval->resamples);
+    out << buf;
+  }
 
   if (const auto json_path = args.maybe("json")) {
     nlohmann::ordered_json j;
@@ -134,6 +148,13 @@ int run_compare(const Args& args) {
     j["finished_only_candidate"] = c.finished_only_candidate;
     j["finished_only_baseline"] = c.finished_only_baseline;
     j["finishing_mcnemar"] = sign_test_json(c.finishing);
+    if (interval) {
+      j["median_difference_bootstrap"] = {{"estimate_cm", interval->estimate_cm},
+                                          {"low_cm", interval->low_cm},
+                                          {"high_cm", interval->high_cm},
+                                          {"level", interval->level},
+                                          {"resamples", interval->resamples}};
+    }
     write_file_atomic(*json_path, j.dump(2) + "\n");
   }
   std::cout << out.str();
@@ -161,6 +182,10 @@ Command compare_command() {
       {"tie-cm", "CM", "pairs closer than this are tied (one step of the walk)",
        fixed1(kDefaultTieCm)},
       {"json", "FILE", "also write the comparison as JSON", ""},
+      {"bootstrap", "N",
+       "also a 95 % bootstrap interval of the difference of the medians, the pairs resampled N "
+       "times (seeded: the same interval every run)",
+       ""},
   };
   c.run = run_compare;
   return c;

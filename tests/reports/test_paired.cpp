@@ -136,6 +136,35 @@ TEST(ComparePaired, RefusesRepeatedSeedsNoCommonSeedAndABadTolerance) {
   EXPECT_THAT(error_of(a, a, std::nan("")), HasSubstr("tie tolerance"));
 }
 
+TEST(Bootstrap, TheMedianDifferenceIntervalHoldsTheEstimateAndIsReproducible) {
+  std::vector<TrialResult> a, b;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> d(0.0, 1000.0);
+  for (std::uint64_t s = 1; s <= 40; ++s) {
+    const double x = d(rng);
+    a.push_back(trial(s, x));
+    b.push_back(trial(s, x + 50.0));  // every pair 50 cm further
+  }
+  const PairedComparison c = compare_paired(a, b);
+  const BootstrapInterval i = bootstrap_median_difference(c, 1000);
+  EXPECT_NEAR(i.estimate_cm, 50.0, 1e-9);
+  // A shift of every pair shifts every resample's medians alike.
+  EXPECT_NEAR(i.low_cm, 50.0, 1e-9);
+  EXPECT_NEAR(i.high_cm, 50.0, 1e-9);
+  std::vector<TrialResult> noisy = b;
+  for (auto& t : noisy) t.distance_cm += d(rng) - 500.0;
+  const PairedComparison n = compare_paired(a, noisy);
+  const BootstrapInterval j = bootstrap_median_difference(n, 1000);
+  EXPECT_LE(j.low_cm, j.estimate_cm);
+  EXPECT_GE(j.high_cm, j.estimate_cm);
+  EXPECT_LT(j.low_cm, j.high_cm);
+  const BootstrapInterval again = bootstrap_median_difference(n, 1000);
+  EXPECT_EQ(again.low_cm, j.low_cm);
+  EXPECT_EQ(again.high_cm, j.high_cm);
+  EXPECT_THROW(bootstrap_median_difference(n, 10), InputError);
+  EXPECT_THROW(bootstrap_median_difference(n, 1000, 1.5), InputError);
+}
+
 TEST(PairingMismatch, NamesWhatDiffersBetweenWhichEvaluations) {
   const nlohmann::json a{{"course_cm", 1130.0}, {"uncertainty", "default"}};
   EXPECT_FALSE(pairing_mismatch({a, a, a}, {"a", "b", "c"}));
