@@ -12,11 +12,11 @@ namespace gaitcoach::cli {
 
 std::vector<Command> all_commands() {
   return {
-      stand_command(),       soles_command(),        walk_command(),      capture_command(),
-      demonstrate_command(), train_command(),        evaluate_command(),  compare_command(),
-      rescue_command(),      sensitivity_command(),  report_command(),    film_command(),
-      pipeline_command(),    regress_command(),      sim_robot_command(), run_command(),
-      uncertainty_command(), record_hands_command(),
+      stand_command(),       soles_command(),       walk_command(),         capture_command(),
+      demonstrate_command(), train_command(),       evaluate_command(),     tune_command(),
+      compare_command(),     rescue_command(),      sensitivity_command(),  report_command(),
+      film_command(),        pipeline_command(),    regress_command(),      sim_robot_command(),
+      run_command(),         uncertainty_command(), record_hands_command(),
   };
 }
 

@@ -5,11 +5,13 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/policy_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/cycle/trial_record.hpp"
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/evaluation/parallel.hpp"
+#include "controller/evaluation/tune.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/study/build_info.hpp"
 #include "reports/evaluation_io.hpp"
@@ -38,6 +40,18 @@ int run_evaluate(const Args& args) {
   if (args.has("correction-interval")) {
     tuning.correction_interval = static_cast<int>(args.integer("correction-interval", 1, 100000));
   }
+  read_policy_additions(args, policy_name, tuning);
+  std::optional<TunedChoice> tuned;
+  if (const auto d = args.maybe("tuned")) {
+    tuned = read_tuned_choice(*d);
+    if (tuned->policy != policy_name) {
+      throw InputError("--tuned " + *d + ": tuned for the policy " + tuned->policy + ", not " +
+                       policy_name);
+    }
+    for (const auto& [name, value] : tuned->values) {
+      set_parameter(tuning, policy_name, name, value);
+    }
+  }
   const auto policy = make_policy(policy_name, cycle, policy_dir, tuning);
 
   EvaluationSpec spec;
@@ -48,6 +62,16 @@ int run_evaluate(const Args& args) {
   spec.max_time_s = args.positive("max-seconds");
   spec.record = trial_recording_from_string(args.choice("record", {"none", "path", "full"}));
   if (const auto p = args.maybe("perturb")) spec.perturbation = parse_joint_perturbation(*p);
+  const std::pair<std::uint64_t, std::uint64_t> evaluation_seeds{
+      spec.seed, spec.seed + static_cast<std::uint64_t>(spec.trials) - 1};
+  if (tuned && seed_ranges_overlap(evaluation_seeds, tuned->tuning_seeds)) {
+    throw InputError("--tuned " + tuned->file.string() + ": the evaluation seeds " +
+                     std::to_string(evaluation_seeds.first) + "-" +
+                     std::to_string(evaluation_seeds.second) + " overlap the tuning seeds " +
+                     std::to_string(tuned->tuning_seeds.first) + "-" +
+                     std::to_string(tuned->tuning_seeds.second) +
+                     " the choice was made on; evaluate on other seeds (--seed)");
+  }
   const std::filesystem::path out = args.str("out");
   const std::filesystem::path db = args.str("db");
   const RobotModel model = load_model(args);
@@ -82,6 +106,13 @@ int run_evaluate(const Args& args) {
     }
   }
   extra["timed_out"] = timed_out;
+  extra["evaluation_seeds"] = {evaluation_seeds.first, evaluation_seeds.second};
+  if (tuned) {
+    extra["tuning_seeds"] = {tuned->tuning_seeds.first, tuned->tuning_seeds.second};
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& [name, v] : tuned->values) values[name] = v;
+    extra["tuned"] = {{"file", tuned->file.string()}, {"choice", values}};
+  }
   if (spec.perturbation) {
     nlohmann::json perturbation = to_json(*spec.perturbation);
     int applied = 0;
@@ -151,11 +182,11 @@ Command evaluate_command() {
   c.flags = {
       {"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
       {"policy", "NAME",
-       "open-loop, advised, closed-loop, sensor-joint, hand-tuned, closed-loop-limited "
-       "(Algorithm 1 with its correction changing at most as fast as the teacher's typically "
-       "did, policy.json's median_correction_speed_mm_per_s) or closed-loop-linear "
-       "(Algorithm 1 with locally weighted linear regression in place of the kernel "
-       "average)",
+       "open-loop, advised, closed-loop (the RoboCup paper's Algorithm 1, every addition off), "
+       "sensor-joint, hand-tuned (the AAMAS paper's C = AX + B on the hips), "
+       "closed-loop-limited (closed-loop with the rate limit at the teacher's median speed, "
+       "policy.json's median_correction_speed_mm_per_s) or closed-loop-linear (closed-loop "
+       "with --local-model linear)",
        "open-loop"},
       {"policy-dir", "DIR", "the learned policy (the closed-loop policies, sensor-joint)", ""},
       {"trials", "N", "number of seeded trials", "10"},
@@ -177,6 +208,10 @@ Command evaluate_command() {
        "sensor-joint: correct the joints every N timesteps of the cycle, none between (the AAMAS "
        "paper's correction interval)",
        "1"},
+      {"tuned", "DIR",
+       "apply the choice of DIR/tune.json (gaitcoach tune of the same policy); refused when the "
+       "evaluation seeds overlap its tuning seeds",
+       ""},
       {"perturb", "JOINT:DELTA_RAD@TIME_S",
        "add DELTA_RAD to the command of JOINT (a Nao joint name, e.g. LHipPitch) on the first "
        "control cycle at or after TIME_S, in that cycle only, in every trial: how far a small "
@@ -187,6 +222,7 @@ Command evaluate_command() {
       {"scenario", "NAME", "label of the run in the history", "adhoc"},
       {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},
       {"out", "DIR", "output directory", ""}};
+  append(c.flags, policy_addition_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_evaluate;

@@ -23,6 +23,16 @@ int run_pipeline_command(const Args& args) {
   if (args.has("trials")) o.evaluation_trials = static_cast<int>(args.integer("trials", 1, 10000));
   if (args.has("course")) o.course_m = args.positive("course");
   if (args.has("db")) o.db = args.str("db");
+  if (args.has("tuning-seed")) {
+    o.tuning_seed = static_cast<std::uint64_t>(args.integer("tuning-seed", 0, 2147483647L));
+  }
+  if (args.has("tuning-trials")) {
+    o.tuning_trials = static_cast<int>(args.integer("tuning-trials", 1, 10000));
+  }
+  if (args.has("evaluation-seed")) {
+    o.evaluation_seed = static_cast<std::uint64_t>(args.integer("evaluation-seed", 0, 2147483647L));
+  }
+  pipeline_seeds(o);  // overlapping ranges are refused before the model is loaded
   o.uncertainty = args.declared("uncertainty") ? args.str("uncertainty") : "default";
   o.run_time = iso_now();
   const RobotModel model = load_model(args);
@@ -64,14 +74,26 @@ Command pipeline_command() {
   c.description =
       "Records both walk engines, captures their walk cycles, lets the synthetic teacher advise\n"
       "and correct the ZMP cycle, learns the correction policies, and evaluates every policy\n"
-      "with the same seeds on the course. Writes every artefact under DIR and DIR/summary.json.";
+      "with the same seeds on the course. Every choice (advice, the smoothing window, the\n"
+      "sensor-joint interval, the hand-tuned A and B) is made on the tuning seeds, every reported\n"
+      "evaluation on the evaluation seeds (docs/deviations.md). Writes every artefact under DIR\n"
+      "and DIR/summary.json, with tuning_seeds and evaluation_seeds.";
   c.flags = {{"out", "DIR", "where everything goes", ""},
              {"quick", "", "a smoke run of a few minutes (fewer trials, a 2 m course)", ""},
              {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
              {"speed", "V", "walking speed of the engines in m/s", "0.1"},
              {"trials", "N", "evaluation trials per policy (default 10, 3 with --quick)", ""},
              {"course", "M", "course length in metres (default 11.3, 2 with --quick)", ""},
-             {"db", "PATH", "results history (default DIR/gaitcoach.db)", ""}};
+             {"db", "PATH", "results history (default DIR/gaitcoach.db)", ""},
+             {"tuning-seed", "S",
+              "first tuning seed: advice and every tuned choice (window, interval, hand-tuned A "
+              "and B) run on S, S+1, ... (default seed + 2000)",
+              ""},
+             {"tuning-trials", "N", "trials per tune candidate (default 10, 2 with --quick)", ""},
+             {"evaluation-seed", "S",
+              "first evaluation seed: every reported policy runs on S, S+1, ... (default seed + "
+              "1000); refused when it overlaps the tuning, walk or demonstration seeds",
+              ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_pipeline_command;

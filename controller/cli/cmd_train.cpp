@@ -28,6 +28,7 @@ int run_train(const Args& args) {
   if (out_dir.empty()) throw InputError("gaitcoach train: --out POLICY_DIR is required");
 
   SelectionOptions selection;
+  selection.rule = selection_rule_from_string(args.choice("selection", {"cycles", "points"}));
   selection.horizon_cycles = args.positive("horizon-cycles");
   selection.min_recovery = fraction(args, "min-recovery");
   selection.min_deviation_sigma = args.number("min-deviation");
@@ -49,6 +50,9 @@ int run_train(const Args& args) {
   TrainSpec spec;
   spec.selection = selection;
   spec.select = select;
+  if (args.has("smoothing")) {
+    spec.smoothing_window = static_cast<int>(args.integer("smoothing", 1, 100000));
+  }
   std::optional<JointDemoSource> joints;
   if (const auto joint_dir = args.maybe("joint-demos")) {
     joints = JointDemoSource{load_demo_directory(*joint_dir), *joint_dir};
@@ -58,6 +62,9 @@ int run_train(const Args& args) {
 
   const auto& r = trained.selection;
   std::cout << "selected " << r.kept << " of " << r.total << " demonstration points";
+  if (select && selection.rule == SelectionRule::kCycles) {
+    std::cout << " in " << r.cycles_kept << " of " << r.cycles << " whole cycles";
+  }
   if (select) {
     std::cout << " (dropped: " << r.zero_correction << " zero corrections, " << r.near_mean
               << " near the stable walk, " << r.before_fall << " before a fall, " << r.unjudged
@@ -80,11 +87,11 @@ Command train_command() {
   c.usage = "--demos DEMO_DIR --out POLICY_DIR [--joint-demos JOINT_DEMO_DIR]";
   c.description =
       "Reads DEMO_DIR (demonstrations.csv and demo.json, which names the cycle directory whose\n"
-      "sensor model mu(t), sigma(t) the demonstrations were recorded against), keeps the points\n"
-      "whose correction was followed by the accelerometer coming back toward mu(t) without a\n"
-      "fall (docs in controller/demonstration/demonstration_set.hpp), and fits locally weighted "
-      "regression with a\n"
-      "Gaussian kernel over them. Writes POLICY_DIR/policy.json (covariance, counts, selection)\n"
+      "sensor model mu(t), sigma(t) the demonstrations were recorded against), keeps the whole\n"
+      "cycles whose corrections were followed by the accelerometer coming back toward mu(t)\n"
+      "without a fall (--selection points: point by point; docs/deviations.md), and fits\n"
+      "locally weighted regression with the papers' kernel, exp(-Mahalanobis distance), over\n"
+      "them. Writes POLICY_DIR/policy.json (covariance, counts, selection)\n"
       "and POLICY_DIR/demonstrations.csv (the points kept), and the AAMAS paper's sensor-joint\n"
       "model fitted on every point in joint space (POLICY_DIR/sensor_joint.json): on the\n"
       "hip offsets of --joint-demos (demonstrate --interface joints) when given, else on the\n"
@@ -92,8 +99,20 @@ Command train_command() {
   c.flags = {
       {"demos", "DEMO_DIR", "demonstration directory", ""},
       {"out", "POLICY_DIR", "policy directory to write", ""},
-      {"horizon-cycles", "F", "look this fraction of a cycle ahead for the recovery", "0.25"},
-      {"min-recovery", "F", "the sensors' deviation must shrink by this fraction", "0.25"},
+      {"selection", "RULE",
+       "cycles (whole cycles, each judged by the next: the stand-in for the papers' eye) or "
+       "points (each point judged --horizon-cycles later, the rule before issue 19)",
+       "cycles"},
+      {"smoothing", "W",
+       "smooth S again over W control cycles from the demonstrations' raw readings (default: "
+       "as recorded)",
+       ""},
+      {"horizon-cycles", "F", "points: look this fraction of a cycle ahead for the recovery",
+       "0.25"},
+      {"min-recovery", "F",
+       "the sensors' deviation (of the next cycle, or of the point a horizon later) must shrink "
+       "by this fraction",
+       "0.25"},
       {"min-deviation", "SIGMAS", "keep only corrections given this far off the stable walk", "1"},
       {"no-fall-seconds", "S", "drop corrections this close before a fall", "1"},
       {"keep-all", "", "fit on every demonstration point, without selection", ""},

@@ -26,6 +26,7 @@ Command capture_command();
 Command demonstrate_command();
 Command train_command();
 Command evaluate_command();
+Command tune_command();
 Command compare_command();
 Command rescue_command();
 Command report_command();

@@ -66,8 +66,55 @@ SensorModel read_sensor_model(const std::filesystem::path& file, int T) {
 }
 
 constexpr const char* kSmoothedFile = "smoothed_sensor_model.csv";
+constexpr const char* kRefittedFile = "refitted_sensor_model.csv";
+
+std::string windowed_file(const std::string& stem, int window) {
+  return stem + "_w" + std::to_string(window) + ".csv";
+}
+
+void check_models(const std::filesystem::path& dir, const std::vector<SmoothedSensorModel>& models,
+                  int T) {
+  for (const auto& m : models) {
+    if (m.model.T() != T) {
+      throw InputError(dir.string() +
+                       ": a smoothed sensor model and the walk cycle differ in length");
+    }
+    if (m.window < 1) {
+      throw InputError(dir.string() + ": a smoothed sensor model's window must be at least 1");
+    }
+  }
+}
+
+// {"file", "window"} entries of `key` in cycle.json, each model read from its file.
+std::vector<SmoothedSensorModel> read_windowed(const std::filesystem::path& dir,
+                                               const nlohmann::json& list, const std::string& what,
+                                               int T) {
+  std::vector<SmoothedSensorModel> out;
+  if (!list.is_array()) throw InputError(what + " must be a list of {file, window}");
+  for (const auto& m : list) {
+    if (!m.is_object() || !m.contains("file") || !m["file"].is_string() || !m.contains("window")) {
+      throw InputError(what + ": an entry needs a string file and a window, got " + m.dump());
+    }
+    const std::string file = m["file"].get<std::string>();
+    if (file.empty() || file.find('/') != std::string::npos) {
+      throw InputError(what + ": '" + file + "' is not a file name in the cycle directory");
+    }
+    out.push_back(
+        {smoothing_window_value(m["window"], what + ".window"), read_sensor_model(dir / file, T)});
+  }
+  return out;
+}
 
 }  // namespace
+
+const SensorModel* CycleDirectory::smoothed_model(int window, bool refitted) const {
+  const auto& others = refitted ? refitted_smoothed : other_smoothed;
+  if (!refitted && smoothed && smoothed->window == window) return &smoothed->model;
+  for (const auto& m : others) {
+    if (m.window == window) return &m.model;
+  }
+  return nullptr;
+}
 
 void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory& c) {
   if (c.cycle.T() == 0) throw InputError(dir.string() + ": refusing to write an empty walk cycle");
@@ -76,6 +123,12 @@ void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory
   }
   if (c.smoothed && c.smoothed->window < 1) {
     throw InputError(dir.string() + ": the smoothed sensor model's window must be at least 1");
+  }
+  check_models(dir, c.other_smoothed, c.cycle.T());
+  check_models(dir, c.refitted_smoothed, c.cycle.T());
+  if (c.refitted_sensors && c.refitted_sensors->T() != c.cycle.T()) {
+    throw InputError(dir.string() +
+                     ": the refitted sensor model and the walk cycle differ in length");
   }
   const std::filesystem::path tmp = dir.string() + ".tmp";
   std::filesystem::remove_all(tmp);
@@ -95,9 +148,30 @@ void save_cycle_directory(const std::filesystem::path& dir, const CycleDirectory
 
   nlohmann::ordered_json info = c.info;
   info.erase("smoothed_sensor_model");
+  info.erase("smoothed_sensor_models");
+  info.erase("refitted_sensor_models");
   if (c.smoothed) {
     write_sensor_model(tmp / kSmoothedFile, c.smoothed->model);
     info["smoothed_sensor_model"] = {{"file", kSmoothedFile}, {"window", c.smoothed->window}};
+  }
+  const auto write_windowed = [&](const std::vector<SmoothedSensorModel>& models,
+                                  const std::string& stem) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& m : models) {
+      const std::string file = windowed_file(stem, m.window);
+      write_sensor_model(tmp / file, m.model);
+      list.push_back({{"file", file}, {"window", m.window}});
+    }
+    return list;
+  };
+  if (!c.other_smoothed.empty()) {
+    info["smoothed_sensor_models"] = write_windowed(c.other_smoothed, "smoothed_sensor_model");
+  }
+  if (c.refitted_sensors) {
+    write_sensor_model(tmp / kRefittedFile, *c.refitted_sensors);
+    info["refitted_sensor_models"] = {
+        {"file", kRefittedFile},
+        {"smoothed", write_windowed(c.refitted_smoothed, "refitted_smoothed_sensor_model")}};
   }
   info["T"] = c.cycle.T();
   info["timestep_s"] = c.cycle.timestep_s;
@@ -152,6 +226,19 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
     c.smoothed = SmoothedSensorModel{
         smoothing_window_value(m["window"], info_path.string() + ": smoothed_sensor_model.window"),
         read_sensor_model(dir / kSmoothedFile, T)};
+  }
+  if (c.info.contains("smoothed_sensor_models")) {
+    c.other_smoothed = read_windowed(dir, c.info["smoothed_sensor_models"],
+                                     info_path.string() + ": smoothed_sensor_models", T);
+  }
+  if (c.info.contains("refitted_sensor_models")) {
+    const auto& r = c.info["refitted_sensor_models"];
+    const std::string what = info_path.string() + ": refitted_sensor_models";
+    if (!r.is_object() || r.value("file", std::string()) != kRefittedFile) {
+      throw InputError(what + " needs {\"file\": \"" + kRefittedFile + "\", \"smoothed\": [...]}");
+    }
+    c.refitted_sensors = read_sensor_model(dir / kRefittedFile, T);
+    if (r.contains("smoothed")) c.refitted_smoothed = read_windowed(dir, r["smoothed"], what, T);
   }
   return c;
 }

@@ -44,13 +44,27 @@ struct SmoothedSensorModel {
 //   walk_cycle.csv    t, <Joint>_rad for every joint
 //   sensor_model.csv  t, mean_<channel>, sigma_<channel> for every sensor channel
 //   cycle.json        T, timestep_s, source engine and parameters, cycles averaged, trials;
-//                     "smoothed_sensor_model": {"file", "window"} when there is one
+//                     "smoothed_sensor_model": {"file", "window"} when there is one, and
+//                     "smoothed_sensor_models": [{"file", "window"}, ...] for other windows;
+//                     "refitted_sensor_models": {"file", "smoothed": [{"file", "window"}]}
 //   smoothed_sensor_model.csv  (optional) the same columns, of the smoothed readings
+//   smoothed_sensor_model_w<W>.csv, refitted_sensor_model.csv,
+//   refitted_smoothed_sensor_model_w<W>.csv  (optional) the other models
 struct CycleDirectory {
   WalkCycle cycle;
+  // The initial sensory model (phase 1's capture), the papers' gate model.
   SensorModel sensors;
   std::optional<SmoothedSensorModel> smoothed;
+  std::vector<SmoothedSensorModel> other_smoothed;  // of other windows, for tune's choice
+  // Not the papers' (docs/deviations.md, "The gate's model"): the models refitted on the walk
+  // this cycle makes, after advice changed it; the gate uses them with --refitted-gate.
+  std::optional<SensorModel> refitted_sensors;
+  std::vector<SmoothedSensorModel> refitted_smoothed;
   nlohmann::json info = nlohmann::json::object();
+
+  // The model of readings smoothed over `window` control cycles (refitted or initial), or
+  // nullptr when the directory has none of that window.
+  const SensorModel* smoothed_model(int window, bool refitted = false) const;
 };
 
 // Writes into a temporary directory beside `dir` and renames it into place; an existing cycle

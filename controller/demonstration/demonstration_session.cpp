@@ -69,7 +69,8 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeach
     if (frame.status != FrameStatus::kOk) break;
 
     // S as Algorithm 1 smooths it when the policy runs: the same smoother, the same numbers.
-    const auto& mean = smoother.add(sensor_channels(frame));
+    const auto reading = sensor_channels(frame);
+    const auto& mean = smoother.add(reading);
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player.next(frame);
     const auto correction = teacher.correct(seen, time_s);
@@ -85,6 +86,7 @@ DemonstrationRun run_once(const WalkCycle& cycle, ObservedRobot& robot, AnyTeach
       Point d;
       d.t = player.position();
       d.sensors = smoothed;
+      d.raw = {reading[kAccX], reading[kAccY]};
       d.correction = correction;
       d.session = run.session;
       d.run = run.run;

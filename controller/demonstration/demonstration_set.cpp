@@ -48,6 +48,11 @@ class CheckedTable {
     for (const auto& n : names) index_[n] = table_.column(n);
   }
   std::size_t rows() const { return table_.rows.size(); }
+  // A column files of an older version do not have: NaN there.
+  double optional_cell(std::size_t row, const std::string& name) const {
+    const auto c = table_.find_column(name);
+    return c ? table_.rows[row].at(*c) : NAN;
+  }
 
   double finite(std::size_t row, const std::string& name) const {
     const double v = cell(row, name);
@@ -133,21 +138,27 @@ void mark_fall(DemonstrationSet& set, int session, int run, double fall_time_s) 
 void write_demonstrations_csv(const std::filesystem::path& path, const DemonstrationSet& set) {
   CsvTable table;
   table.columns = demo_columns();
+  table.columns.insert(table.columns.end(), {"acc_x_raw_mps2", "acc_y_raw_mps2"});
   table.rows.reserve(set.size());
   for (const auto& d : set.points) {
     const auto& c = d.correction;
     table.rows.push_back({static_cast<double>(d.t), d.sensors[0], d.sensors[1], c.left_x_mm,
                           c.left_y_mm, c.right_x_mm, c.right_y_mm, static_cast<double>(d.session),
-                          static_cast<double>(d.run), d.time_s, d.time_to_fall_s});
+                          static_cast<double>(d.run), d.time_s, d.time_to_fall_s, d.raw[0],
+                          d.raw[1]});
   }
   write_csv(path, table);
 }
 
 namespace {
 
+constexpr const char* kRawX = "acc_x_raw_mps2";
+constexpr const char* kRawY = "acc_y_raw_mps2";
+
 // The columns both tables share, after t, S and C.
 template <typename Point>
 void read_provenance(const CheckedTable& table, std::size_t r, Point& d) {
+  d.raw = {table.optional_cell(r, kRawX), table.optional_cell(r, kRawY)};
   d.session = table.index(r, "session");
   d.run = table.index(r, "run");
   d.time_s = table.non_negative(r, "time_s");
@@ -178,6 +189,49 @@ DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int 
   return set;
 }
 
+namespace {
+
+template <typename Point>
+std::vector<Point> resmoothed_points(const std::vector<Point>& points, int window) {
+  if (window < 1) throw InputError("re-smoothing: the window must be at least 1 control cycle");
+  std::map<std::pair<int, int>, std::vector<std::size_t>> runs;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!std::isfinite(points[i].raw[0]) || !std::isfinite(points[i].raw[1])) {
+      throw InputError("re-smoothing: demonstration " + std::to_string(i) +
+                       " has no raw accelerometer reading (recorded before they were kept; "
+                       "record the demonstrations again to smooth them over another window)");
+    }
+    runs[{points[i].session, points[i].run}].push_back(i);
+  }
+  std::vector<Point> out = points;
+  for (auto& [key, idx] : runs) {
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return points[a].time_s < points[b].time_s;
+    });
+    SensorSmoother smoother(window);
+    for (std::size_t i : idx) {
+      std::array<double, kSensorChannelCount> reading{};
+      reading[kAccX] = points[i].raw[0];
+      reading[kAccY] = points[i].raw[1];
+      const auto& mean = smoother.add(reading);
+      out[i].sensors = {mean[kAccX], mean[kAccY]};
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+DemonstrationSet resmoothed(const DemonstrationSet& set, int window) {
+  DemonstrationSet out;
+  out.points = resmoothed_points(set.points, window);
+  return out;
+}
+
+std::vector<HipDemonstration> resmoothed(const std::vector<HipDemonstration>& points, int window) {
+  return resmoothed_points(points, window);
+}
+
 JointDemonstration joint_demonstration(const HipDemonstration& d) {
   const HipCorrection& c = d.correction;
   return {d.t, d.sensors[0], d.sensors[1], 0.5 * (c.left_roll_rad + c.right_roll_rad),
@@ -188,13 +242,14 @@ void write_joint_demonstrations_csv(const std::filesystem::path& path,
                                     const std::vector<HipDemonstration>& points) {
   CsvTable table;
   table.columns = joint_demo_columns();
+  table.columns.insert(table.columns.end(), {"acc_x_raw_mps2", "acc_y_raw_mps2"});
   table.rows.reserve(points.size());
   for (const auto& d : points) {
     const auto& c = d.correction;
     table.rows.push_back({static_cast<double>(d.t), d.sensors[0], d.sensors[1], c.left_roll_rad,
                           c.left_pitch_rad, c.right_roll_rad, c.right_pitch_rad,
                           static_cast<double>(d.session), static_cast<double>(d.run), d.time_s,
-                          d.time_to_fall_s});
+                          d.time_to_fall_s, d.raw[0], d.raw[1]});
   }
   write_csv(path, table);
 }
@@ -319,10 +374,25 @@ std::filesystem::path resolved_cycle_dir(const std::filesystem::path& demo_dir,
   return demo.cycle_dir.is_absolute() ? demo.cycle_dir : demo_dir / demo.cycle_dir;
 }
 
+std::string to_string(SelectionRule rule) {
+  return rule == SelectionRule::kPoints ? "points" : "cycles";
+}
+
+SelectionRule selection_rule_from_string(const std::string& word) {
+  if (word == "cycles") return SelectionRule::kCycles;
+  if (word == "points") return SelectionRule::kPoints;
+  throw InputError("selection: the rule must be cycles or points, not '" + word + "'");
+}
+
 nlohmann::json SelectionReport::to_json() const {
   nlohmann::ordered_json j;
+  j["rule"] = rule;
   j["total"] = total;
   j["kept"] = kept;
+  if (rule == "cycles") {
+    j["cycles"] = cycles;
+    j["cycles_kept"] = cycles_kept;
+  }
   j["dropped"] = {{"zero_correction", zero_correction},
                   {"near_mean", near_mean},
                   {"before_fall", before_fall},
@@ -333,6 +403,7 @@ nlohmann::json SelectionReport::to_json() const {
 
 nlohmann::json to_json(const SelectionOptions& o) {
   nlohmann::ordered_json j;
+  j["rule"] = to_string(o.rule);
   j["horizon_cycles"] = o.horizon_cycles;
   j["min_recovery"] = o.min_recovery;
   j["min_deviation_sigma"] = o.min_deviation_sigma;
@@ -341,6 +412,82 @@ nlohmann::json to_json(const SelectionOptions& o) {
   j["keep_zero_corrections"] = o.keep_zero_corrections;
   return j;
 }
+
+SelectionOptions selection_options_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(where + ": the selection options are not an object");
+  SelectionOptions o;
+  o.rule = j.contains("rule")
+               ? selection_rule_from_string(j["rule"].is_string() ? j["rule"].get<std::string>()
+                                                                  : j["rule"].dump())
+               : SelectionRule::kPoints;
+  const auto number = [&](const char* key, double& value) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number()) throw InputError(where + ": selection." + key + " is not a number");
+    value = j[key].get<double>();
+  };
+  number("horizon_cycles", o.horizon_cycles);
+  number("min_recovery", o.min_recovery);
+  number("min_deviation_sigma", o.min_deviation_sigma);
+  number("no_fall_s", o.no_fall_s);
+  number("sigma_floor", o.sigma_floor);
+  if (j.contains("keep_zero_corrections")) {
+    if (!j["keep_zero_corrections"].is_boolean()) {
+      throw InputError(where + ": selection.keep_zero_corrections is not true or false");
+    }
+    o.keep_zero_corrections = j["keep_zero_corrections"].get<bool>();
+  }
+  return o;
+}
+
+namespace {
+
+// The whole-cycle rule of SelectionOptions, over each run's points in time order (`runs`).
+void select_cycles(const std::vector<Demonstration>& points,
+                   const std::map<std::pair<int, int>, std::vector<std::size_t>>& runs,
+                   const SensorModel& model, const SelectionOptions& o, std::vector<char>& keep,
+                   SelectionReport& report) {
+  const std::size_t half_cycle = static_cast<std::size_t>(std::max(1, model.T() / 2));
+  for (const auto& [key, idx] : runs) {
+    // The run cut into its cycles: a new one each time t wraps.
+    std::vector<std::vector<std::size_t>> cycles;
+    for (std::size_t n = 0; n < idx.size(); ++n) {
+      if (n == 0 || points[idx[n]].t <= points[idx[n - 1]].t) cycles.emplace_back();
+      cycles.back().push_back(idx[n]);
+    }
+    std::vector<double> mean_deviation;
+    for (const auto& c : cycles) {
+      double sum = 0.0;
+      for (std::size_t i : c) sum += deviation(points[i], model, o.sigma_floor);
+      mean_deviation.push_back(sum / static_cast<double>(c.size()));
+    }
+    for (std::size_t k = 0; k < cycles.size(); ++k) {
+      const auto& c = cycles[k];
+      ++report.cycles;
+      const bool corrected = std::any_of(
+          c.begin(), c.end(), [&](std::size_t i) { return !points[i].correction.is_zero(); });
+      std::size_t* dropped = nullptr;
+      if (!corrected && !o.keep_zero_corrections) {
+        dropped = &report.zero_correction;
+      } else if (mean_deviation[k] < o.min_deviation_sigma) {
+        dropped = &report.near_mean;
+      } else if (points[c.back()].time_to_fall_s <= o.no_fall_s) {
+        dropped = &report.before_fall;
+      } else if (k + 1 >= cycles.size() || cycles[k + 1].size() < half_cycle) {
+        dropped = &report.unjudged;
+      } else if (mean_deviation[k + 1] > (1 - o.min_recovery) * mean_deviation[k]) {
+        dropped = &report.no_recovery;
+      }
+      if (dropped) {
+        *dropped += c.size();
+        continue;
+      }
+      ++report.cycles_kept;
+      for (std::size_t i : c) keep[i] = 1;
+    }
+  }
+}
+
+}  // namespace
 
 Selection select_good_examples(const DemonstrationSet& recorded, const SensorModel& model,
                                double timestep_s, const SelectionOptions& o) {
@@ -372,11 +519,16 @@ Selection select_good_examples(const DemonstrationSet& recorded, const SensorMod
   }
   std::vector<char> keep(points.size(), 0);
   SelectionReport report;
+  report.rule = to_string(o.rule);
   report.total = points.size();
   for (auto& [key, idx] : runs) {
     std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
       return points[a].time_s < points[b].time_s;
     });
+  }
+  if (o.rule == SelectionRule::kCycles) select_cycles(points, runs, model, o, keep, report);
+  for (auto& [key, idx] : runs) {
+    if (o.rule != SelectionRule::kPoints) break;
     for (std::size_t n = 0; n < idx.size(); ++n) {
       const Demonstration& d = points[idx[n]];
       if (d.correction.is_zero() && !o.keep_zero_corrections) {

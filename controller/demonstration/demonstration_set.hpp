@@ -1,10 +1,12 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "controller/cycle/walk_cycle.hpp"
@@ -22,6 +24,9 @@ inline constexpr double kNoFall = std::numeric_limits<double>::infinity();
 struct Demonstration {
   int t = 0;                        // position in the walk cycle when C was received
   std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
+  // {AccX, AccY} as read, before smoothing (NaN in files written before they were kept): S can
+  // be smoothed again over another window (resmoothed).
+  std::array<double, 2> raw{NAN, NAN};
   FootCorrection correction;        // C = {C_X^left, C_Y^left, C_X^right, C_Y^right}, mm
   int session = 0;                  // demonstration session
   int run = 0;                      // a fall ends a run; the session goes on with a new one
@@ -33,8 +38,9 @@ struct Demonstration {
 // hip roll and hip pitch joints of each leg, with the same S and provenance as Demonstration.
 struct HipDemonstration {
   int t = 0;
-  std::array<double, 2> sensors{};  // S = {AccX, AccY}, smoothed by a running mean, m/s^2
-  HipCorrection correction;         // rad
+  std::array<double, 2> sensors{};      // S = {AccX, AccY}, smoothed by a running mean, m/s^2
+  std::array<double, 2> raw{NAN, NAN};  // as Demonstration::raw
+  HipCorrection correction;             // rad
   int session = 0;
   int run = 0;
   double time_s = 0.0;
@@ -65,12 +71,22 @@ double median_correction_speed_mm_per_s(const DemonstrationSet& set);
 void mark_fall(DemonstrationSet& set, int session, int run, double fall_time_s);
 
 // demonstrations.csv: t, acc_x_mps2, acc_y_mps2, left_x_mm, left_y_mm, right_x_mm, right_y_mm,
-// session, run, time_s, time_to_fall_s ("inf" for a run that did not fall). Written atomically.
+// session, run, time_s, time_to_fall_s ("inf" for a run that did not fall), acc_x_raw_mps2,
+// acc_y_raw_mps2 (the readings before smoothing; a file without them reads as NaN there).
+// Written atomically.
 void write_demonstrations_csv(const std::filesystem::path& path, const DemonstrationSet& set);
 // Throws InputError naming the file, line and column for a missing file or column, a cell that
 // is not a number, a non-finite value (but time_to_fall_s may be inf), a t, session or run that
 // is not a non-negative whole number, or a negative time. With T > 0, t must also be < T.
 DemonstrationSet read_demonstrations_csv(const std::filesystem::path& path, int T = 0);
+
+// The same points with S smoothed again from their raw readings over `window` control cycles, run
+// by run in time order, as a SensorSmoother fed each run's readings from its first point. The
+// live loop's running mean also holds the readings of the start-up blend, which were not
+// recorded: the first window - 1 points of each run average fewer readings (docs/deviations.md,
+// "The smoothing window"). Throws InputError for a point without raw readings or a window < 1.
+DemonstrationSet resmoothed(const DemonstrationSet& set, int window);
+std::vector<HipDemonstration> resmoothed(const std::vector<HipDemonstration>& points, int window);
 
 // A point through the AAMAS interface as the sensor-joint model takes it: each joint group's
 // offset averaged over the two legs.
@@ -119,21 +135,33 @@ int demonstration_smoothing_window(const DemoDirectory& demo, const std::filesys
 std::filesystem::path resolved_cycle_dir(const std::filesystem::path& demo_dir,
                                          const DemoDirectory& demo);
 
-// The RoboCup paper kept 19 428 of 53 014 points, chosen by eye "based on the changes in the
-// sensory readings towards the recovery of the balance". The automatic criterion here: with the
-// deviation of a point D = |(S - mu(t)) / sigma(t)| (the Euclidean norm over AccX and AccY of
-// each reading's distance from the stable walk's mean in its own standard deviations, sigma
-// floored at sigma_floor), a point k of a run is kept when
-//   1. its correction is not zero (zero corrections teach nothing; keep_zero_corrections),
-//   2. D(k) >= min_deviation_sigma: the robot was off its stable walk when corrected,
-//   3. at the first point k' of the same run at least horizon_cycles of a cycle later,
-//      D(k') <= (1 - min_recovery) D(k): the readings came back toward mu(t),
-//   4. the run does not fall within no_fall_s of point k.
-// A point whose run ends (or whose session stops) before its horizon cannot be judged and is
-// dropped. mu and sigma are of the stable walk's readings smoothed as S was (gate_model): a model
-// of the raw readings would measure each point's cycle position more than its deviation.
+// The RoboCup paper kept 19 428 of 53 014 points, "about 373 walk cycles", chosen by eye "based
+// on the changes in the sensory readings towards the recovery of the balance". A rule stands in
+// for the eye (docs/deviations.md, "Selection of good examples"). With the deviation of a point
+// D = |(S - mu(t)) / sigma(t)| (the Euclidean norm over AccX and AccY of each reading's distance
+// from the stable walk's mean in its own standard deviations, sigma floored at sigma_floor):
+//
+// kCycles, the default, selects whole cycles as the paper did: each run is cut into its walk
+// cycles (a new one each time t wraps), and a cycle is kept, every point of it, when
+//   1. the teacher corrected in it (some correction not zero; keep_zero_corrections),
+//   2. the mean of D over it >= min_deviation_sigma: the robot was off its stable walk,
+//   3. the run does not fall within no_fall_s of the cycle's last point,
+//   4. the mean of D over the next cycle of the run <= (1 - min_recovery) times this one's: the
+//      readings came back toward mu(t). A cycle not followed by one of at least half a cycle's
+//      points cannot be judged and is dropped.
+// kPoints, the rules before issue 19, judges each point k alone: 1. as above for its own
+// correction, 2. D(k) >= min_deviation_sigma, 4. no fall within no_fall_s of k, and 3. at the
+// first point k' of the run at least horizon_cycles of a cycle later, D(k') <= (1 -
+// min_recovery) D(k); a point whose run ends before its horizon is dropped.
+// mu and sigma are of the stable walk's readings smoothed as S was (gate_model): a model of the
+// raw readings would measure each point's cycle position more than its deviation.
+enum class SelectionRule { kCycles, kPoints };
+std::string to_string(SelectionRule rule);                          // "cycles", "points"
+SelectionRule selection_rule_from_string(const std::string& word);  // throws InputError
+
 struct SelectionOptions {
-  double horizon_cycles = 0.25;
+  SelectionRule rule = SelectionRule::kCycles;
+  double horizon_cycles = 0.25;  // kPoints only
   double min_recovery = 0.25;
   double min_deviation_sigma = 1.0;
   double no_fall_s = 1.0;
@@ -141,9 +169,13 @@ struct SelectionOptions {
   bool keep_zero_corrections = false;
 };
 
+// Counts of points; for kCycles each dropped cycle's points count under the rule that dropped it.
 struct SelectionReport {
+  std::string rule = "cycles";
   std::size_t total = 0;
   std::size_t kept = 0;
+  std::size_t cycles = 0;  // kCycles: the cycles judged, and kept
+  std::size_t cycles_kept = 0;
   std::size_t zero_correction = 0;  // dropped by rule 1
   std::size_t near_mean = 0;        // dropped by rule 2
   std::size_t no_recovery = 0;      // dropped by rule 3
@@ -164,5 +196,8 @@ Selection select_good_examples(const DemonstrationSet& recorded, const SensorMod
                                double timestep_s, const SelectionOptions& options = {});
 
 nlohmann::json to_json(const SelectionOptions& options);
+// The options as to_json wrote them into policy.json (a missing "rule": kPoints, the only rule
+// before issue 19; a missing field: its default). Throws InputError starting with `where`.
+SelectionOptions selection_options_from_json(const nlohmann::json& j, const std::string& where);
 
 }  // namespace gaitcoach::controller

@@ -58,7 +58,8 @@ class TeachingController : public CycleController {
     if (!start_s_) start_s_ = frame.time_s;
     const double time_s = frame.time_s - *start_s_;
     state_.time_s = time_s;
-    const auto& mean = smoother_.add(sensor_channels(frame));
+    const auto reading = sensor_channels(frame);
+    const auto& mean = smoother_.add(reading);
     const std::array<double, 2> smoothed{mean[kAccX], mean[kAccY]};
     JointArray<double> q = player_.next(frame);
     const auto correction = teacher_.correct(seen_from(frame, time_s), time_s);
@@ -75,6 +76,7 @@ class TeachingController : public CycleController {
       Point d;
       d.t = player_.position();
       d.sensors = smoothed;
+      d.raw = {reading[kAccX], reading[kAccY]};
       d.correction = correction;
       d.session = run_.session;
       d.run = run_.run;

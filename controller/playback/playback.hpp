@@ -45,12 +45,11 @@ class CyclePlayer {
   double amplitude_ = 0.0;
 };
 
-// When a closed loop may correct: once the player plays the full cycle (no longer blending in
-// from standing, the swing grown to full) and the sensor smoother's window of
-// `smoothing_window` control cycles holds only readings from then on. Before that S is far from
-// the stable walk's model by design (a running mean over one walk cycle still carries the start
-// for a second), and a gate would fire on the start itself. With `during_ramp`, from the
-// first cycle position on.
+// When a closed loop may correct. With `during_ramp` (the papers', the policies' default): from
+// the first cycle position on, once the start-up blend is over. Without it, the addition
+// CorrectionStart (docs/deviations.md): once the player plays the full cycle (the swing grown to
+// full) and the sensor smoother's window of `smoothing_window` control cycles holds only
+// readings from then on.
 class CorrectionStart {
  public:
   CorrectionStart(int smoothing_window, bool during_ramp)

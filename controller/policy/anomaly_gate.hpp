@@ -12,16 +12,15 @@ namespace gaitcoach::controller {
 // The RoboCup paper's anomaly detection (Section 2.5): the correction is applied only when some
 // gated sensor s leaves mu_s(t) +- K sigma_s(t) of the stable walk's sensor model.
 //
-// sigma floor: a channel that hardly moved in the stable walks has sigma_s(t) near zero, and
-// its band would be narrower than the sensor's own noise, so the gate would fire on noise
-// alone. sigma_s(t) is therefore taken as at least `sigma_floor` (in the channel's units). The
-// default is the simulated accelerometer's noise sigma (nao-facts.md: variance 3.74e-4
-// (m/s^2)^2, sigma ~ 0.019 m/s^2), right for the default AccX/AccY gate; give another floor
-// when gating other channels.
+// sigma floor, not in the paper (docs/deviations.md, "The sigma floor"): sigma_s(t) taken as at
+// least `sigma_floor` (in the channel's units); 0, the default, is the paper's gate.
+// kAccelerometerNoiseSigma is the simulated accelerometer's noise sigma (nao-facts.md: variance
+// 3.74e-4 (m/s^2)^2), the floor to give for the AccX/AccY gate.
 class AnomalyGate {
  public:
   static constexpr double kDefaultK = 3.0;
-  static constexpr double kDefaultSigmaFloor = 0.02;
+  static constexpr double kDefaultSigmaFloor = 0.0;
+  static constexpr double kAccelerometerNoiseSigma = 0.02;
 
   // Throws InputError for an empty sensor model, a K that is not positive and finite, a
   // negative or non-finite floor, or no channels.

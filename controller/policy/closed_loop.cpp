@@ -45,7 +45,7 @@ ClosedLoopController::ClosedLoopController(const WalkCycle& cycle, const Anomaly
       kinematics_(kinematics),
       options_(options),
       smoother_(options.smoothing_window),
-      start_(options.smoothing_window, options.correct_during_ramp),
+      start_(options.smoothing_window, !options.correction_start),
       cycle_s_(cycle_s) {}
 
 std::array<double, kSensorChannelCount> ClosedLoopController::readSensors(
@@ -97,7 +97,7 @@ JointCommand ClosedLoopController::step(const SensorFrame& frame) {
   }
 
   if (options_.max_correction_rate_mm_per_s > 0) {
-    // Not in Algorithm 1: the applied correction moves toward C at a bounded rate.
+    // The rate limit, not in Algorithm 1 (docs/deviations.md).
     const double step_mm = options_.max_correction_rate_mm_per_s * cycle_s_;
     const auto wanted = C.as_array();
     for (std::size_t i = 0; i < applied_.size(); ++i) {
@@ -149,6 +149,9 @@ ClosedLoopPolicy::ClosedLoopPolicy(WalkCycle cycle, SensorModel sensors,
   if (options_.smoothing_window < 1) {
     throw InputError(name_ + ": the smoothing window must be at least 1 control cycle");
   }
+  if (!(options_.sigma_floor >= 0) || !std::isfinite(options_.sigma_floor)) {
+    throw InputError(name_ + ": the sigma floor must be 0 or more");
+  }
 }
 
 std::unique_ptr<ClosedLoopController> ClosedLoopPolicy::start_closed_loop(double cycle_s) const {
@@ -171,9 +174,16 @@ nlohmann::json ClosedLoopPolicy::describe() const {
     channels.push_back(sensor_channel_names()[static_cast<std::size_t>(c)]);
   }
   j["gated_channels"] = channels;
-  j["sigma_floor"] = options_.sigma_floor;
   j["smoothing_window"] = options_.smoothing_window;
-  j["correct_during_ramp"] = options_.correct_during_ramp;
+  // Each addition to Algorithm 1: false when off, else its value (docs/deviations.md).
+  nlohmann::ordered_json additions;
+  additions["correction_start"] = options_.correction_start;
+  additions["sigma_floor"] = options_.sigma_floor > 0 ? nlohmann::ordered_json(options_.sigma_floor)
+                                                      : nlohmann::ordered_json(false);
+  additions["rate_limit"] = options_.max_correction_rate_mm_per_s > 0
+                                ? nlohmann::ordered_json(options_.max_correction_rate_mm_per_s)
+                                : nlohmann::ordered_json(false);
+  j["additions"] = additions;
   if (options_.max_correction_rate_mm_per_s > 0) {
     j["max_correction_rate_mm_per_s"] = options_.max_correction_rate_mm_per_s;
   }

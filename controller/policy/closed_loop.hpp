@@ -30,17 +30,19 @@ void add_correction(FeetPositions& pos, const FootCorrection& C);
 JointArray<double> inverseKine(const NaoKinematics& kinematics, const FeetPositions& pos,
                                const JointArray<double>& command);
 
+// Algorithm 1 as the paper writes it by default; each addition (docs/deviations.md) is off until
+// set.
 struct ClosedLoopOptions {
   double K = AnomalyGate::kDefaultK;
   std::vector<SensorChannel> gated_channels{kAccX, kAccY};
-  double sigma_floor = AnomalyGate::kDefaultSigmaFloor;
   int smoothing_window = SensorSmoother::kDefaultWindow;  // control cycles
-  // Corrections start once the player plays the full cycle and S holds only readings from then
-  // on (CorrectionStart); true: from the first cycle position.
-  bool correct_during_ramp = false;
-  // 0: Algorithm 1 as written, the gated correction applied as it is, so it jumps in when the
-  // gate opens and out when it closes. > 0: the applied correction follows the gated one at most
-  // this fast (mm/s, each foot axis), as the teacher's handles did while demonstrating.
+  // Addition: sigma_s(t) floored in the gate (0: none, the paper's).
+  double sigma_floor = AnomalyGate::kDefaultSigmaFloor;
+  // Addition (CorrectionStart): correct only once the player plays the full cycle and S holds
+  // only readings from then on. false: from the first cycle position after the start-up blend.
+  bool correction_start = false;
+  // Addition: > 0, the applied correction follows the gated one at most this fast (mm/s, each
+  // foot axis); 0, the paper's, applies it as it is, so it jumps in when the gate opens.
   double max_correction_rate_mm_per_s = 0.0;
   CyclePlayer::Options player;
 };

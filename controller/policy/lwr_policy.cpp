@@ -36,9 +36,12 @@ Eigen::Matrix2d demonstration_covariance(const std::vector<Demonstration>& demon
   return cov / static_cast<double>(n - 1);
 }
 
-LwrPolicy::LwrPolicy(int T, std::vector<Demonstration> demonstrations)
-    : T_(T), demonstrations_(std::move(demonstrations)) {
+LwrPolicy::LwrPolicy(int T, std::vector<Demonstration> demonstrations, LwrKernel kernel)
+    : T_(T), demonstrations_(std::move(demonstrations)), kernel_(kernel) {
   if (T_ <= 0) throw InputError("LWR policy: the walk cycle length T must be positive");
+  if (!(kernel_.gaussian_bandwidth >= 0) || !std::isfinite(kernel_.gaussian_bandwidth)) {
+    throw InputError("LWR policy: the Gaussian kernel's bandwidth must be a positive number");
+  }
   for (std::size_t i = 0; i < demonstrations_.size(); ++i) {
     const auto& d = demonstrations_[i];
     if (d.t < 0 || d.t >= T_) {
@@ -102,7 +105,7 @@ const LwrPolicy::Bucket* LwrPolicy::weigh(int t, const std::array<double, 2>& s,
     d[i] = std::sqrt(dx * dx + dy * dy);
     m_min = std::min(m_min, d[i]);
   }
-  for (std::size_t i = 0; i < n; ++i) d[i] = std::exp(m_min - d[i]);
+  for (std::size_t i = 0; i < n; ++i) d[i] = weight(d[i], m_min);
   return &b;
 }
 
@@ -127,7 +130,7 @@ FootCorrection LwrPolicy::correction(int t, const std::array<double, 2>& s) cons
   double sum_d = 0.0;
   std::array<double, 4> sum_c{};
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = std::exp(m_min - m[i]);
+    const double d = weight(m[i], m_min);
     sum_d += d;
     for (std::size_t k = 0; k < 4; ++k) sum_c[k] += d * b.c[i][k];
   }
@@ -165,6 +168,8 @@ nlohmann::json LwrPolicy::describe() const {
   nlohmann::ordered_json j;
   j["policy"] = "lwr";
   j["T"] = T_;
+  j["kernel"] = kernel_.name();
+  if (kernel_.gaussian()) j["bandwidth"] = kernel_.gaussian_bandwidth;
   j["points"] = demonstrations_.size();
   j["covariance"] = matrix_json(covariance_);
   j["metric"] = matrix_json(metric_);
@@ -218,7 +223,7 @@ nlohmann::json load_policy_info(const std::filesystem::path& dir) {
   return info;
 }
 
-LwrPolicy load_policy_directory(const std::filesystem::path& dir) {
+LwrPolicy load_policy_directory(const std::filesystem::path& dir, LwrKernel kernel) {
   const nlohmann::json info = load_policy_info(dir);
   const int T = info["T"].get<int>();
   if (T <= 0) throw InputError((dir / "policy.json").string() + ": T must be positive");
@@ -230,7 +235,7 @@ LwrPolicy load_policy_directory(const std::filesystem::path& dir) {
                      " but " + csv.string() + " has " + std::to_string(set.size()) +
                      " rows (truncated file?)");
   }
-  return LwrPolicy(T, std::move(set.points));
+  return LwrPolicy(T, std::move(set.points), kernel);
 }
 
 int policy_smoothing_window(const std::filesystem::path& dir) {

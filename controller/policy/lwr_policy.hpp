@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -19,16 +20,27 @@ namespace gaitcoach::controller {
 // (all cycle positions), with n - 1 in the denominator.
 Eigen::Matrix2d demonstration_covariance(const std::vector<Demonstration>& demonstrations);
 
+// The kernel of the weights d_i over the Mahalanobis distance m_i = sqrt((S - S_i)^T Σ^-1 (S -
+// S_i)). The paper calls its kernel Gaussian; its formula, the default here, is exp(-m_i), a
+// Laplacian kernel, and is named for what it is. gaussian_bandwidth > 0, an addition
+// (docs/deviations.md, "The kernel"): d_i = exp(-m_i^2 / (2 h^2)), h in the same whitened units.
+struct LwrKernel {
+  double gaussian_bandwidth = 0.0;  // 0: exp(-m)
+  bool gaussian() const { return gaussian_bandwidth > 0; }
+  std::string name() const { return gaussian() ? "gaussian" : "exp(-mahalanobis distance)"; }
+};
+
 // The learned correction policy of the RoboCup paper (Section 2.5): locally weighted regression
-// with a Gaussian kernel over the demonstrations at the same cycle position t,
-//   d_i = exp(-sqrt((S - S_i(t))^T Σ^-1 (S - S_i(t)))),   C = Σ_i d_i C_i(t) / Σ_i d_i.
+// over the demonstrations at the same cycle position t,
+//   d_i = exp(-sqrt((S - S_i(t))^T Σ^-1 (S - S_i(t)))),   C = Σ_i d_i C_i(t) / Σ_i d_i,
+// or with the Gaussian kernel of LwrKernel.
 //
 // Regularisation: Σ's eigenvalues are raised to at least max(kRelativeEigenFloor · largest,
 // kAbsoluteEigenFloor) before inverting, so that a set whose readings lie on a line (or a single
 // point, or none) still gives a finite metric; a well-spread set is left as it is.
-// Numerics: the weights are computed as exp(-(m_i - min_j m_j)), the common factor exp(min m)
-// cancelling in the ratio, so a query far from every demonstration still gets the nearest
-// ones' corrections instead of 0/0.
+// Numerics: the weights are computed as exp(-(m_i - min_j m_j)) (the Gaussian's as
+// exp(-(m_i^2 - min_j m_j^2) / 2h^2)), the common factor cancelling in the ratio, so a query far
+// from every demonstration still gets the nearest ones' corrections instead of 0/0.
 // A position with no demonstrations gives zero correction.
 //
 // The demonstrations are indexed by t, their readings stored whitened (W S_i with Σ^-1 = WᵀW),
@@ -38,8 +50,9 @@ class LwrPolicy : public CorrectionFunction {
   static constexpr double kRelativeEigenFloor = 1e-6;
   static constexpr double kAbsoluteEigenFloor = 1e-6;  // (m/s^2)^2
 
-  // Throws InputError for T <= 0, a demonstration with t outside [0, T) or a non-finite value.
-  LwrPolicy(int T, std::vector<Demonstration> demonstrations);
+  // Throws InputError for T <= 0, a demonstration with t outside [0, T), a non-finite value or
+  // a negative or non-finite bandwidth.
+  LwrPolicy(int T, std::vector<Demonstration> demonstrations, LwrKernel kernel = {});
 
   FootCorrection correction(int t, const std::array<double, 2>& smoothed) const override;
   // Locally weighted linear regression with the same weights d_i: the correction at S of the
@@ -58,6 +71,7 @@ class LwrPolicy : public CorrectionFunction {
   const Eigen::Matrix2d& covariance() const { return covariance_; }  // Σ as fitted
   const Eigen::Matrix2d& metric() const { return metric_; }          // the Σ^-1 used (regularised)
   bool regularised() const { return regularised_; }
+  const LwrKernel& kernel() const { return kernel_; }
   nlohmann::json describe() const;
 
  private:
@@ -70,8 +84,15 @@ class LwrPolicy : public CorrectionFunction {
   // and s whitened; nullptr for a position without demonstrations or a non-finite reading.
   const Bucket* weigh(int t, const std::array<double, 2>& s, std::vector<double>& d, double& zx,
                       double& zy) const;
+  // The weight of a demonstration at distance m, relative to the nearest one's at m_min.
+  double weight(double m, double m_min) const {
+    if (!kernel_.gaussian()) return std::exp(m_min - m);
+    const double h2 = 2.0 * kernel_.gaussian_bandwidth * kernel_.gaussian_bandwidth;
+    return std::exp((m_min * m_min - m * m) / h2);
+  }
   int T_;
   std::vector<Demonstration> demonstrations_;
+  LwrKernel kernel_;
   Eigen::Matrix2d covariance_;
   Eigen::Matrix2d metric_;
   Eigen::Matrix2d whiten_;
@@ -103,7 +124,7 @@ void save_policy_directory(const std::filesystem::path& dir, const LwrPolicy& po
                            const std::map<std::string, std::string>& extra_files = {});
 // Throws InputError for a missing folder or file, a policy.json that is not an "lwr" policy with
 // an integer T, or whose "points" disagrees with the CSV, and every error of the CSV reader.
-LwrPolicy load_policy_directory(const std::filesystem::path& dir);
+LwrPolicy load_policy_directory(const std::filesystem::path& dir, LwrKernel kernel = {});
 // The running mean's window (control cycles) the policy's demonstrations were smoothed with:
 // policy.json's smoothing_window, SensorSmoother::kDefaultWindow when an older one has none.
 // Throws InputError naming the file for one that is not a positive integer.

@@ -54,7 +54,7 @@ class SensorJointController : public CycleController {
         model_(model),
         options_(options),
         smoother_(options.smoothing_window),
-        start_(options.smoothing_window, options.correct_during_ramp) {}
+        start_(options.smoothing_window, !options.correction_start) {}
 
   // AAMAS Algorithm 1, one pass of its loop.
   JointCommand step(const SensorFrame& frame) override {
@@ -98,7 +98,7 @@ class HandTunedController : public CycleController {
         gains_(gains),
         options_(options),
         smoother_(options.smoothing_window),
-        start_(options.smoothing_window, options.correct_during_ramp) {}
+        start_(options.smoothing_window, !options.correction_start) {}
 
   JointCommand step(const SensorFrame& frame) override {
     const auto& S = smoother_.add(sensor_channels(frame));
@@ -303,6 +303,7 @@ nlohmann::json SensorJointPolicy::describe() const {
   j["correction_interval"] = options_.correction_interval;
   j["smoothing_window"] = options_.smoothing_window;
   j["points"] = model_.points;
+  j["additions"] = {{"correction_start", options_.correction_start}};
   return j;
 }
 
@@ -328,9 +329,11 @@ JointArray<double> hand_tuned_corrections(const HandTunedGains& g,
   const double roll = torso_angle_rad[0];
   const double pitch = torso_angle_rad[1];
   C[LHipRoll] = C[RHipRoll] = g.hip_roll(roll);
-  C[LAnkleRoll] = C[RAnkleRoll] = g.ankle_roll(roll);
   C[LHipPitch] = C[RHipPitch] = g.hip_pitch(pitch);
-  C[LAnklePitch] = C[RAnklePitch] = g.ankle_pitch(pitch);
+  if (g.eight_joints) {
+    C[LAnkleRoll] = C[RAnkleRoll] = g.ankle_roll(roll);
+    C[LAnklePitch] = C[RAnklePitch] = g.ankle_pitch(pitch);
+  }
   return C;
 }
 
@@ -361,11 +364,16 @@ nlohmann::json HandTunedPolicy::describe() const {
   j["policy"] = name_;
   j["algorithm"] = "AAMAS hand-tuned closed loop, C = A X + B on the torso angles";
   j["T"] = cycle_.T();
+  j["joints"] = gains_.eight_joints ? "hips and ankles" : "hips";
   j["hip_roll"] = linear_json(gains_.hip_roll);
-  j["ankle_roll"] = linear_json(gains_.ankle_roll);
   j["hip_pitch"] = linear_json(gains_.hip_pitch);
-  j["ankle_pitch"] = linear_json(gains_.ankle_pitch);
+  if (gains_.eight_joints) {
+    j["ankle_roll"] = linear_json(gains_.ankle_roll);
+    j["ankle_pitch"] = linear_json(gains_.ankle_pitch);
+  }
   j["smoothing_window"] = options_.smoothing_window;
+  j["additions"] = {{"correction_start", options_.correction_start},
+                    {"eight_joints", gains_.eight_joints}};
   return j;
 }
 

@@ -79,7 +79,7 @@ SensorJointModel load_sensor_joint_model(const std::filesystem::path& path);
 struct SensorJointOptions {
   int correction_interval = 1;  // timesteps of the cycle; 1: every timestep
   int smoothing_window = SensorSmoother::kDefaultWindow;
-  bool correct_during_ramp = false;  // as ClosedLoopOptions
+  bool correction_start = false;  // as ClosedLoopOptions
   CyclePlayer::Options player;
 };
 
@@ -101,8 +101,10 @@ class SensorJointPolicy : public WalkPolicy {
   std::string name_;
 };
 
-// The AAMAS paper's hand-tuned closed loop: C = A X + B on the torso angles, X the smoothed
-// AngleX (roll) for the roll joints and AngleY (pitch) for the pitch joints, on both legs.
+// The AAMAS paper's hand-tuned closed loop: "couples the roll and pitch angles of torso ... to
+// roll and pitch corrections on both left and right sides using a linear function C = A X + B":
+// X the smoothed AngleX (roll) for both hip rolls, AngleY (pitch) for both hip pitches. A and B
+// are chosen by `gaitcoach tune` on the tuning seeds (docs/deviations.md, "The hand-tuned loop").
 struct LinearCorrection {
   double a = 0.0;      // rad of correction per rad of torso angle
   double b_rad = 0.0;  // rad
@@ -111,27 +113,28 @@ struct LinearCorrection {
 
 // With positive A a torso leaning forward (AngleY > 0) or to its right (AngleX > 0) is pushed
 // back upright: raising a hip or ankle pitch (roll) with the foot planted turns the torso back
-// about Y (X). The default A values are those of the ZMP engine's own torso-angle feedback for
-// the ankle pitch (0.15), and smaller ones elsewhere; they are starting values, not values
-// tuned on the simulated robot. B = 0 by default; centred_on() sets it so that C = 0 at the
-// stable walk's mean torso angles.
+// about Y (X). The default A values are starting values, not tuned ones. B = 0 by default;
+// centred_on() sets it so that C = 0 at the stable walk's mean torso angles.
+// eight_joints, not the paper's: both ankles' roll and pitch corrected too (A 0.1 and 0.15, the
+// ZMP engine's own torso-angle feedback for the ankle pitch), the loop before issue 19.
 struct HandTunedGains {
   LinearCorrection hip_roll{0.1, 0.0};      // X = AngleX
-  LinearCorrection ankle_roll{0.1, 0.0};    // X = AngleX
+  LinearCorrection ankle_roll{0.1, 0.0};    // X = AngleX, eight_joints only
   LinearCorrection hip_pitch{0.1, 0.0};     // X = AngleY
-  LinearCorrection ankle_pitch{0.15, 0.0};  // X = AngleY
+  LinearCorrection ankle_pitch{0.15, 0.0};  // X = AngleY, eight_joints only
+  bool eight_joints = false;
 };
 // B = -A * (mean over t of mu_AngleX(t) or mu_AngleY(t)). Throws InputError for an empty model.
 HandTunedGains centred_on(HandTunedGains gains, const SensorModel& model);
 
 struct HandTunedOptions {
   int smoothing_window = SensorSmoother::kDefaultWindow;
-  bool correct_during_ramp = false;
+  bool correction_start = false;  // as ClosedLoopOptions
   CyclePlayer::Options player;
 };
 
 // The joint corrections of the hand-tuned loop for smoothed torso angles {AngleX, AngleY} (rad):
-// every joint 0 except the eight it drives.
+// every joint 0 except the four hips it drives (eight with the ankles).
 JointArray<double> hand_tuned_corrections(const HandTunedGains& gains,
                                           const std::array<double, 2>& torso_angle_rad);
 

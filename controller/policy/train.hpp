@@ -5,6 +5,7 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/demonstration/demonstration_set.hpp"
+#include "controller/policy/lwr_policy.hpp"
 #include "controller/uses.hpp"
 #include "robot/kinematics.hpp"
 
@@ -19,6 +20,9 @@ namespace gaitcoach::controller {
 struct TrainSpec {
   SelectionOptions selection;
   bool select = true;  // false: fit the LWR policy on every point
+  // S smoothed again over this many control cycles from the demonstrations' raw readings, both
+  // the foot and the joint ones (resmoothed); nullopt: as the demonstrations smoothed it.
+  std::optional<int> smoothing_window;
 };
 
 struct TrainOutcome {
@@ -34,6 +38,15 @@ struct JointDemoSource {
   DemoDirectory demo;
   std::filesystem::path dir;
 };
+
+// The LWR policy of POLICY_DIR fitted again on the demonstrations it was trained from
+// (policy.json's demos and cycle_dir), their S smoothed over `smoothing_window` and selected by
+// the rule it was trained with, against the cycle's model of that window: what `train --smoothing
+// W` would fit, without writing it, for `tune --param smoothing_window=...`. Throws InputError
+// for a policy.json without its sources, demonstrations without raw readings, a cycle without a
+// model of that window, and every error of the selection and the fit.
+LwrPolicy refit_lwr_policy(const std::filesystem::path& policy_dir, int smoothing_window,
+                           LwrKernel kernel = {});
 
 // Throws InputError for demonstrations of the wrong interface (feet for `demo`, joints for
 // `joints`), a demonstration at a cycle position outside the cycle, joint demonstrations whose

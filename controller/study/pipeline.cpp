@@ -1,5 +1,6 @@
 #include "controller/study/pipeline.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "controller/cycle/trial_record.hpp"
 #include "controller/demonstration/demonstration_session.hpp"
 #include "controller/evaluation/evaluation.hpp"
+#include "controller/evaluation/tune.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/policy/train.hpp"
 #include "controller/study/build_info.hpp"
@@ -20,6 +22,7 @@
 #include "reports/history.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
+#include "robot/io/csv_table.hpp"
 #include "robot/kinematics.hpp"
 #include "teacher_bot/bot_teacher.hpp"
 
@@ -35,22 +38,103 @@ void PipelineOptions::apply_quick() {
   demonstration_sessions = 1;
   advice_rounds = 2;
   advice_trials = 2;
+  tuning_trials = 2;
+}
+
+PipelineSeeds pipeline_seeds(const PipelineOptions& o) {
+  const auto range = [](std::uint64_t first, int count) {
+    return std::make_pair(first, first + static_cast<std::uint64_t>(std::max(count, 1)) - 1);
+  };
+  PipelineSeeds s;
+  s.walks = range(o.seed, o.walk_trials);
+  s.tuning =
+      range(o.tuning_seed.value_or(o.seed + 2000), std::max(o.tuning_trials, o.advice_trials));
+  s.evaluation = range(o.evaluation_seed.value_or(o.seed + 1000), o.evaluation_trials);
+  s.demonstrations = o.seed + 3000;
+  const auto text = [](std::pair<std::uint64_t, std::uint64_t> r) {
+    return std::to_string(r.first) + "-" + std::to_string(r.second);
+  };
+  const auto refuse = [&](const std::string& what, std::pair<std::uint64_t, std::uint64_t> r) {
+    if (seed_ranges_overlap(s.evaluation, r)) {
+      throw InputError("pipeline: the evaluation seeds " + text(s.evaluation) + " overlap the " +
+                       what + " seeds " + text(r) +
+                       ": no choice or lesson may see the trials it is judged on (--seed, "
+                       "--tuning-seed, --evaluation-seed)");
+    }
+  };
+  refuse("tuning", s.tuning);
+  refuse("walks'", s.walks);
+  refuse("demonstrations' first", {s.demonstrations, s.demonstrations});
+  return s;
 }
 
 namespace {
+
+// The smoothing windows tune chooses among for a cycle of T positions: 5 control cycles (the
+// `demonstrate` default), half a cycle and one cycle.
+std::vector<int> candidate_windows(int T) {
+  std::vector<int> w{SensorSmoother::kDefaultWindow, std::max(1, T / 2), T};
+  std::sort(w.begin(), w.end());
+  w.erase(std::unique(w.begin(), w.end()), w.end());
+  return w;
+}
 
 struct Stage {
   const PipelineOptions& options;
   const RobotFactory& factory;
   const std::function<void(const std::string&)>& log;
   History& history;
+  PipelineSeeds seeds;
   nlohmann::ordered_json policies = nlohmann::ordered_json::array();
+  nlohmann::ordered_json tuned = nlohmann::ordered_json::object();
 
   RunLayout layout{options.out};
 
-  // Records one engine's walks and captures its cycle (with the model of its readings' running
-  // mean over `smoothing_window` control cycles, when that is above 1).
-  CycleDirectory record_and_capture(const std::string& engine, int smoothing_window = 0) {
+  // Chooses `parameters` of a policy with tune on the tuning seeds, writes
+  // tuning/<label>/tune.json, and returns `base` with the choice.
+  PolicyOptions tune_policy(const std::string& label, const std::string& policy,
+                            const CycleDirectory& cycle, const std::string& cycle_dir,
+                            const std::string& policy_dir, std::vector<TuneParameter> parameters,
+                            TuneSearch search = TuneSearch::kGrid, int passes = 1,
+                            const PolicyOptions& base = {}) {
+    TuneSpec spec;
+    spec.policy = policy;
+    if (!policy_dir.empty()) spec.policy_dir = policy_dir;
+    spec.base = base;
+    spec.parameters = std::move(parameters);
+    spec.search = search;
+    spec.passes = passes;
+    spec.evaluation.trials = options.tuning_trials;
+    spec.evaluation.seed = seeds.tuning.first;
+    spec.evaluation.course_m = options.course_m;
+    spec.evaluation.threads = options.threads;
+    spec.evaluation_seeds = seeds.evaluation;
+    const TuneResult result = run_tune(cycle, factory, spec);
+    nlohmann::ordered_json extra{{"label", label}, {"cycle", cycle_dir}, {"commit", git_commit()}};
+    const auto dir = layout.tuning(label);
+    std::filesystem::create_directories(dir);
+    const nlohmann::ordered_json j = to_json(result, spec, extra);
+    write_file_atomic(dir / "tune.json", j.dump(2) + "\n");
+    tuned[label] = {{"file", "tuning/" + label + "/tune.json"}, {"choice", j["choice"]["values"]}};
+    PolicyOptions chosen = base;
+    std::string text;
+    for (const auto& [name, v] : result.rows[result.chosen].values) {
+      set_parameter(chosen, policy, name, v);
+      text += " " + name + "=" + format_number(v);
+    }
+    const DistanceSummary& s = result.rows[result.chosen].summary;
+    std::ostringstream line;
+    line << "tuning/" << label << ": chose" << text << " of " << result.rows.size()
+         << " candidates on seeds " << seeds.tuning.first << "-"
+         << seeds.tuning.first + static_cast<std::uint64_t>(options.tuning_trials) - 1
+         << " (median " << s.median_cm << " cm, " << s.finished << "/" << s.trials << " finished)";
+    log(line.str());
+    return chosen;
+  }
+
+  // Records one engine's walks and captures its cycle, with the models of its readings' running
+  // means over `windows` control cycles (none given: candidate_windows of its own T).
+  CycleDirectory record_and_capture(const std::string& engine, std::vector<int> windows = {}) {
     WalkTrialSpec spec;
     spec.engine.engine = engine;
     spec.engine.speed_mps = options.speed_mps;
@@ -69,9 +153,20 @@ struct Stage {
     nlohmann::json loaded_summary;
     std::vector<std::string> skipped;
     const auto trials = load_completed_trials(walk_dir, loaded_summary, skipped);
-    CaptureOptions capture;
-    capture.smoothing_window = smoothing_window;
-    CaptureResult captured = capture_cycle(trials, capture);
+    CaptureResult captured = capture_cycle(trials, CaptureOptions{});
+    if (windows.empty()) windows = candidate_windows(captured.cycle.cycle.T());
+    for (int w : windows) {
+      CaptureOptions capture;
+      capture.T = captured.cycle.cycle.T();
+      capture.smoothing_window = w;
+      const CaptureResult smoothed = capture_cycle(trials, capture);
+      if (!smoothed.cycle.smoothed) continue;  // a window of 1: the model itself
+      if (!captured.cycle.smoothed) {
+        captured.cycle.smoothed = smoothed.cycle.smoothed;
+      } else {
+        captured.cycle.other_smoothed.push_back(*smoothed.cycle.smoothed);
+      }
+    }
     captured.cycle.info["engine"] = engine;
     captured.cycle.info["parameters"] = loaded_summary["parameters"];
     captured.cycle.info["trials_used"] = trials.size();
@@ -96,7 +191,7 @@ struct Stage {
     EvaluationSpec spec;
     spec.course_m = options.course_m;
     spec.trials = options.evaluation_trials;
-    spec.seed = options.seed + 1000;  // the same seeds for every policy, apart from the walks'
+    spec.seed = seeds.evaluation.first;  // the same seeds for every policy, and no choice's
     spec.threads = options.threads;
     EvaluationRun run = evaluate(policy, factory, spec);
     run.evaluation.engine = engine;
@@ -107,8 +202,11 @@ struct Stage {
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
       write_csv(dir / "trials" / trial_csv_name(i), run.trials[i].record);
     }
-    nlohmann::json extra{
-        {"label", label}, {"commit", git_commit()}, {"policy_options", policy.describe()}};
+    nlohmann::json extra{{"label", label},
+                         {"commit", git_commit()},
+                         {"policy_options", policy.describe()},
+                         {"evaluation_seeds", {seeds.evaluation.first, seeds.evaluation.second}},
+                         {"tuning_seeds", {seeds.tuning.first, seeds.tuning.second}}};
     if (!policy_dir.empty()) extra["policy_dir"] = policy_dir;
     if (options.control_dt_s) extra["control_dt_s"] = *options.control_dt_s;
     if (options.physics_dt_s) extra["physics_dt_s"] = *options.physics_dt_s;
@@ -152,17 +250,20 @@ struct Stage {
 nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotFactory& factory,
                                     const std::function<void(const std::string&)>& log) {
   if (options.out.empty()) throw InputError("pipeline: --out is required");
+  const PipelineSeeds seeds = pipeline_seeds(options);  // refused before anything is written
   std::filesystem::create_directories(options.out);
   const RunLayout layout{options.out};
   History history =
       History::open(options.db.empty() ? layout.history_db() : std::filesystem::path(options.db));
-  Stage stage{options, factory, log, history};
+  Stage stage{options, factory, log, history, seeds};
 
-  // Phase 1: both engines' walks, both cycles, open-loop playback.
+  // Phase 1: both engines' walks, both cycles with the initial sensory models of their readings
+  // smoothed over each window tune may choose, open-loop playback.
   const CycleDirectory zmp = stage.record_and_capture("zmp");
-  // The transfer's gate compares S, smoothed over one ZMP walk cycle (below), with the sine
-  // walk's readings smoothed the same way: captured with the sine cycle.
-  const CycleDirectory sine = stage.record_and_capture("sine", zmp.cycle.T());
+  const std::vector<int> windows = candidate_windows(zmp.cycle.T());
+  // The transfer's gate compares S, smoothed as the ZMP policy smooths it, with the sine walk's
+  // readings smoothed the same way: captured with the sine cycle.
+  const CycleDirectory sine = stage.record_and_capture("sine", windows);
   const std::string zmp_dir = layout.cycle("zmp").string();
   const std::string sine_dir = layout.cycle("sine").string();
   stage.evaluate_policy("open-loop", zmp, "zmp-open-loop", "zmp", zmp_dir, "");
@@ -172,7 +273,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   const NaoKinematics& kinematics = nao_kinematics();
   AdviseSpec advise_spec;
   advise_spec.trials = options.advice_trials;
-  advise_spec.seed = options.seed + 2000;  // not the evaluation's seeds: no teaching to the test
+  advise_spec.seed = seeds.tuning.first;  // a choice: on the tuning seeds
   advise_spec.course_m = options.course_m;
   advise_spec.threads = options.threads;
   advise_spec.teacher.max_rounds = options.advice_rounds;
@@ -184,33 +285,31 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   advised.info = zmp.info;
   advised.info["advice"] = to_json(advice.kept);
   advised.info["advised_from"] = "../zmp";
+  // The gate's model is the papers' initial sensory model, phase 1's, of the readings smoothed
+  // as S is; the models refitted on the advised walk (what the teacher last watched) go beside
+  // it for --refitted-gate (docs/deviations.md, "The gate's model").
   advised.sensors = zmp.sensors;
-  advised.info["sensor_model"] = "the source cycle's (no advice kept)";
-  if (!advice.kept.empty()) {
-    // The advised walk differs from the one the sensor model was fitted on: fit mu, sigma again
-    // on what the teacher saw of the advised cycle.
-    try {
-      advised.sensors = fit_sensor_model(advice.final.trials, advised.cycle.T());
-      advised.info["sensor_model"] = "fitted on the advised cycle's last watched execution";
-    } catch (const InputError& e) {
-      advised.info["sensor_model"] = std::string("the source cycle's: ") + e.what();
-      log(std::string("cycles/zmp-advised: kept the source sensor model: ") + e.what());
-    }
-  }
-  // Algorithm 1's S: the accelerometer's running mean over one walk cycle. The teacher answers
-  // the lean of the last second or so, which a shorter mean buries under each step's
-  // accelerations (docs/teacher.md); the gate compares S with the same smoothing of the stable
-  // walk's readings, fitted on what the teacher last watched.
-  int smoothing_window = SensorSmoother::kDefaultWindow;
+  advised.smoothed = zmp.smoothed;
+  advised.other_smoothed = zmp.other_smoothed;
+  advised.info["sensor_model"] = "the initial sensory model: phase 1's capture (cycles/zmp)";
   try {
-    const int window = advised.cycle.T();
-    advised.smoothed = SmoothedSensorModel{
-        window, fit_sensor_model(advice.final.trials, advised.cycle.T(), 2.0, window)};
-    smoothing_window = window;
+    advised.refitted_sensors = fit_sensor_model(advice.final.trials, advised.cycle.T());
+    for (int w : windows) {
+      if (w <= 1) continue;
+      advised.refitted_smoothed.push_back(
+          {w, fit_sensor_model(advice.final.trials, advised.cycle.T(), 2.0, w)});
+    }
+    advised.info["refitted_sensor_model"] =
+        "fitted on the advised cycle's last watched execution (--refitted-gate)";
   } catch (const InputError& e) {
-    log(std::string("cycles/zmp-advised: no model of smoothed readings, S smoothed over ") +
-        std::to_string(smoothing_window) + " control cycles: " + e.what());
+    advised.refitted_sensors.reset();
+    advised.refitted_smoothed.clear();
+    advised.info["refitted_sensor_model"] = std::string("none: ") + e.what();
+    log(std::string("cycles/zmp-advised: no refitted sensor model: ") + e.what());
   }
+  // The demonstrations record S over the longest window and the raw readings beside it; tune
+  // chooses the policy's window below.
+  const int smoothing_window = windows.back();
   save_cycle_directory(layout.cycle("zmp-advised"), advised);
   const std::string advised_dir = layout.cycle("zmp-advised").string();
   stage.evaluate_policy("advised", advised, "zmp-advised", "zmp", advised_dir, "");
@@ -219,7 +318,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   DemonstrateSpec demo_spec;
   demo_spec.sessions = options.demonstration_sessions;
   demo_spec.minutes = options.demonstration_minutes;
-  demo_spec.seed = options.seed + 3000;
+  demo_spec.seed = seeds.demonstrations;
   demo_spec.course_m = options.course_m;
   demo_spec.smoothing_window = smoothing_window;
   // The teacher corrects the walk it watched in phase 2: it knows how it looks going well.
@@ -264,32 +363,71 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   log("demos/zmp-joints: " + std::to_string(joint_recording.runs.size()) + " runs, " +
       std::to_string(joint_recording.falls()) + " falls, " +
       std::to_string(joint_recording.demonstrations.size()) + " points");
+  const std::pair<std::uint64_t, std::uint64_t> demo_seeds{
+      seeds.demonstrations,
+      seeds.demonstrations +
+          std::max<std::uint64_t>(std::max(recording.runs.size(), joint_recording.runs.size()), 1) -
+          1};
+  if (seed_ranges_overlap(demo_seeds, seeds.evaluation)) {
+    throw InputError("pipeline: the demonstrations ran on seeds " +
+                     std::to_string(demo_seeds.first) + "-" + std::to_string(demo_seeds.second) +
+                     ", which overlap the evaluation seeds; give --evaluation-seed below " +
+                     std::to_string(seeds.demonstrations) + " or far above");
+  }
 
+  // The policy (whole-cycle selection, the papers' kind) and, for the ablation, the same
+  // demonstrations selected point by point (docs/deviations.md, "Selection of good examples").
   const auto policy_dir = layout.policy("zmp");
-  const TrainOutcome trained =
-      train_policy(demo, demo_dir, advised, layout.cycle("zmp-advised"), kinematics, TrainSpec{},
-                   policy_dir, JointDemoSource{std::move(joint_demo), joint_demo_dir});
-  log("policies/zmp: kept " + std::to_string(trained.selection.kept) + " of " +
-      std::to_string(trained.selection.total) +
-      " demonstration points; the sensor-joint model on the " +
-      std::to_string(trained.sensor_joint_points) + " joint demonstration points");
+  const auto point_policy_dir = layout.policy("zmp-point-selection");
+  const JointDemoSource joints{std::move(joint_demo), joint_demo_dir};
+  const auto train_both = [&](std::optional<int> window) {
+    TrainSpec spec;
+    spec.smoothing_window = window;
+    const TrainOutcome trained = train_policy(demo, demo_dir, advised, layout.cycle("zmp-advised"),
+                                              kinematics, spec, policy_dir, joints);
+    spec.selection.rule = SelectionRule::kPoints;
+    const TrainOutcome points = train_policy(demo, demo_dir, advised, layout.cycle("zmp-advised"),
+                                             kinematics, spec, point_policy_dir, joints);
+    log("policies/zmp: S over " + std::to_string(window.value_or(smoothing_window)) +
+        " control cycles, kept " + std::to_string(trained.selection.cycles_kept) + " of " +
+        std::to_string(trained.selection.cycles) + " cycles (" +
+        std::to_string(trained.selection.kept) + " of " + std::to_string(trained.selection.total) +
+        " points; point by point " + std::to_string(points.selection.kept) +
+        "); the sensor-joint model on the " + std::to_string(trained.sensor_joint_points) +
+        " joint demonstration points");
+  };
+  train_both(std::nullopt);
   const std::string learned = policy_dir.string();
+  // Algorithm 1's smoothing window, chosen on the tuning seeds.
+  std::vector<double> window_values(windows.begin(), windows.end());
+  const PolicyOptions window_choice =
+      stage.tune_policy("zmp-closed-loop-window", "closed-loop", advised, advised_dir, learned,
+                        {{"smoothing_window", window_values}});
+  const int chosen_window = window_choice.smoothing_window.value_or(smoothing_window);
+  if (chosen_window != smoothing_window) train_both(chosen_window);
   stage.evaluate_policy("closed-loop", advised, "zmp-closed-loop", "zmp", advised_dir, "zmp",
                         learned);
-  // Not in the papers: the same policy with its correction changing no faster than the
-  // teacher's corrections typically moved while demonstrating.
+  // An addition: the rate limit at the teacher's median correction speed.
   stage.evaluate_policy("closed-loop-limited", advised, "zmp-closed-loop-limited", "zmp",
                         advised_dir, "zmp", learned);
   stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint", "zmp", advised_dir, "zmp",
                         learned);
-  // The AAMAS paper corrects every `correction interval` timesteps and does not give the value.
-  // 5 was chosen on the default run's evaluation seeds (1001-1010) and checked on 110 others
-  // (docs/teacher.md).
-  PolicyOptions every_fifth;
-  every_fifth.correction_interval = 5;
-  stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint-interval-5", "zmp", advised_dir,
-                        "zmp", learned, every_fifth);
-  stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "");
+  // The AAMAS paper corrects every `correction interval` timesteps and does not give the value:
+  // tune chooses it.
+  const PolicyOptions interval =
+      stage.tune_policy("zmp-sensor-joint-interval", "sensor-joint", advised, advised_dir, learned,
+                        {{"correction_interval", {1, 2, 3, 5, 8, 10}}});
+  stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint-tuned", "zmp", advised_dir,
+                        "zmp", learned, interval);
+  // The AAMAS paper's hand-tuned A and B, tuned: one coordinate pass from the untuned A.
+  const PolicyOptions hand =
+      stage.tune_policy("zmp-hand-tuned", "hand-tuned", advised, advised_dir, "",
+                        {{"a_roll", {0.1, 0.0, 0.05, 0.2}},
+                         {"a_pitch", {0.1, 0.0, 0.05, 0.2}},
+                         {"b_roll_rad", {0.0, -0.01, 0.01}},
+                         {"b_pitch_rad", {0.0, -0.01, 0.01}}},
+                        TuneSearch::kCoordinate, 1);
+  stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "", "", hand);
 
   // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle (at
   // the same fraction of the period, gated on the sine cycle's own sensor model, or on its model
@@ -300,14 +438,20 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   // The AAMAS paper's transfer: its sensor-joint policy, learned on one walk, on the other.
   stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint", "sine", sine_dir, "zmp",
                         learned);
-  stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint-interval-5", "sine", sine_dir,
-                        "zmp", learned, every_fifth);
+  stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint-tuned", "sine", sine_dir, "zmp",
+                        learned, interval);
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;
   summary["seed"] = options.seed;
   summary["quick"] = options.quick;
   summary["uncertainty"] = options.uncertainty;
+  summary["walk_seeds"] = {seeds.walks.first, seeds.walks.second};
+  summary["tuning_seeds"] = {seeds.tuning.first, seeds.tuning.second};
+  summary["evaluation_seeds"] = {seeds.evaluation.first, seeds.evaluation.second};
+  summary["demonstration_seeds"] = {demo_seeds.first, demo_seeds.second};
+  summary["smoothing_window"] = chosen_window;
+  summary["tuned"] = stage.tuned;
   summary["gaitcoach"] = version();
   summary["commit"] = git_commit();
   summary["policies"] = stage.policies;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "controller/uses.hpp"
 #include "robot/observation.hpp"
@@ -32,6 +33,14 @@ struct PipelineOptions {
   int demonstration_sessions = 2;
   int advice_rounds = 6;
   int advice_trials = 5;
+  // The seed ranges (docs/deviations.md, "Seeds"): advice and every tuned choice on
+  // [tuning_seed, tuning_seed + max(tuning_trials, advice_trials) - 1], every reported
+  // evaluation on [evaluation_seed, evaluation_seed + evaluation_trials - 1]; nullopt: seed + 2000
+  // and seed + 1000. An evaluation range that overlaps the walks', the tuning's or the
+  // demonstrations' seeds is refused.
+  std::optional<std::uint64_t> tuning_seed;
+  int tuning_trials = 10;
+  std::optional<std::uint64_t> evaluation_seed;
   std::string uncertainty = "default";            // recorded with the results
   std::string db;                                 // results history; empty: OUT/gaitcoach.db
   std::string run_time = "1970-01-01T00:00:00Z";  // ISO-8601, for the results history only
@@ -41,6 +50,14 @@ struct PipelineOptions {
   std::optional<double> control_dt_s;
   void apply_quick();
 };
+
+// The pipeline's seed ranges, each [first, last]. Throws InputError when the evaluation's
+// overlaps the walks' or the tuning's, or holds the demonstrations' first seed.
+struct PipelineSeeds {
+  std::pair<std::uint64_t, std::uint64_t> walks, tuning, evaluation;
+  std::uint64_t demonstrations = 0;  // the first; a run takes the next
+};
+PipelineSeeds pipeline_seeds(const PipelineOptions& options);
 
 // Runs the pipeline; `log` receives one line per stage. Returns the summary written to
 // OUT/summary.json.

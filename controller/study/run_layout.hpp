@@ -10,7 +10,8 @@ namespace gaitcoach::controller {
 // Every path of a pipeline run folder (docs/pipeline.md), named once: the pipeline writes where
 // these say, and the run report reads from the same places.
 //   summary.json, gaitcoach.db, walks/<engine>/, cycles/<name>/, advice/advice.json,
-//   demos/<name>/, policies/<engine>/, evaluations/<label>/ (evaluation.json, trials/)
+//   demos/<name>/, policies/<engine>/, tuning/<label>/tune.json, evaluations/<label>/
+//   (evaluation.json, trials/)
 struct RunLayout {
   std::filesystem::path root;
 
@@ -25,6 +26,8 @@ struct RunLayout {
   std::filesystem::path policy(const std::string& engine) const {
     return root / "policies" / engine;
   }
+  // What tune chose, and on which trials: tuning/<label>/tune.json.
+  std::filesystem::path tuning(const std::string& label) const { return root / "tuning" / label; }
   std::filesystem::path evaluation(const std::string& label) const {
     return root / evaluation_relative(label);
   }

@@ -49,20 +49,33 @@ TEST(Pipeline, QuickRunGoesThroughEveryPhaseAndEvaluatesEveryPolicy) {
                                        "zmp-closed-loop",
                                        "zmp-closed-loop-limited",
                                        "zmp-sensor-joint",
-                                       "zmp-sensor-joint-interval-5",
+                                       "zmp-sensor-joint-tuned",
                                        "zmp-hand-tuned",
                                        "sine-closed-loop",
                                        "sine-closed-loop-limited",
                                        "sine-sensor-joint",
-                                       "sine-sensor-joint-interval-5"};
+                                       "sine-sensor-joint-tuned"};
   EXPECT_EQ(labels, expected);
-  // The sensor-joint policy also at the AAMAS paper's correction interval of 5 timesteps.
+  // The two seed ranges, apart; every choice made on the tuning seeds.
+  EXPECT_EQ(summary["tuning_seeds"], nlohmann::json({2001, 2002}));
+  EXPECT_EQ(summary["evaluation_seeds"], nlohmann::json({1001, 1003}));
+  for (const char* label :
+       {"zmp-closed-loop-window", "zmp-sensor-joint-interval", "zmp-hand-tuned"}) {
+    ASSERT_TRUE(summary["tuned"].contains(label)) << label;
+    std::ifstream in(dir / "run/tuning" / label / "tune.json");
+    ASSERT_TRUE(in) << label;
+    EXPECT_EQ(nlohmann::json::parse(in)["tuning_seeds"], nlohmann::json({2001, 2002})) << label;
+  }
+  // The sensor-joint policy also at the correction interval tune chose.
   {
-    std::ifstream in(dir / "run/evaluations/zmp-sensor-joint-interval-5/evaluation.json");
+    std::ifstream in(dir / "run/evaluations/zmp-sensor-joint-tuned/evaluation.json");
     ASSERT_TRUE(in);
     const auto e = nlohmann::json::parse(in);
     EXPECT_EQ(e["policy"], "sensor-joint");
-    EXPECT_EQ(e["policy_options"]["correction_interval"], 5) << e["policy_options"].dump();
+    EXPECT_EQ(e["policy_options"]["correction_interval"],
+              summary["tuned"]["zmp-sensor-joint-interval"]["choice"]["correction_interval"])
+        << e["policy_options"].dump();
+    EXPECT_EQ(e["evaluation_seeds"], nlohmann::json({1001, 1003}));
     // The simulation's steps, as evaluate records them, so compare can tell runs apart.
     EXPECT_DOUBLE_EQ(e["physics_dt_s"].get<double>(), 0.001);
     EXPECT_DOUBLE_EQ(e["control_dt_s"].get<double>(), 0.02);

@@ -91,20 +91,19 @@ TEST(CliTrain, SelectsFitsAndWritesAPolicyDirectory) {
   EXPECT_EQ(limited->describe()["max_correction_rate_mm_per_s"], speed);
   // The gate's K can be chosen, for the closed-loop policies only.
   EXPECT_EQ(closed_loop->describe()["K"], 3.0);
-  EXPECT_EQ(make_policy("closed-loop", cycle, base / "policy", {1.5, std::nullopt, std::nullopt})
-                ->describe()["K"],
-            1.5);
-  EXPECT_THROW(
-      make_policy("sensor-joint", cycle, base / "policy", {1.5, std::nullopt, std::nullopt}),
-      InputError);
+  PolicyOptions k;
+  k.gate_K = 1.5;
+  EXPECT_EQ(make_policy("closed-loop", cycle, base / "policy", k)->describe()["K"], 1.5);
+  EXPECT_THROW(make_policy("sensor-joint", cycle, base / "policy", k), InputError);
   // The AAMAS correction interval, for the sensor-joint policy only.
   EXPECT_EQ(make_policy("sensor-joint", cycle, base / "policy")->describe()["correction_interval"],
             1);
-  EXPECT_EQ(make_policy("sensor-joint", cycle, base / "policy", {std::nullopt, std::nullopt, 4})
+  PolicyOptions interval;
+  interval.correction_interval = 4;
+  EXPECT_EQ(make_policy("sensor-joint", cycle, base / "policy", interval)
                 ->describe()["correction_interval"],
             4);
-  EXPECT_THROW(make_policy("closed-loop", cycle, base / "policy", {std::nullopt, std::nullopt, 4}),
-               InputError);
+  EXPECT_THROW(make_policy("closed-loop", cycle, base / "policy", interval), InputError);
   const auto db = (base / "db").string();
   r = testing::run_gaitcoach(
       "evaluate --cycle '" + (base / "cycle").string() + "' --policy closed-loop --policy-dir '" +

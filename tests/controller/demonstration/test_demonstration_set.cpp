@@ -245,10 +245,11 @@ SensorModel unit_model(int T) {
   return m;
 }
 
-TEST(Demonstrations, SelectionKeepsCorrectionsFollowedByRecovery) {
+TEST(Demonstrations, PointSelectionKeepsCorrectionsFollowedByRecovery) {
   const int T = 10;
   const double dt = 0.02;  // horizon 0.5 cycle = 5 timesteps = 0.1 s
   SelectionOptions options;
+  options.rule = SelectionRule::kPoints;  // the point rules, an option since issue 19
   options.horizon_cycles = 0.5;
   options.min_recovery = 0.25;
   options.min_deviation_sigma = 1.0;

@@ -67,16 +67,22 @@ TEST(AnomalyGate, KAndTheChannelsAreConfigurable) {
   EXPECT_THROW(AnomalyGate(SensorModel{}), InputError);
 }
 
-TEST(AnomalyGate, AZeroSigmaIsFlooredSoNoiseDoesNotFire) {
+TEST(AnomalyGate, TheSigmaFloorIsAnOptionWithoutItTheGateFiresOnAnyDeviation) {
   const SensorModel model = synthetic_sensor_model(4, 0.0);
-  const AnomalyGate gate(model);  // floor 0.02: band mu +- 0.06
+  // The paper's gate: no floor, a zero sigma is a band of zero width.
+  const AnomalyGate papers(model);
   auto s = model.mean[1];
+  EXPECT_FALSE(papers.anomalous(1, s));
+  s[kAccX] += 1e-9;
+  EXPECT_TRUE(papers.anomalous(1, s));
+  // With the floor at the accelerometer's noise: band mu +- 0.06.
+  const AnomalyGate gate(model, 3.0, {kAccX, kAccY}, AnomalyGate::kAccelerometerNoiseSigma);
   s[kAccX] += 0.05;
   EXPECT_FALSE(gate.anomalous(1, s));
   s[kAccX] += 0.02;
   EXPECT_TRUE(gate.anomalous(1, s));
   const auto band = gate.band(1, kAccY);
-  EXPECT_DOUBLE_EQ(band[1] - band[0], 6 * AnomalyGate::kDefaultSigmaFloor);
+  EXPECT_DOUBLE_EQ(band[1] - band[0], 6 * AnomalyGate::kAccelerometerNoiseSigma);
 }
 
 // ---- FK / IK of Algorithm 1 ----
@@ -234,7 +240,9 @@ TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {
   const WalkCycle wc = synthetic_walk_cycle(T);
   const SensorModel model = synthetic_sensor_model(T, 0.01);  // fires on everything below
   const auto stub = std::make_shared<StubCorrection>();
-  const ClosedLoopPolicy policy(wc, model, stub, test_options(3));
+  ClosedLoopOptions options = test_options(3);
+  options.correction_start = true;  // so that every correction's S holds three cycle readings
+  const ClosedLoopPolicy policy(wc, model, stub, options);
   auto controller = policy.start_closed_loop(wc.timestep_s);
   std::vector<std::array<double, 2>> readings;
   int playing = 0;
@@ -280,23 +288,30 @@ struct FarOffLoop {
   int k = 0;
 };
 
-TEST(ClosedLoop, NothingIsCorrectedWhileComingFromStanding) {
+TEST(ClosedLoop, NothingIsCorrectedWhileBlendingInFromStanding) {
   ClosedLoopOptions o = test_options(1);
   o.player.ramp_cycles = 2.0;  // 20 cycles of growing swing after the 5 of blending
+  // The paper's loop: from the first cycle position after the blend, while the swing grows.
+  FarOffLoop papers(o);
+  EXPECT_EQ(papers.run_to(5), 0u);
+  EXPECT_EQ(papers.run_to(6), 1u);
+  // CorrectionStart: not until the swing is full.
+  o.correction_start = true;
   FarOffLoop loop(o);
   EXPECT_EQ(loop.run_to(24), 0u);
   EXPECT_GE(loop.run_to(36), 10u);
 }
 
-TEST(ClosedLoop, NothingIsCorrectedUntilTheRunningMeanHoldsOnlyTheFullCycle) {
+TEST(ClosedLoop, CorrectionStartWaitsUntilTheRunningMeanHoldsOnlyTheFullCycle) {
   ClosedLoopOptions o = test_options(8);  // 5 cycles of blending, no ramp, S over 8
+  o.correction_start = true;
   FarOffLoop loop(o);
   // Blending (5) and the first 7 cycles at full swing: S still holds a blending reading.
   EXPECT_EQ(loop.run_to(12), 0u);
   EXPECT_EQ(loop.controller->corrected_cycles(), std::optional<long>(0));
   EXPECT_EQ(loop.run_to(13), 1u);
-  // correct_during_ramp: from the first cycle position on.
-  o.correct_during_ramp = true;
+  // Without it (the paper's): from the first cycle position on.
+  o.correction_start = false;
   FarOffLoop eager(o);
   EXPECT_EQ(eager.run_to(6), 1u);
 }

@@ -142,12 +142,24 @@ TEST(SensorJoint, PolicyAddsTheLevelMeansEveryCorrectionInterval) {
   EXPECT_THROW(SensorJointPolicy(wc, SensorJointModel{}, no_ramp(0)), InputError);
 }
 
-TEST(HandTuned, CorrectionsAreAXPlusBOnTheTorsoAngles) {
+TEST(HandTuned, CorrectionsAreAXPlusBOnTheTorsoAnglesToBothHipsRollAndPitch) {
   HandTunedGains g;
   g.hip_roll = {0.5, 0.01};
   g.ankle_roll = {-0.2, 0.0};
   g.hip_pitch = {0.3, -0.02};
   g.ankle_pitch = {0.1, 0.005};
+  // The AAMAS paper's loop: the hips' roll and pitch on both sides, nothing else.
+  const JointArray<double> hips = hand_tuned_corrections(g, {0.1, -0.2});
+  for (Joint j : {LHipRoll, RHipRoll}) EXPECT_DOUBLE_EQ(hips[j], 0.5 * 0.1 + 0.01);
+  for (Joint j : {LHipPitch, RHipPitch}) EXPECT_DOUBLE_EQ(hips[j], 0.3 * -0.2 - 0.02);
+  for (std::size_t j = 0; j < hips.size(); ++j) {
+    const Joint joint = static_cast<Joint>(j);
+    if (joint == LHipRoll || joint == RHipRoll || joint == LHipPitch || joint == RHipPitch)
+      continue;
+    EXPECT_EQ(hips[j], 0.0) << joint_name(joint);
+  }
+  // The eight-joint option adds the ankles.
+  g.eight_joints = true;
   const JointArray<double> C = hand_tuned_corrections(g, {0.1, -0.2});
   EXPECT_DOUBLE_EQ(C[LHipRoll], 0.5 * 0.1 + 0.01);
   EXPECT_DOUBLE_EQ(C[RHipRoll], 0.5 * 0.1 + 0.01);
@@ -172,7 +184,7 @@ TEST(HandTuned, CentredGainsGiveNoCorrectionAtTheMeanTorsoAngles) {
   }
   const JointArray<double> C = hand_tuned_corrections(g, {roll, pitch});
   for (double c : C) EXPECT_NEAR(c, 0.0, 1e-15);
-  EXPECT_GT(g.ankle_pitch.a, 0.0) << "positive A pushes a forward lean back";
+  EXPECT_GT(g.hip_pitch.a, 0.0) << "positive A pushes a forward lean back";
 }
 
 TEST(HandTuned, PolicyAddsTheCorrectionsToTheCycle) {
