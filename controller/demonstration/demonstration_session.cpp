@@ -57,15 +57,23 @@ class TeachingController : public CycleController {
 
   JointCommand step(const SensorFrame& frame) override {
     // S as Algorithm 1 smooths it when the policy runs: the same smoother, the same numbers.
-    const auto& mean = smoother_.add(sensor_channels(frame));
+    const auto reading = sensor_channels(frame);
+    const auto& mean = smoother_.add(reading);
     smoothed_ = {mean[kAccX], mean[kAccY]};
     JointArray<double> q = player_.next(frame);
     correction_ = teacher_.correct(*sight_.seen, sight_.time_s);
     request_ = teacher_.request();
     if (request_ == teacher::TeacherRequest::kNone && player_.position() >= 0) {
       q = apply_(q, correction_);
-      out_.push_back({player_.position(), smoothed_, correction_, run_.session, run_.run,
-                      sight_.time_s, kNoFall});
+      Point d;
+      d.t = player_.position();
+      d.sensors = smoothed_;
+      d.raw = {reading[kAccX], reading[kAccY]};
+      d.correction = correction_;
+      d.session = run_.session;
+      d.run = run_.run;
+      d.time_s = sight_.time_s;
+      out_.push_back(d);
     }
     return full_stiffness(q);
   }
