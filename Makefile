@@ -52,7 +52,7 @@ SANITIZER_ENV = \
   LSAN_OPTIONS=report_objects=1:suppressions=$(CURDIR)/tests/sanitizers/lsan.supp
 
 sanitize: deps
-	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DGAITCOACH_SANITIZE=ON \
+	cmake -S . -B $(SANITIZE_DIR) $(call GENERATOR,$(SANITIZE_DIR)) -DCMAKE_BUILD_TYPE=Debug -DGAITCOACH_SANITIZE=ON \
 	  -DGAITCOACH_BENCHMARKS=OFF
 	$(SANITIZER_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) \
@@ -69,7 +69,7 @@ bench: build
 FUZZ_TARGETS ?= lola_decoder_fuzz urdf_fuzz uncertainty_fuzz cycle_dir_fuzz demo_dir_fuzz \
   policy_dir_fuzz scenario_fuzz baseline_fuzz
 fuzz: deps
-	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAITCOACH_FUZZ=ON
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) $(call GENERATOR,$(FUZZ_DIR)) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAITCOACH_FUZZ=ON
 	cmake --build $(FUZZ_DIR) --target $(FUZZ_TARGETS) -j $(JOBS)
 	set -e; export LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp; \
 	for t in $(FUZZ_TARGETS); do \
