@@ -13,7 +13,9 @@
 #include <stdexcept>
 
 #include "robot/error.hpp"
+#include "robot/io/fnv1a.hpp"
 #include "sim/articulation.hpp"
+#include "sim/engine_neutral.hpp"
 #include "sim/floor.hpp"
 #include "sim/mass_error.hpp"
 #include "sim/push_schedule.hpp"
@@ -30,7 +32,6 @@ namespace gaitcoach::sim {
 namespace {
 
 constexpr double kGravity = 9.81;
-constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
 // As Floor's: the flat floor outside the uneven area lies this far below its lowest point.
 constexpr double kOuterFloorDropM = 0.01;
 const char* const kModelFile = "gaitcoach_nao.xml";
@@ -71,8 +72,7 @@ Eigen::Isometry3d body_pose(const mjData* d, int id) {
 
 }  // namespace
 
-struct MujocoRobot::Impl {
-  SimConfig config;
+struct MujocoRobot::Impl : EngineNeutralNao {
   // The bodies as Bullet has them (the armature in each child's inertia), for the frames and
   // the servo gains; and the same bodies without the armature, for MuJoCo's inertias, which
   // take the armature on the joint instead (a rigid body's inertia must satisfy A + B >= C, and
@@ -80,47 +80,16 @@ struct MujocoRobot::Impl {
   Articulation art;
   Articulation bare;
   JointArray<double> armature{};
-  std::array<FootGeometry, 2> feet;
   std::unique_ptr<Floor> floor;  // the same heights and patches as Bullet's, from the same seed
   std::string xml;
   mjModel* m = nullptr;
   mjData* d = nullptr;
-
-  ServoError servo_error;
-  std::unique_ptr<PushSchedule> pushes;
-  double noise_factor = 0.0;
 
   // MuJoCo ids per articulation body; qpos and dof addresses per Nao joint (-1: not simulated).
   std::vector<int> body_id;
   JointArray<int> qpos_of_joint{};
   JointArray<int> dof_of_joint{};
   std::vector<int> floor_geoms;
-  JointArray<ServoParams> servo{};
-  JointArray<DriveState> drive{};
-  JointArray<double> last_torque{};
-  JointCommand active{};
-  std::vector<JointCommand> pending;
-  JointCommand last_written{};
-
-  std::mt19937_64 noise_rng;
-  std::array<double, 3> accel_bias{};
-  std::array<double, 3> gyro_bias{};
-  std::array<double, 2> angle_bias{};
-  Eigen::Vector3d imu_in_torso{-0.008, 0.00606, 0.027};
-  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
-  std::array<double, kFsrCount> fsr_accumulated_n{};
-  int fsr_samples = 0;
-  std::array<bool, 2> foot_contact{};
-  std::array<double, 2> contact_force_sum_n{};
-  std::array<Eigen::Vector2d, 2> contact_moment_sum{};
-  std::array<int, 2> contact_points{};
-
-  int torso_body = 0;
-  Eigen::Isometry3d torso_in_body = Eigen::Isometry3d::Identity();
-  double time_s = 0.0;
-  long steps = 0;
-  bool started = false;
-  double total_mass = 0.0;
 
   Impl(const RobotModel& model, const SimConfig& cfg);
   ~Impl();
@@ -136,31 +105,22 @@ struct MujocoRobot::Impl {
   Eigen::Isometry3d body_world(int b) const {
     return body_pose(d, body_id[static_cast<std::size_t>(b)]);
   }
+  std::array<Eigen::Isometry3d, 2> foot_bodies_world() const {
+    return {body_world(feet[0].body), body_world(feet[1].body)};
+  }
   double joint_position(Joint j) const {
     if (j == LHand || j == RHand) return last_written.position_rad[j];
     return qpos_of_joint[j] < 0 ? 0.0 : d->qpos[qpos_of_joint[j]];
   }
-  double noise(double sigma) {
-    if (noise_factor <= 0 || sigma <= 0) return 0.0;
-    return std::normal_distribution<double>(0.0, noise_factor * sigma)(noise_rng);
+  JointArray<double> joint_positions() const {
+    JointArray<double> q{};
+    for (const auto& info : joint_table()) q[info.joint] = joint_position(info.joint);
+    return q;
   }
 };
 
-MujocoRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg)
-    : config(cfg), noise_rng(source_stream(cfg.seed, "sensor_noise")) {
-  if (!(config.physics_dt_s > 0) || !(config.control_dt_s >= config.physics_dt_s)) {
-    throw InputError("simulation: need 0 < physics_dt_s <= control_dt_s");
-  }
-  const double ratio = config.control_dt_s / config.physics_dt_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
-    throw InputError("simulation: the control period must be a whole number of physics steps");
-  }
-  validate_uncertainty(config.uncertainty, "simulation");
+MujocoRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg) : EngineNeutralNao(cfg) {
   const UncertaintyConfig& u = config.uncertainty;
-  noise_factor = config.noise.enabled ? u.factor(u.sensor_noise) : 0.0;
-  auto servo_rng = source_stream(config.seed, "servo");
-  servo_error = draw_servo_error(u.servo, u.factor(u.servo), servo_rng);
-
   armature = servo_armature(config.servo);
   {
     auto mass_rng = source_stream(config.seed, "mass");
@@ -194,20 +154,6 @@ MujocoRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg)
   if (model.find_link("ImuTorsoAccelerometer_frame")) {
     imu_in_torso = model.link_pose("ImuTorsoAccelerometer_frame").translation() -
                    model.link_pose("torso").translation();
-  }
-
-  // The per-trial bias: drawn once, from its own stream, whether or not the noise is on.
-  auto bias_rng = source_stream(config.seed, "sensor_bias");
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  for (std::size_t k = 0; k < 3; ++k) {
-    accel_bias[k] = noise_factor * config.noise.accelerometer_bias_sigma_mps2 * gauss(bias_rng);
-    gyro_bias[k] = noise_factor * config.noise.gyroscope_bias_sigma_radps * gauss(bias_rng);
-  }
-  for (double& b : angle_bias)
-    b = noise_factor * config.noise.angle_bias_sigma_rad * gauss(bias_rng);
-  if (u.factor(u.pushes) > 0 && u.pushes.force_n > 0) {
-    pushes = std::make_unique<PushSchedule>(u.pushes, u.factor(u.pushes),
-                                            source_stream(config.seed, "pushes"));
   }
 }
 
@@ -458,8 +404,7 @@ void MujocoRobot::Impl::physics_step() {
 // After a step, the contacts, their forces and the bodies' poses all belong to the state the
 // step started from: the FSRs read them together.
 void MujocoRobot::Impl::accumulate_fsr() {
-  foot_contact = {false, false};
-  contact_points = {0, 0};
+  begin_step_contacts();
   std::array<Eigen::Isometry3d, 2> world_to_ankle;
   for (std::size_t f = 0; f < 2; ++f) {
     world_to_ankle[f] = (body_world(feet[f].body) * feet[f].ankle_in_body).inverse();
@@ -478,31 +423,18 @@ void MujocoRobot::Impl::accumulate_fsr() {
       mj_contactForce(m, d, i, force);
       const double force_n = force[0];
       if (force_n <= 0) continue;
-      foot_contact[f] = true;
-      ++contact_points[f];
       const Eigen::Vector3d p(c.pos[0], c.pos[1], c.pos[2]);
-      contact_force_sum_n[f] += force_n;
-      contact_moment_sum[f] += force_n * p.head<2>();
-      const auto share = fsr_shares(feet[f], world_to_ankle[f] * p);
-      for (std::size_t k = 0; k < 4; ++k) fsr_accumulated_n[4 * f + k] += force_n * share[k];
+      add_contact(f, force_n, p, world_to_ankle[f] * p);
     }
   }
-  ++fsr_samples;
+  end_step_contacts();
 }
 
 void MujocoRobot::Impl::step_cycle() {
-  const int latency = std::max(0, config.servo.latency_cycles);
-  while (static_cast<int>(pending.size()) > latency) {
-    active = pending.front();
-    pending.erase(pending.begin());
-  }
-  const int substeps = static_cast<int>(std::lround(config.control_dt_s / config.physics_dt_s));
-  fsr_accumulated_n.fill(0.0);
-  fsr_samples = 0;
-  contact_force_sum_n = {0.0, 0.0};
-  contact_moment_sum = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  begin_cycle();
   const int base = body_id[0];
-  for (int s = 0; s < substeps; ++s) {
+  const int n = substeps();
+  for (int s = 0; s < n; ++s) {
     apply_servo_torques();
     if (pushes) {
       // xfrc_applied acts at the body's centre of mass, as Bullet's base force does.
@@ -524,45 +456,15 @@ void MujocoRobot::Impl::step_cycle() {
 }
 
 SensorFrame MujocoRobot::Impl::sense() {
-  SensorFrame f;
-  f.time_s = time_s;
-  const unsigned bits = static_cast<unsigned>(std::clamp(config.noise.encoder_bits, 1, 30));
-  const double quantum = 2.0 * M_PI / static_cast<double>(1u << bits);
-  for (const auto& info : joint_table()) {
-    const double q = joint_position(info.joint) + servo_error.encoder_offset_rad[info.joint];
-    f.joint_position_rad[info.joint] = noise_factor > 0 ? std::round(q / quantum) * quantum : q;
-  }
   const Eigen::Isometry3d base = body_world(0);
   const Eigen::Isometry3d torso = body_world(torso_body) * torso_in_body;
-  const Eigen::Matrix3d r = torso.linear();
   // The free joint's velocity: the body origin's, in the world, and the angular velocity in the
   // body's own frame.
   const Eigen::Vector3d omega = base.linear() * Eigen::Vector3d(d->qvel[3], d->qvel[4], d->qvel[5]);
   const Eigen::Vector3d v_origin(d->qvel[0], d->qvel[1], d->qvel[2]);
-  const Eigen::Vector3d imu_world = torso * imu_in_torso;
-  const Eigen::Vector3d imu_velocity = v_origin + omega.cross(imu_world - base.translation());
-  Eigen::Vector3d specific_force = Eigen::Vector3d(0, 0, kGravity);
-  if (started) {
-    specific_force += (imu_velocity - previous_imu_velocity) / config.control_dt_s;
-  }
-  previous_imu_velocity = imu_velocity;
-  const Eigen::Vector3d acc = r.transpose() * specific_force;
-  const Eigen::Vector3d gyro = r.transpose() * omega;
-  const auto& n = config.noise;
-  for (int k = 0; k < 3; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    f.accelerometer_mps2[kk] = acc[k] + accel_bias[kk] + noise(n.accelerometer_sigma_mps2);
-    f.gyroscope_radps[kk] = gyro[k] + gyro_bias[kk] + noise(n.gyroscope_sigma_radps);
-  }
-  f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + angle_bias[0] + noise(n.angle_sigma_rad);
-  f.torso_angle_rad[1] =
-      std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + angle_bias[1] + noise(n.angle_sigma_rad);
-  for (std::size_t k = 0; k < kFsrCount; ++k) {
-    const double mean_n = fsr_samples > 0 ? fsr_accumulated_n[k] / fsr_samples : 0.0;
-    f.fsr_kg[k] = std::clamp(mean_n / kGravity + noise(n.fsr_sigma_kg), 0.0, kFsrSaturationKg);
-  }
-  f.battery_charge = 1.0;
-  return f;
+  const Eigen::Vector3d imu_velocity =
+      v_origin + omega.cross(imu_world(torso) - base.translation());
+  return EngineNeutralNao::sense(joint_positions(), torso, omega, imu_velocity);
 }
 
 MujocoRobot::MujocoRobot(const RobotModel& model, const SimConfig& config)
@@ -575,38 +477,23 @@ MujocoRobot::~MujocoRobot() = default;
 void MujocoRobot::reset_posture(const JointArray<double>& posture_rad) {
   Impl& s = *impl_;
   mj_resetData(s.m, s.d);
+  const JointArray<double> q = s.rest_at(posture_rad);
   for (const auto& info : joint_table()) {
-    const Joint j = info.joint;
-    const double q = std::clamp(j == RHipYawPitch ? posture_rad[LHipYawPitch] : posture_rad[j],
-                                info.lower_rad, info.upper_rad);
-    s.active.position_rad[j] = q;
-    s.active.stiffness[j] = 1.0;
-    s.drive[j] = DriveState{q, 0.0, 0};
-    if (s.qpos_of_joint[j] >= 0) s.d->qpos[s.qpos_of_joint[j]] = q;
+    if (s.qpos_of_joint[info.joint] >= 0) s.d->qpos[s.qpos_of_joint[info.joint]] = q[info.joint];
   }
-  s.last_written = s.active;
-  s.pending.clear();
   // As SimRobot: the sole with the least room touches the floor, torso upright above the
   // origin. The free joint's position is the base body's origin.
   const int qb = s.m->jnt_qposadr[0];
   for (int k = 0; k < 7; ++k) s.d->qpos[qb + k] = k == 3 ? 1.0 : 0.0;
   mj_kinematics(s.m, s.d);
   const Eigen::Vector3d torso0 = (s.body_world(s.torso_body) * s.torso_in_body).translation();
-  double lift_m = -1e9;
-  for (std::size_t f = 0; f < 2; ++f) {
-    const Eigen::Vector3d sole =
-        (s.body_world(s.feet[f].body) * s.feet[f].sole_in_body).translation();
-    const double x = sole.x() - torso0.x();
-    const double y = sole.y() - torso0.y();
-    const double floor_m = s.floor->highest_m(x - 0.06, x + 0.12, y - 0.06, y + 0.06);
-    lift_m = std::max(lift_m, floor_m - sole.z());
-  }
+  const auto soles = s.sole_poses_world(s.foot_bodies_world());
+  const double lift_m = EngineNeutralNao::lift_onto(
+      *s.floor, torso0, {soles[0].translation(), soles[1].translation()});
   s.d->qpos[qb + 0] = -torso0.x();
   s.d->qpos[qb + 1] = -torso0.y();
   s.d->qpos[qb + 2] = lift_m + 1e-4;
   mj_forward(s.m, s.d);
-  s.previous_imu_velocity.setZero();
-  s.started = false;
 }
 
 SensorFrame MujocoRobot::read() {
@@ -618,12 +505,7 @@ SensorFrame MujocoRobot::read() {
 }
 
 void MujocoRobot::write(const JointCommand& command) {
-  Impl& s = *impl_;
-  JointCommand c = command;
-  c.position_rad[RHipYawPitch] = c.position_rad[LHipYawPitch];
-  c.stiffness[RHipYawPitch] = c.stiffness[LHipYawPitch];
-  s.last_written = c;
-  s.pending.push_back(c);
+  impl_->queue(command);
 }
 
 double MujocoRobot::cycle_s() const {
@@ -632,36 +514,20 @@ double MujocoRobot::cycle_s() const {
 
 GroundTruth MujocoRobot::ground_truth() const {
   const Impl& s = *impl_;
-  GroundTruth g;
-  g.time_s = s.time_s;
   const Eigen::Isometry3d base = s.body_world(0);
   const Eigen::Isometry3d torso = s.body_world(s.torso_body) * s.torso_in_body;
-  g.torso_position_m = torso.translation();
-  g.torso_orientation = Eigen::Quaterniond(torso.linear());
+  GroundTruth g = s.ground_truth(torso, s.foot_bodies_world(), s.joint_positions());
   const Eigen::Vector3d omega =
       base.linear() * Eigen::Vector3d(s.d->qvel[3], s.d->qvel[4], s.d->qvel[5]);
   g.torso_velocity_mps = Eigen::Vector3d(s.d->qvel[0], s.d->qvel[1], s.d->qvel[2]) +
                          omega.cross(torso.translation() - base.translation());
   g.torso_angular_velocity_radps = omega;
-  const auto soles = sole_poses_world();
-  g.left_sole_m = soles[0].translation();
-  g.right_sole_m = soles[1].translation();
-  g.left_contact = s.foot_contact[0];
-  g.right_contact = s.foot_contact[1];
-  set_torso_attitude(g, torso, s.config.fall_tilt_rad, s.config.fall_height_m);
-  for (const auto& info : joint_table())
-    g.joint_position_rad[info.joint] = s.joint_position(info.joint);
   return g;
 }
 
 std::vector<BodyPose> MujocoRobot::body_poses() const {
   const Impl& s = *impl_;
-  std::vector<BodyPose> out;
-  for (std::size_t b = 0; b < s.art.bodies.size(); ++b) {
-    const Eigen::Isometry3d world = s.body_world(static_cast<int>(b));
-    for (const auto& [name, pose] : s.art.bodies[b].links) out.push_back({name, world * pose});
-  }
-  return out;
+  return link_poses(s.art, [&s](int b) { return s.body_world(b); });
 }
 
 double MujocoRobot::total_mass_kg() const {
@@ -669,33 +535,15 @@ double MujocoRobot::total_mass_kg() const {
 }
 
 std::array<FootContact, 2> MujocoRobot::foot_contacts() const {
-  const Impl& s = *impl_;
-  const int substeps = static_cast<int>(std::lround(s.config.control_dt_s / s.config.physics_dt_s));
-  std::array<FootContact, 2> out;
-  for (std::size_t f = 0; f < 2; ++f) {
-    out[f].points = s.contact_points[f];
-    out[f].force_n = s.contact_force_sum_n[f] / substeps;
-    if (s.contact_force_sum_n[f] > 0) {
-      out[f].cop_world_m = s.contact_moment_sum[f] / s.contact_force_sum_n[f];
-    }
-  }
-  return out;
+  return impl_->foot_contacts();
 }
 
 std::array<Eigen::Vector3d, kFsrCount> MujocoRobot::fsr_world_m() const {
-  const Impl& s = *impl_;
-  std::array<Eigen::Vector3d, kFsrCount> out;
-  for (std::size_t f = 0; f < 2; ++f) {
-    const Eigen::Isometry3d ankle = s.body_world(s.feet[f].body) * s.feet[f].ankle_in_body;
-    for (std::size_t k = 0; k < 4; ++k) out[4 * f + k] = ankle * s.feet[f].fsr_in_ankle[k];
-  }
-  return out;
+  return impl_->fsr_world_m(impl_->foot_bodies_world());
 }
 
 std::array<Eigen::Isometry3d, 2> MujocoRobot::sole_poses_world() const {
-  const Impl& s = *impl_;
-  return {s.body_world(s.feet[0].body) * s.feet[0].sole_in_body,
-          s.body_world(s.feet[1].body) * s.feet[1].sole_in_body};
+  return impl_->sole_poses_world(impl_->foot_bodies_world());
 }
 
 Eigen::Vector3d MujocoRobot::com_world_m() const {
@@ -714,18 +562,10 @@ long MujocoRobot::physics_steps() const {
 
 std::uint64_t MujocoRobot::state_hash() const {
   const Impl& s = *impl_;
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    for (int k = 0; k < 8; ++k) {
-      h ^= (bits >> (8 * k)) & 0xffu;
-      h *= 1099511628211ull;
-    }
-  };
-  for (int k = 0; k < s.m->nq; ++k) mix(s.d->qpos[k]);
-  for (int k = 0; k < s.m->nv; ++k) mix(s.d->qvel[k]);
-  return h;
+  Fnv1a h;
+  for (int k = 0; k < s.m->nq; ++k) h.add(s.d->qpos[k]);
+  for (int k = 0; k < s.m->nv; ++k) h.add(s.d->qvel[k]);
+  return h.value();
 }
 
 double MujocoRobot::floor_height_m(double x_m, double y_m) const {

@@ -23,6 +23,7 @@
 #include "robot/error.hpp"
 #include "robot/io/fnv1a.hpp"
 #include "sim/articulation.hpp"
+#include "sim/engine_neutral.hpp"
 #include "sim/floor.hpp"
 #include "sim/mass_error.hpp"
 #include "sim/push_schedule.hpp"
@@ -38,7 +39,6 @@ namespace gaitcoach::sim {
 namespace {
 
 constexpr double kGravity = 9.81;
-constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
 
 btVector3 bt(const Eigen::Vector3d& v) {
   return btVector3(v.x(), v.y(), v.z());
@@ -93,10 +93,8 @@ class FloorFrictionWorld : public btMultiBodyDynamicsWorld {
 
 }  // namespace
 
-struct SimRobot::Impl {
-  SimConfig config;
+struct SimRobot::Impl : EngineNeutralNao {
   Articulation art;
-  std::string fsr_foot_link[2] = {"l_ankle", "r_ankle"};
 
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
@@ -109,51 +107,8 @@ struct SimRobot::Impl {
   std::unique_ptr<Floor> floor;
   std::unique_ptr<btMultiBody> body;
 
-  // This trial's draws of the uncertainty model.
-  ServoError servo_error;
-  std::unique_ptr<PushSchedule> pushes;
-  double noise_factor = 0.0;  // sensor noise sigmas x this (0: noise off)
-
-  // Bullet link index per Nao joint (-1: not simulated), and servo parameters.
+  // Bullet link index per Nao joint (-1: not simulated).
   JointArray<int> link_of_joint{};
-  JointArray<ServoParams> servo{};
-  JointArray<DriveState> drive{};
-  JointArray<double> last_torque{};  // what the servo law gave each joint at the last step
-  JointCommand active{};
-  std::vector<JointCommand> pending;
-  JointCommand last_written{};
-
-  // Sensors.
-  std::mt19937_64 noise_rng;
-  std::array<double, 3> accel_bias{};
-  std::array<double, 3> gyro_bias{};
-  std::array<double, 2> angle_bias{};
-  Eigen::Vector3d imu_in_torso{-0.008, 0.00606, 0.027};
-  Eigen::Vector3d previous_imu_velocity = Eigen::Vector3d::Zero();
-  std::array<double, kFsrCount> fsr_accumulated_n{};
-  int fsr_samples = 0;
-  // FSR rectangle per foot in its ankle frame: x rear, x front, y right, y left.
-  std::array<std::array<double, 4>, 2> fsr_rect{};
-  // Each FSR's position in its foot's ankle frame (on the sole plane), LoLA's order.
-  std::array<Eigen::Vector3d, kFsrCount> fsr_in_ankle{};
-  std::array<bool, 2> foot_contact{};
-  // Per foot over the last control cycle: the floor's force summed over the physics steps and
-  // its moment about the world origin's vertical (for the centre of pressure), and the points
-  // that pressed at the last physics step.
-  std::array<double, 2> contact_force_sum_n{};
-  std::array<Eigen::Vector2d, 2> contact_moment_sum{};
-  std::array<int, 2> contact_points{};
-
-  int foot_body[2] = {-1, -1};
-  int torso_body = 0;
-  Eigen::Isometry3d torso_in_body = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d ankle_in_body[2];
-  Eigen::Isometry3d sole_in_body[2];
-
-  double time_s = 0.0;
-  long steps = 0;
-  bool started = false;
-  double total_mass = 0.0;
 
   Impl(const RobotModel& model, const SimConfig& cfg);
   ~Impl();
@@ -168,41 +123,15 @@ struct SimRobot::Impl {
   void step_cycle();
   SensorFrame sense();
   Eigen::Isometry3d body_world(int b) const;  // body frame (not COM) in the world
-  double joint_position(Joint j) const;
-  double noise(double sigma) {
-    if (noise_factor <= 0 || sigma <= 0) return 0.0;
-    return std::normal_distribution<double>(0.0, noise_factor * sigma)(noise_rng);
+  std::array<Eigen::Isometry3d, 2> foot_bodies_world() const {
+    return {body_world(feet[0].body), body_world(feet[1].body)};
   }
+  double joint_position(Joint j) const;
+  JointArray<double> joint_positions() const;
 };
 
-SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg)
-    : config(cfg), noise_rng(source_stream(cfg.seed, "sensor_noise")) {
-  if (!(config.physics_dt_s > 0) || !(config.control_dt_s >= config.physics_dt_s)) {
-    throw InputError("simulation: need 0 < physics_dt_s <= control_dt_s");
-  }
-  const double ratio = config.control_dt_s / config.physics_dt_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
-    throw InputError("simulation: the control period must be a whole number of physics steps");
-  }
-  validate_uncertainty(config.uncertainty, "simulation");
-  const UncertaintyConfig& u = config.uncertainty;
-  noise_factor = config.noise.enabled ? u.factor(u.sensor_noise) : 0.0;
-  auto servo_rng = source_stream(config.seed, "servo");
-  servo_error = draw_servo_error(u.servo, u.factor(u.servo), servo_rng);
+SimRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg) : EngineNeutralNao(cfg) {
   build(model);
-  // The per-trial bias: drawn once, from its own stream, whether or not the noise is on.
-  auto bias_rng = source_stream(config.seed, "sensor_bias");
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  for (std::size_t k = 0; k < 3; ++k) {
-    accel_bias[k] = noise_factor * config.noise.accelerometer_bias_sigma_mps2 * gauss(bias_rng);
-    gyro_bias[k] = noise_factor * config.noise.gyroscope_bias_sigma_radps * gauss(bias_rng);
-  }
-  for (double& b : angle_bias)
-    b = noise_factor * config.noise.angle_bias_sigma_rad * gauss(bias_rng);
-  if (u.factor(u.pushes) > 0 && u.pushes.force_n > 0) {
-    pushes = std::make_unique<PushSchedule>(u.pushes, u.factor(u.pushes),
-                                            source_stream(config.seed, "pushes"));
-  }
 }
 
 // Bullet's worlds do not own what is added to them, and their destructor still touches it.
@@ -290,8 +219,8 @@ void SimRobot::Impl::build(const RobotModel& model) {
   for (std::size_t bi = 0; bi < art.bodies.size(); ++bi) {
     const SimBody& b = art.bodies[bi];
     if (b.shapes.empty()) continue;
-    const int foot = static_cast<int>(bi) == foot_body[0]   ? 0
-                     : static_cast<int>(bi) == foot_body[1] ? 1
+    const int foot = static_cast<int>(bi) == feet[0].body   ? 0
+                     : static_cast<int>(bi) == feet[1].body ? 1
                                                             : -1;
     const std::vector<CollisionShape> body_shapes =
         foot >= 0 ? foot_shapes(foot, b.shapes) : b.shapes;
@@ -387,26 +316,13 @@ void SimRobot::Impl::build(const RobotModel& model) {
 }
 
 void SimRobot::Impl::locate_feet(const RobotModel& model) {
-  for (int f = 0; f < 2; ++f) {
-    const FootGeometry g = locate_foot(art, model, f);
-    foot_body[f] = g.body;
-    ankle_in_body[f] = g.ankle_in_body;
-    sole_in_body[f] = g.sole_in_body;
-    fsr_rect[static_cast<std::size_t>(f)] = g.fsr_rect;
-    const std::size_t o = static_cast<std::size_t>(4 * f);
-    for (std::size_t k = 0; k < 4; ++k) fsr_in_ankle[o + k] = g.fsr_in_ankle[k];
-  }
+  for (int f = 0; f < 2; ++f) feet[static_cast<std::size_t>(f)] = locate_foot(art, model, f);
 }
 
 // A foot's collision shapes in its body frame (sole_geometry.hpp).
 std::vector<CollisionShape> SimRobot::Impl::foot_shapes(
     int foot, const std::vector<CollisionShape>& shapes) const {
-  FootGeometry g;
-  g.body = foot_body[foot];
-  g.ankle_in_body = ankle_in_body[foot];
-  g.sole_in_body = sole_in_body[foot];
-  g.fsr_rect = fsr_rect[static_cast<std::size_t>(foot)];
-  return sole_shapes(config.sole, g, shapes);
+  return sole_shapes(config.sole, feet[static_cast<std::size_t>(foot)], shapes);
 }
 
 Eigen::Isometry3d SimRobot::Impl::body_world(int b) const {
@@ -428,6 +344,12 @@ double SimRobot::Impl::joint_position(Joint j) const {
   return body->getJointPos(link);
 }
 
+JointArray<double> SimRobot::Impl::joint_positions() const {
+  JointArray<double> q{};
+  for (const auto& info : joint_table()) q[info.joint] = joint_position(info.joint);
+  return q;
+}
+
 void SimRobot::Impl::apply_servo_torques() {
   const double dt = config.physics_dt_s;
   for (const auto& info : joint_table()) {
@@ -445,8 +367,7 @@ void SimRobot::Impl::apply_servo_torques() {
 }
 
 void SimRobot::Impl::accumulate_fsr() {
-  foot_contact = {false, false};
-  contact_points = {0, 0};
+  begin_step_contacts();
   const int manifolds = dispatcher->getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
@@ -455,48 +376,28 @@ void SimRobot::Impl::accumulate_fsr() {
     const bool a_floor = floor->is_floor(a);
     const btCollisionObject* other = a_floor ? b : (floor->is_floor(b) ? a : nullptr);
     if (other == nullptr) continue;
-    for (int f = 0; f < 2; ++f) {
-      const int link = foot_body[f] - 1;
+    for (std::size_t f = 0; f < 2; ++f) {
+      const int link = feet[f].body - 1;
       if (other != body->getLinkCollider(link)) continue;
-      const Eigen::Isometry3d ankle_world = body_world(foot_body[f]) * ankle_in_body[f];
+      const Eigen::Isometry3d ankle_world = body_world(feet[f].body) * feet[f].ankle_in_body;
       const Eigen::Isometry3d world_to_ankle = ankle_world.inverse();
-      const auto& rect = fsr_rect[static_cast<std::size_t>(f)];
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
         const btManifoldPoint& pt = manifold->getContactPoint(c);
         const double force_n = pt.getAppliedImpulse() / config.physics_dt_s;
         if (force_n <= 0) continue;
-        const auto fi = static_cast<std::size_t>(f);
-        foot_contact[fi] = true;
-        ++contact_points[fi];
-        const btVector3 on_foot = a_floor ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA();
-        contact_force_sum_n[fi] += force_n;
-        contact_moment_sum[fi] += force_n * Eigen::Vector2d(on_foot.x(), on_foot.y());
-        const Eigen::Vector3d local = world_to_ankle * eig(on_foot);
-        const double u = std::clamp((local.x() - rect[0]) / (rect[1] - rect[0]), 0.0, 1.0);
-        const double v = std::clamp((local.y() - rect[2]) / (rect[3] - rect[2]), 0.0, 1.0);
-        const std::size_t o = static_cast<std::size_t>(4 * f);
-        fsr_accumulated_n[o + LFsrFL] += force_n * u * v;
-        fsr_accumulated_n[o + LFsrFR] += force_n * u * (1 - v);
-        fsr_accumulated_n[o + LFsrRL] += force_n * (1 - u) * v;
-        fsr_accumulated_n[o + LFsrRR] += force_n * (1 - u) * (1 - v);
+        const Eigen::Vector3d on_foot =
+            eig(a_floor ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
+        add_contact(f, force_n, on_foot, world_to_ankle * on_foot);
       }
     }
   }
-  ++fsr_samples;
+  end_step_contacts();
 }
 
 void SimRobot::Impl::step_cycle() {
-  const int latency = std::max(0, config.servo.latency_cycles);
-  while (static_cast<int>(pending.size()) > latency) {
-    active = pending.front();
-    pending.erase(pending.begin());
-  }
-  const int substeps = static_cast<int>(std::lround(config.control_dt_s / config.physics_dt_s));
-  fsr_accumulated_n.fill(0.0);
-  fsr_samples = 0;
-  contact_force_sum_n = {0.0, 0.0};
-  contact_moment_sum = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-  for (int s = 0; s < substeps; ++s) {
+  begin_cycle();
+  const int n = substeps();
+  for (int s = 0; s < n; ++s) {
     apply_servo_torques();
     if (pushes) {
       // Forces are cleared after every step: a push is applied again each step it lasts.
@@ -511,43 +412,13 @@ void SimRobot::Impl::step_cycle() {
 }
 
 SensorFrame SimRobot::Impl::sense() {
-  SensorFrame f;
-  f.time_s = time_s;
-  const unsigned bits = static_cast<unsigned>(std::clamp(config.noise.encoder_bits, 1, 30));
-  const double quantum = 2.0 * M_PI / static_cast<double>(1u << bits);
-  for (const auto& info : joint_table()) {
-    const double q = joint_position(info.joint) + servo_error.encoder_offset_rad[info.joint];
-    f.joint_position_rad[info.joint] = noise_factor > 0 ? std::round(q / quantum) * quantum : q;
-  }
   const Eigen::Isometry3d torso = body_world(torso_body) * torso_in_body;
-  const Eigen::Matrix3d r = torso.linear();
   const Eigen::Vector3d omega = eig(body->getBaseOmega());
   // Base velocity is at the base COM; move it to the IMU point.
   const Eigen::Vector3d base_com = eig(body->getBasePos());
-  const Eigen::Vector3d imu_world = torso * imu_in_torso;
-  const Eigen::Vector3d imu_velocity = eig(body->getBaseVel()) + omega.cross(imu_world - base_com);
-  Eigen::Vector3d specific_force = Eigen::Vector3d(0, 0, kGravity);
-  if (started) {
-    specific_force += (imu_velocity - previous_imu_velocity) / config.control_dt_s;
-  }
-  previous_imu_velocity = imu_velocity;
-  const Eigen::Vector3d acc = r.transpose() * specific_force;
-  const Eigen::Vector3d gyro = r.transpose() * omega;
-  const auto& n = config.noise;
-  for (int k = 0; k < 3; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    f.accelerometer_mps2[kk] = acc[k] + accel_bias[kk] + noise(n.accelerometer_sigma_mps2);
-    f.gyroscope_radps[kk] = gyro[k] + gyro_bias[kk] + noise(n.gyroscope_sigma_radps);
-  }
-  f.torso_angle_rad[0] = std::atan2(r(2, 1), r(2, 2)) + angle_bias[0] + noise(n.angle_sigma_rad);
-  f.torso_angle_rad[1] =
-      std::atan2(-r(2, 0), std::hypot(r(2, 1), r(2, 2))) + angle_bias[1] + noise(n.angle_sigma_rad);
-  for (std::size_t k = 0; k < kFsrCount; ++k) {
-    const double mean_n = fsr_samples > 0 ? fsr_accumulated_n[k] / fsr_samples : 0.0;
-    f.fsr_kg[k] = std::clamp(mean_n / kGravity + noise(n.fsr_sigma_kg), 0.0, kFsrSaturationKg);
-  }
-  f.battery_charge = 1.0;
-  return f;
+  const Eigen::Vector3d imu_velocity =
+      eig(body->getBaseVel()) + omega.cross(imu_world(torso) - base_com);
+  return EngineNeutralNao::sense(joint_positions(), torso, omega, imu_velocity);
 }
 
 SimRobot::SimRobot(const RobotModel& model, const SimConfig& config)
@@ -574,23 +445,16 @@ JointArray<double> SimRobot::standing_posture() {
 
 void SimRobot::reset_posture(const JointArray<double>& posture_rad) {
   Impl& s = *impl_;
+  const JointArray<double> q = s.rest_at(posture_rad);
   for (const auto& info : joint_table()) {
-    const Joint j = info.joint;
-    const double q = std::clamp(j == RHipYawPitch ? posture_rad[LHipYawPitch] : posture_rad[j],
-                                info.lower_rad, info.upper_rad);
-    s.active.position_rad[j] = q;
-    s.active.stiffness[j] = 1.0;
-    s.drive[j] = DriveState{q, 0.0, 0};
-    const int link = s.link_of_joint[j];
+    const int link = s.link_of_joint[info.joint];
     if (link >= 0) {
-      s.body->setJointPos(link, q);
+      s.body->setJointPos(link, q[info.joint]);
       s.body->setJointVel(link, 0.0);
     }
   }
-  s.last_written = s.active;
-  s.pending.clear();
-  // Place the base so that the sole with the least room touches the floor (on an uneven
-  // floor: its highest point under that sole), torso upright above the origin.
+  // Place the base so that the sole with the least room touches the floor, torso upright above
+  // the origin.
   s.body->setBaseWorldTransform(bt(s.art.bodies[0].body_to_com));
   s.body->setBaseVel(btVector3(0, 0, 0));
   s.body->setBaseOmega(btVector3(0, 0, 0));
@@ -598,22 +462,14 @@ void SimRobot::reset_posture(const JointArray<double>& posture_rad) {
   btAlignedObjectArray<btVector3> scratch_m;
   s.body->forwardKinematics(scratch_q, scratch_m);
   const Eigen::Vector3d torso0 = (s.body_world(s.torso_body) * s.torso_in_body).translation();
-  double lift_m = -1e9;
-  for (int f = 0; f < 2; ++f) {
-    const Eigen::Vector3d sole = (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation();
-    const double x = sole.x() - torso0.x();
-    const double y = sole.y() - torso0.y();
-    // The Nao's sole spans x −0.047..0.11 m and |y| < 0.05 m about the ankle: a margin around it.
-    const double floor_m = s.floor->highest_m(x - 0.06, x + 0.12, y - 0.06, y + 0.06);
-    lift_m = std::max(lift_m, floor_m - sole.z());
-  }
+  const auto soles = s.sole_poses_world(s.foot_bodies_world());
+  const double lift_m = EngineNeutralNao::lift_onto(
+      *s.floor, torso0, {soles[0].translation(), soles[1].translation()});
   Eigen::Isometry3d base = s.art.bodies[0].body_to_com;
   base.pretranslate(Eigen::Vector3d(-torso0.x(), -torso0.y(), lift_m + 1e-4));
   s.body->setBaseWorldTransform(bt(base));
   s.body->forwardKinematics(scratch_q, scratch_m);
   s.body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
-  s.previous_imu_velocity.setZero();
-  s.started = false;
 }
 
 SensorFrame SimRobot::read() {
@@ -625,12 +481,7 @@ SensorFrame SimRobot::read() {
 }
 
 void SimRobot::write(const JointCommand& command) {
-  Impl& s = *impl_;
-  JointCommand c = command;
-  c.position_rad[RHipYawPitch] = c.position_rad[LHipYawPitch];
-  c.stiffness[RHipYawPitch] = c.stiffness[LHipYawPitch];
-  s.last_written = c;
-  s.pending.push_back(c);
+  impl_->queue(command);
 }
 
 double SimRobot::cycle_s() const {
@@ -639,35 +490,18 @@ double SimRobot::cycle_s() const {
 
 GroundTruth SimRobot::ground_truth() const {
   const Impl& s = *impl_;
-  GroundTruth g;
-  g.time_s = s.time_s;
   const Eigen::Isometry3d torso = s.body_world(s.torso_body) * s.torso_in_body;
-  g.torso_position_m = torso.translation();
-  g.torso_orientation = Eigen::Quaterniond(torso.linear());
+  GroundTruth g = s.ground_truth(torso, s.foot_bodies_world(), s.joint_positions());
   const Eigen::Vector3d omega = eig(s.body->getBaseOmega());
   g.torso_velocity_mps =
       eig(s.body->getBaseVel()) + omega.cross(torso.translation() - eig(s.body->getBasePos()));
   g.torso_angular_velocity_radps = omega;
-  for (int f = 0; f < 2; ++f) {
-    const Eigen::Vector3d sole = (s.body_world(s.foot_body[f]) * s.sole_in_body[f]).translation();
-    (f == 0 ? g.left_sole_m : g.right_sole_m) = sole;
-  }
-  g.left_contact = s.foot_contact[0];
-  g.right_contact = s.foot_contact[1];
-  set_torso_attitude(g, torso, s.config.fall_tilt_rad, s.config.fall_height_m);
-  for (const auto& info : joint_table())
-    g.joint_position_rad[info.joint] = s.joint_position(info.joint);
   return g;
 }
 
 std::vector<BodyPose> SimRobot::body_poses() const {
   const Impl& s = *impl_;
-  std::vector<BodyPose> out;
-  for (std::size_t b = 0; b < s.art.bodies.size(); ++b) {
-    const Eigen::Isometry3d world = s.body_world(static_cast<int>(b));
-    for (const auto& [name, pose] : s.art.bodies[b].links) out.push_back({name, world * pose});
-  }
-  return out;
+  return link_poses(s.art, [&s](int b) { return s.body_world(b); });
 }
 
 double SimRobot::total_mass_kg() const {
@@ -675,36 +509,15 @@ double SimRobot::total_mass_kg() const {
 }
 
 std::array<FootContact, 2> SimRobot::foot_contacts() const {
-  const Impl& s = *impl_;
-  const int substeps = static_cast<int>(std::lround(s.config.control_dt_s / s.config.physics_dt_s));
-  std::array<FootContact, 2> out;
-  for (std::size_t f = 0; f < 2; ++f) {
-    out[f].points = s.contact_points[f];
-    out[f].force_n = s.contact_force_sum_n[f] / substeps;
-    if (s.contact_force_sum_n[f] > 0) {
-      out[f].cop_world_m = s.contact_moment_sum[f] / s.contact_force_sum_n[f];
-    }
-  }
-  return out;
+  return impl_->foot_contacts();
 }
 
 std::array<Eigen::Vector3d, kFsrCount> SimRobot::fsr_world_m() const {
-  const Impl& s = *impl_;
-  std::array<Eigen::Vector3d, kFsrCount> out;
-  for (int f = 0; f < 2; ++f) {
-    const Eigen::Isometry3d ankle = s.body_world(s.foot_body[f]) * s.ankle_in_body[f];
-    for (std::size_t k = 0; k < 4; ++k) {
-      const std::size_t i = static_cast<std::size_t>(4 * f) + k;
-      out[i] = ankle * s.fsr_in_ankle[i];
-    }
-  }
-  return out;
+  return impl_->fsr_world_m(impl_->foot_bodies_world());
 }
 
 std::array<Eigen::Isometry3d, 2> SimRobot::sole_poses_world() const {
-  const Impl& s = *impl_;
-  return {s.body_world(s.foot_body[0]) * s.sole_in_body[0],
-          s.body_world(s.foot_body[1]) * s.sole_in_body[1]};
+  return impl_->sole_poses_world(impl_->foot_bodies_world());
 }
 
 Eigen::Vector3d SimRobot::com_world_m() const {

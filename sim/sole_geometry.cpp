@@ -73,11 +73,4 @@ std::vector<CollisionShape> sole_shapes(const SoleConfig& sole, const FootGeomet
   return out;
 }
 
-std::array<double, 4> fsr_shares(const FootGeometry& foot, const Eigen::Vector3d& local) {
-  const auto& rect = foot.fsr_rect;
-  const double u = std::clamp((local.x() - rect[0]) / (rect[1] - rect[0]), 0.0, 1.0);
-  const double v = std::clamp((local.y() - rect[2]) / (rect[3] - rect[2]), 0.0, 1.0);
-  return {u * v, u * (1 - v), (1 - u) * v, (1 - u) * (1 - v)};
-}
-
 }  // namespace gaitcoach::sim

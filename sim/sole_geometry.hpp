@@ -33,8 +33,4 @@ FootGeometry locate_foot(const Articulation& art, const RobotModel& model, int f
 std::vector<CollisionShape> sole_shapes(const SoleConfig& sole, const FootGeometry& foot,
                                         const std::vector<CollisionShape>& shapes);
 
-// How one contact force on a sole splits over its four FSRs (FL, FR, RL, RR): bilinearly by
-// where the point lies in the FSR rectangle, clamped to it.
-std::array<double, 4> fsr_shares(const FootGeometry& foot, const Eigen::Vector3d& p_ankle_m);
-
 }  // namespace gaitcoach::sim
