@@ -130,6 +130,7 @@ int run_regress_command(const Args& args) {
   const CellSetupFunction setup = [&](const ScenarioCell& cell) {
     SimConfig config;
     config.uncertainty = load_uncertainty(cell.uncertainty);
+    config.physics = parse_physics(cell.physics, "physics");
     nlohmann::ordered_json canonical = {
         {"cycle", cell.cycle.string()},
         {"policy", cell.policy},
@@ -142,6 +143,9 @@ int run_regress_command(const Args& args) {
         {"physics_dt_s", config.physics_dt_s},
         {"control_dt_s", config.control_dt_s}};
     add_to_config(canonical, cell.options);
+    // Only when not the default, so that a Bullet cell's hash stays what it was before cells
+    // could name their engine.
+    if (config.physics != Physics::kBullet) canonical["physics"] = physics_name(config.physics);
     return CellSetup{sim_factory(model, config), config_hash(canonical.dump())};
   };
 

@@ -30,7 +30,8 @@ ojson cell_config(const ScenarioCell& c) {
           {"uncertainty", c.uncertainty},
           {"trials", c.trials},
           {"course_m", c.course_m},
-          {"seed", c.seed}};
+          {"seed", c.seed},
+          {"physics", c.physics}};
 }
 
 ojson cell_json(const CellReport& c) {

@@ -225,6 +225,7 @@ JUnitSuite regress_junit(const RegressReport& report) {
                               ", " + std::to_string(c.cell.trials) + " trials on " +
                               format("%g", c.cell.course_m) + " m, seed " +
                               std::to_string(c.cell.seed) + ", uncertainty " + c.cell.uncertainty +
+                              ", physics " + c.cell.physics +
                               (c.run_id ? ", history run " + std::to_string(c.run_id) : "");
     if (c.comparison) {
       const std::string numbers = comparison_numbers(c);

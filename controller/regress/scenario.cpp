@@ -104,6 +104,7 @@ const std::vector<std::string>& cell_fields() {
                                                "trials",
                                                "course_m",
                                                "seed",
+                                               "physics",
                                                "gate_k",
                                                "correction_rate_mm_per_s",
                                                "correction_interval"};
@@ -197,6 +198,15 @@ ScenarioCell read_cell(const YAML::Node& node, std::size_t index, const fs::path
   }
   if (fields.count("seed")) {
     cell.seed = static_cast<std::uint64_t>(r.integer(fields["seed"], "seed", 0, 2147483647LL));
+  }
+  if (fields.count("physics")) {
+    const YAML::Node& node = fields["physics"];
+    cell.physics = r.text(node, "physics");
+    // The engines sim::parse_physics knows (test_scenario checks that the two lists agree).
+    if (cell.physics != "bullet" && cell.physics != "mujoco") {
+      throw InputError(r.where(node, "physics") + " names an unknown physics engine '" +
+                       cell.physics + "' (expected bullet or mujoco)");
+    }
   }
   if (fields.count("gate_k")) {
     const double k = r.number(fields["gate_k"], "gate_k");

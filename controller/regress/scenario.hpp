@@ -22,6 +22,9 @@ struct ScenarioCell {
   int trials = 30;
   double course_m = 11.3;
   std::uint64_t seed = 1;
+  // The physics engine the cell's trials run on: "bullet" or "mujoco" (sim::physics_name's
+  // names; the simulation itself is the command line's to build).
+  std::string physics = "bullet";
   // evaluate's --gate-k, --correction-rate and --correction-interval: gate_k,
   // correction_rate_mm_per_s, correction_interval (make_policy refuses them for a policy they
   // do not fit).
@@ -38,6 +41,7 @@ struct ScenarioCell {
 //       trials: 30
 //       course_m: 11.3
 //       seed: 1
+//       physics: bullet               # or mujoco
 //       correction_interval: 5        # optional, as are gate_k and correction_rate_mm_per_s
 // name and cycle are required; the other fields default as in ScenarioCell.
 struct Scenario {

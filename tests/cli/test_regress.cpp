@@ -243,6 +243,37 @@ TEST_F(Regress, SameBuildTwiceIsNoChangeAndDamageIsARegressionAndRepairAnImprove
   EXPECT_THAT(by_id.out, HasSubstr("history run " + std::to_string(c3["run_id"].get<int>())));
 }
 
+// A cell may name its engine: the nightly matrix then regresses one policy on both, and each
+// cell's trials are those `evaluate --physics` gives for the same cycle and seeds. The damaged
+// cycle falls within the course, where the two engines part.
+TEST_F(Regress, EachCellRunsOnTheEngineItNames) {
+  const fs::path dir = root() / "engines";
+  fs::create_directories(dir);
+  std::ofstream(dir / "nightly.yaml")
+      << "cells:\n"
+         "  - {name: on-bullet, cycle: ../damaged, trials: 2, course_m: 1.0, seed: 3}\n"
+         "  - {name: on-mujoco, cycle: ../damaged, trials: 2, course_m: 1.0, seed: 3, "
+         "physics: mujoco}\n";
+  const auto r = regress("engines", "--db " + q(dir / "history.db") + " --out " + q(dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto j = json_of(dir / "out/regress.json");
+  ASSERT_EQ(j["cells"].size(), 2u);
+  for (const auto& [index, physics] : {std::pair<int, const char*>{0, "bullet"}, {1, "mujoco"}}) {
+    const auto& cell = j["cells"][static_cast<std::size_t>(index)];
+    EXPECT_EQ(cell["config"]["physics"], physics);
+    const fs::path out = dir / (std::string("evaluate-") + physics);
+    const auto e =
+        testing::run_gaitcoach("evaluate --cycle " + q(root() / "damaged") +
+                               " --trials 2 --course 1.0 --seed 3 " + "--threads 2 --physics " +
+                               physics + " --db " + q(dir / "evaluate.db") + " --out " + q(out));
+    ASSERT_EQ(e.status, 0) << e.err;
+    EXPECT_EQ(cell["current"]["median_cm"].get<double>(),
+              json_of(out / "evaluation.json")["median_cm"].get<double>())
+        << physics;
+  }
+  EXPECT_NE(j["cells"][0]["current"]["median_cm"], j["cells"][1]["current"]["median_cm"]);
+}
+
 TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
   const fs::path dir = root() / "broken";
   fs::create_directories(dir);

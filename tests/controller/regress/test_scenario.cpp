@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "robot/error.hpp"
+#include "sim/sim_config.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
@@ -170,6 +171,9 @@ TEST(Scenario, MistakesNameTheFileTheCellTheFieldAndTheLine) {
   EXPECT_THAT(e, HasSubstr("field 'correction_rate_mm_per_s' must not be negative"));
   e = error_of(t, head + "    correction_interval: 2.5\n");
   EXPECT_THAT(e, HasSubstr("field 'correction_interval' must be a whole number"));
+  e = error_of(t, head + "    physics: ode\n");
+  EXPECT_THAT(e, HasSubstr("cell 'zmp', field 'physics' names an unknown physics engine 'ode'"));
+  EXPECT_THAT(e, HasSubstr("line 4"));
   e = error_of(t, head + "    policy_dir: ../runs/base/policies/missing\n");
   EXPECT_THAT(e, HasSubstr("field 'policy_dir'"));
   EXPECT_THAT(e, HasSubstr("does not exist"));
@@ -186,6 +190,19 @@ TEST(Scenario, MistakesNameTheFileTheCellTheFieldAndTheLine) {
   e = error_of(t, head + "  - name: zmp\n    cycle: ../runs/base/cycles/sine\n");
   EXPECT_THAT(e, HasSubstr("cell 2 repeats the name 'zmp' of cell 1"));
   EXPECT_THAT(e, HasSubstr("line 4"));
+}
+
+// A cell names its engine by the simulation's own names, Bullet when it names none.
+TEST(Scenario, ACellNamesItsPhysicsEngineBySimulationsNames) {
+  const Tree t = tree("physics");
+  const std::string head = "cells:\n  - name: zmp\n    cycle: ../runs/base/cycles/zmp\n";
+  EXPECT_EQ(load(t, head).cells.at(0).physics, sim::physics_name(sim::Physics::kBullet));
+  for (const sim::Physics p : {sim::Physics::kBullet, sim::Physics::kMujoco}) {
+    const std::string name = sim::physics_name(p);
+    const Scenario s = load(t, head + "    physics: " + name + "\n");
+    EXPECT_EQ(s.cells.at(0).physics, name);
+    EXPECT_EQ(sim::parse_physics(s.cells.at(0).physics, "test"), p);
+  }
 }
 
 TEST(Scenario, AFileThatIsNotAScenarioSaysSo) {
