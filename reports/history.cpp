@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <iterator>
 #include <regex>
@@ -71,6 +72,10 @@ class Statement {
     check(sqlite3_bind_double(stmt_, index, value));
     return *this;
   }
+  Statement& bind_null(int index) {
+    check(sqlite3_bind_null(stmt_, index));
+    return *this;
+  }
   Statement& bind(int index, const std::string& value) {
     check(sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
                             SQLITE_TRANSIENT));
@@ -109,11 +114,22 @@ class Statement {
 };
 
 // BEGIN IMMEDIATE takes the write lock up front, so a second writer waits in the busy handler
-// instead of failing half-way through with a lock upgrade it cannot get.
+// instead of failing half-way through with a lock upgrade it cannot get. SQLite may still answer
+// SQLITE_BUSY without asking the handler (another connection recovering the WAL index, a
+// deadlock it foresees); BEGIN is then tried again, every millisecond up to the busy timeout.
 class WriteTransaction {
  public:
   WriteTransaction(const std::filesystem::path& path, sqlite3* db) : path_(path), db_(db) {
-    exec(path_, db_, "BEGIN IMMEDIATE");
+    const auto give_up =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(History::kBusyTimeoutMs);
+    for (;;) {
+      const int rc = sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+      if (rc == SQLITE_OK) return;
+      if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() >= give_up) {
+        fail(path_, db_, rc, "BEGIN IMMEDIATE (waiting for the write lock)");
+      }
+      sqlite3_sleep(1);
+    }
   }
   WriteTransaction(const WriteTransaction&) = delete;
   WriteTransaction& operator=(const WriteTransaction&) = delete;
@@ -171,6 +187,10 @@ CREATE TABLE baselines (
   cell TEXT PRIMARY KEY,
   run_id INTEGER NOT NULL UNIQUE REFERENCES runs (run_id) ON DELETE CASCADE
 );
+)sql",
+    R"sql(
+ALTER TABLE runs ADD COLUMN run_key TEXT;
+CREATE UNIQUE INDEX runs_by_key ON runs (run_key) WHERE run_key IS NOT NULL;
 )sql",
 };
 static_assert(std::size(kMigrations) == History::kSchemaVersion);
@@ -375,10 +395,15 @@ std::int64_t History::record(const Evaluation& evaluation, const RunInfo& info) 
   check_run_info(info);
   check_evaluation(evaluation);
   WriteTransaction transaction(path_, db_);
+  if (!info.run_key.empty()) {
+    Statement known(path_, db_, "SELECT run_id FROM runs WHERE run_key = ?1");
+    known.bind(1, info.run_key);
+    if (known.step()) return known.int64(0);  // the transaction rolls back: nothing written
+  }
   Statement run(path_, db_, R"sql(
 INSERT INTO runs (run_time, git_commit, config_hash, scenario, cell, policy, engine, trained_on,
-                  cycle, course_cm, seed, uncertainty)
-VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)
+                  cycle, course_cm, seed, uncertainty, run_key)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)
 )sql");
   run.bind(1, info.run_time)
       .bind(2, info.git_commit)
@@ -392,6 +417,11 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)
       .bind(10, evaluation.course_cm)
       .bind(11, to_column(evaluation.seed))
       .bind(12, evaluation.uncertainty);
+  if (info.run_key.empty()) {
+    run.bind_null(13);
+  } else {
+    run.bind(13, info.run_key);
+  }
   run.step();
   const std::int64_t run_id = sqlite3_last_insert_rowid(db_);
 

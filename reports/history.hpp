@@ -21,6 +21,9 @@ struct RunInfo {
   std::string config_hash;  // hash of the configuration it ran with
   std::string scenario;     // free-form label, e.g. "nightly"
   std::string cell;         // which cell of the evaluation matrix; must not be empty
+  // The run's own key (a resumable run's journal, robot/io/run_journal.hpp), or empty: a run
+  // recorded again under a key the history holds is not recorded twice.
+  std::string run_key;
 };
 
 // One stored run without its trials.
@@ -55,15 +58,17 @@ struct TrendPoint {
 };
 
 // The results history: every evaluation ever recorded, in one SQLite file. Appending is safe
-// from several processes at once (WAL journal, BEGIN IMMEDIATE, 10 s busy timeout). One History
-// holds one connection; use one History per thread.
+// from several processes at once: the WAL journal, and every write in a BEGIN IMMEDIATE
+// transaction that waits for the write lock up to 10 s (polled every millisecond, BEGIN retried
+// when SQLite reports the file busy without waiting). One History holds one connection; use one
+// History per thread.
 //
 // Errors: a file that is not a SQLite database, is corrupt, cannot be opened, or holds a newer
 // schema throws InputError naming the file; other SQLite failures (e.g. still locked after the
 // busy timeout, disk full) throw std::runtime_error naming the file.
 class History {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
   static constexpr int kBusyTimeoutMs = 10000;
 
   // Opens or creates the file and brings an older schema (version 0: empty file) up to date.
@@ -75,9 +80,10 @@ class History {
   History& operator=(const History&) = delete;
   ~History();
 
-  // Appends the evaluation and its trials in one transaction; returns the new run id. Throws
-  // InputError (and writes nothing) on an empty cell, a run time that is not ISO-8601, or a
-  // non-finite number in the evaluation.
+  // Appends the evaluation and its trials in one transaction; returns the new run id, or, when
+  // info.run_key is that of a run already recorded, writes nothing and returns that run's id.
+  // Throws InputError (and writes nothing) on an empty cell, a run time that is not ISO-8601,
+  // or a non-finite number in the evaluation.
   std::int64_t record(const Evaluation& evaluation, const RunInfo& info);
 
   // Runs in recording order (ascending run id).

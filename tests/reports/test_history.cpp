@@ -47,7 +47,8 @@ RunInfo info(const std::string& cell, const std::string& time = "2024-05-01T02:0
           .git_commit = "0123456789ab",
           .config_hash = "cfg-42",
           .scenario = scenario,
-          .cell = cell};
+          .cell = cell,
+          .run_key = ""};
 }
 
 // Reads a PRAGMA through a connection of its own, the way any other SQLite client would.
@@ -131,6 +132,50 @@ TEST(History, EmptyFileIsMigratedFromVersionZero) {
   History h = History::open(file);
   EXPECT_EQ(h.schema_version(), History::kSchemaVersion);
   EXPECT_GT(h.record(evaluation(1, 2, 1), info("c")), 0);
+}
+
+TEST(History, VersionOneFileIsUpgradedKeepingItsRuns) {
+  const auto file = testing::temp_dir("history-v1") / "history.db";
+  // The schema as version 1 shipped it, with one run of two trials.
+  raw_exec(file, R"sql(
+CREATE TABLE runs (run_id INTEGER PRIMARY KEY AUTOINCREMENT, run_time TEXT NOT NULL,
+  git_commit TEXT NOT NULL, config_hash TEXT NOT NULL, scenario TEXT NOT NULL, cell TEXT NOT NULL,
+  policy TEXT NOT NULL, engine TEXT NOT NULL, trained_on TEXT NOT NULL, cycle TEXT NOT NULL,
+  course_cm REAL NOT NULL, seed INTEGER NOT NULL, uncertainty TEXT NOT NULL);
+CREATE INDEX runs_by_cell ON runs (cell, run_id);
+CREATE INDEX runs_by_scenario ON runs (scenario, run_id);
+CREATE TABLE trials (run_id INTEGER NOT NULL REFERENCES runs (run_id) ON DELETE CASCADE,
+  trial_index INTEGER NOT NULL, seed INTEGER NOT NULL, distance_cm REAL NOT NULL,
+  fell INTEGER NOT NULL CHECK (fell IN (0, 1)), time_s REAL NOT NULL,
+  fall_direction TEXT NOT NULL, PRIMARY KEY (run_id, trial_index)) WITHOUT ROWID;
+CREATE TABLE baselines (cell TEXT PRIMARY KEY,
+  run_id INTEGER NOT NULL UNIQUE REFERENCES runs (run_id) ON DELETE CASCADE);
+INSERT INTO runs VALUES (1, '2024-05-01', 'abc', 'cfg', 'nightly', 'old', 'open-loop', 'zmp', '',
+  'cycles/zmp', 1130.0, 1, 'default');
+INSERT INTO trials VALUES (1, 0, 1, 100.0, 1, 5.0, 'forward'), (1, 1, 2, 1130.0, 0, 60.0, 'none');
+PRAGMA user_version = 1;
+)sql");
+  History h = History::open(file);
+  EXPECT_EQ(h.schema_version(), History::kSchemaVersion);
+  ASSERT_EQ(h.runs().size(), 1u);
+  EXPECT_EQ(h.runs()[0].info.cell, "old");
+  EXPECT_EQ(h.runs()[0].trials, 2);
+  EXPECT_EQ(h.record(evaluation(1, 2, 1), info("new")), 2);
+  EXPECT_EQ(h.integrity_check(), "ok");
+}
+
+TEST(History, RunRecordedAgainUnderItsKeyIsKeptOnce) {
+  const auto file = testing::temp_dir("history-key") / "history.db";
+  History h = History::open(file);
+  RunInfo keyed = info("cell");
+  keyed.run_key = "0f1e2d3c";
+  const std::int64_t first = h.record(evaluation(1, 3, 1), keyed);
+  EXPECT_EQ(h.record(evaluation(1, 3, 1), info("cell")), first + 1);  // no key: a run of its own
+  EXPECT_EQ(h.record(evaluation(1, 3, 1), keyed), first);
+  EXPECT_EQ(h.runs().size(), 2u);
+  keyed.run_key = "another";
+  EXPECT_EQ(h.record(evaluation(1, 3, 1), keyed), first + 2);
+  EXPECT_EQ(h.runs().size(), 3u);
 }
 
 TEST(History, NewerSchemaIsRefused) {
