@@ -100,6 +100,21 @@ std::vector<std::string> Args::all(const std::string& name) const {
   return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
+std::vector<std::pair<std::string, std::vector<std::string>>> Args::settings() const {
+  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  for (const auto& s : specs_) {
+    const auto it = values_.find(s.name);
+    if (it != values_.end()) {
+      out.emplace_back(s.name, it->second);
+    } else if (!s.default_value.empty() && !s.value_name.empty()) {
+      out.emplace_back(s.name, std::vector<std::string>{s.default_value});
+    } else {
+      out.emplace_back(s.name, std::vector<std::string>{});
+    }
+  }
+  return out;
+}
+
 double Args::number(const std::string& name) const {
   const std::string text = str(name);
   char* end = nullptr;

@@ -40,6 +40,9 @@ class Args {
   long integer(const std::string& name, long min_value, long max_value) const;
   std::string choice(const std::string& name, const std::vector<std::string>& choices) const;
   const std::vector<std::string>& positional() const { return positional_; }
+  // Every declared flag, in the declared order, with what it stands at: the values given, else
+  // the default (none for a flag without one and a switch not given; "1" for a switch given).
+  std::vector<std::pair<std::string, std::vector<std::string>>> settings() const;
 
   std::string help_text(const std::string& summary, const std::string& usage) const;
   const std::string& command() const { return command_; }

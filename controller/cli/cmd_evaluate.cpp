@@ -6,6 +6,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/policy_flags.hpp"
+#include "controller/cli/resume_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/evaluation.hpp"
@@ -78,13 +79,30 @@ int run_evaluate(const Args& args) {
   const SimConfig config = sim_config(args);
   History history = History::open(db);  // open first: a bad database fails before hours of work
 
+  // Each trial is kept in out/.resume/ as it ends; --resume runs only the trials missing there.
+  const std::unique_ptr<RunJournal> journal =
+      open_journal(args, out, iso_now(), {"threads", "out"});
+  if (const auto& done = journal->finished()) {
+    std::cout << out.string() << " holds this evaluation finished already (run "
+              << done->value("run_id", std::int64_t{0}) << " in " << db.string()
+              << "): nothing to resume\n";
+    return 0;
+  }
+  JournalTrialStore store(*journal);
   const bool tty = isatty(STDERR_FILENO);
-  EvaluationRun run =
-      evaluate(*policy, sim_factory(model, config), spec, [&](std::size_t d, std::size_t n) {
+  EvaluationRun run = evaluate(
+      *policy, sim_factory(model, config), spec,
+      [&](std::size_t d, std::size_t n) {
         if (tty)
           std::cerr << "\revaluate " << policy_name << ": " << d << "/" << n << " trials"
                     << (d == n ? "\n" : "") << std::flush;
-      });
+      },
+      &store);
+  if (journal->resumed()) {
+    std::cerr << "resumed " << out.string() << ": " << store.kept_count() << " of " << spec.trials
+              << " trials kept by the killed run, " << spec.trials - store.kept_count()
+              << " run now\n";
+  }
   run.evaluation.cycle = cycle_dir.string();
   run.evaluation.engine = cycle.info.value("engine", nlohmann::json("")).is_string()
                               ? cycle.info.value("engine", std::string())
@@ -131,7 +149,7 @@ int run_evaluate(const Args& args) {
   output.info.config_hash = config_hash(cfg.dump());
   output.info.scenario = args.str("scenario");
   output.info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
-  const auto run_id = write_trial_set(run, output, history);
+  const auto run_id = write_trial_set(run, output, history, *journal);
 
   const DistanceSummary s = summarize(run.evaluation);
   std::cout << policy_name << " on " << cycle_dir.string() << ": median " << s.median_cm
@@ -165,11 +183,13 @@ Command evaluate_command() {
   c.summary = "measure distance walked before falling over seeded trials";
   c.usage =
       "--cycle CYCLE_DIR --policy NAME [--trials 10] [--course 11.3] [--seed S] [--threads N] "
-      "[--perturb JOINT:DELTA_RAD@TIME_S] --out DIR";
+      "[--perturb JOINT:DELTA_RAD@TIME_S] [--resume] --out DIR";
   c.description =
       "Each trial plays the cycle with the policy until the robot falls or its torso has covered\n"
       "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
-      "appends the run to the results history (an SQLite database).";
+      "appends the run to the results history (an SQLite database). Each trial is kept in\n"
+      "DIR/.resume/ as it ends: a killed run given again with --resume runs only the trials\n"
+      "missing there and writes the same files and history row as an uninterrupted run.";
   c.flags = {
       {"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
       {"policy", "NAME",
@@ -212,7 +232,8 @@ Command evaluate_command() {
       {"db", "PATH", "the results history", "gaitcoach.db"},
       {"scenario", "NAME", "label of the run in the history", "adhoc"},
       {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},
-      {"out", "DIR", "output directory", ""}};
+      {"out", "DIR", "output directory", ""},
+      resume_flag("trials")};
   append(c.flags, policy_addition_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

@@ -142,24 +142,43 @@ EvaluatedTrial run_evaluation_trial(CycleController& controller, ObservedRobot& 
 
 EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
                        const EvaluationSpec& spec,
-                       const std::function<void(std::size_t, std::size_t)>& progress) {
+                       const std::function<void(std::size_t, std::size_t)>& progress,
+                       TrialStore* store) {
   if (spec.trials < 1) throw InputError("evaluation: need at least one trial");
   if (!(spec.course_m > 0)) throw InputError("evaluation: the course must be longer than 0 m");
-  std::mutex progress_mutex;
-  std::size_t done = 0;
+  const auto n = static_cast<std::size_t>(spec.trials);
   EvaluationRun run;
-  run.trials = parallel_map<EvaluatedTrial>(
-      static_cast<std::size_t>(spec.trials), spec.threads, [&](std::size_t i) {
+  run.trials.resize(n);
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::optional<EvaluatedTrial> kept = store ? store->kept(i) : std::nullopt;
+    if (kept) {
+      run.trials[i] = std::move(*kept);
+    } else {
+      missing.push_back(i);
+    }
+  }
+  std::mutex progress_mutex;
+  std::size_t done = n - missing.size();
+  if (progress && done > 0) progress(done, n);
+  std::vector<EvaluatedTrial> ran =
+      parallel_map<EvaluatedTrial>(missing.size(), spec.threads, [&](std::size_t k) {
+        const std::size_t i = missing[k];
         const std::uint64_t seed = spec.seed + i;
         auto robot = factory(seed);
         auto controller = policy.start(robot->cycle_s());
         EvaluatedTrial t = run_evaluation_trial(*controller, *robot, spec, seed);
+        if (store) {
+          store->keep(i, t);
+          std::vector<TrialRecord>().swap(t.record);
+        }
         if (progress) {
           std::lock_guard lock(progress_mutex);
-          progress(++done, static_cast<std::size_t>(spec.trials));
+          progress(++done, n);
         }
         return t;
       });
+  for (std::size_t k = 0; k < missing.size(); ++k) run.trials[missing[k]] = std::move(ran[k]);
   run.evaluation.policy = policy.name();
   run.evaluation.course_cm = 100.0 * spec.course_m;
   run.evaluation.seed = spec.seed;

@@ -54,11 +54,25 @@ struct EvaluationRun {
   std::vector<EvaluatedTrial> trials;
 };
 
+// Where an evaluation keeps each trial as it ends, and finds the trials an earlier run of the
+// same evaluation, killed, had finished (study/trial_set_output.hpp keeps them on disk).
+class TrialStore {
+ public:
+  virtual ~TrialStore() = default;
+  // Trial `index` as an earlier run kept it (its record left in the store), or nullopt.
+  virtual std::optional<EvaluatedTrial> kept(std::size_t index) const = 0;
+  // Called from the thread that ran the trial, as it ends; trials end in any order.
+  virtual void keep(std::size_t index, const EvaluatedTrial& trial) = 0;
+};
+
 // Runs policy on robots made by factory. Trials run in parallel; the results are identical at
-// any thread count (each trial depends on its seed alone).
+// any thread count (each trial depends on its seed alone). With a store, the trials it kept are
+// not run again and every trial run is handed to it as it ends; a trial's record is then in the
+// store, not in the returned run. `progress` counts kept trials as done.
 EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
                        const EvaluationSpec& spec,
-                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+                       const std::function<void(std::size_t, std::size_t)>& progress = {},
+                       TrialStore* store = nullptr);
 
 // One trial, for callers that want the controller and the robot in hand. `watch`, when given,
 // sees the observation of every control cycle (the synthetic teacher's eyes).

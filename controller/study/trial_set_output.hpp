@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "controller/evaluation/evaluation.hpp"
 #include "controller/uses.hpp"
 #include "reports/history.hpp"
+#include "robot/io/run_journal.hpp"
 
 namespace gaitcoach::controller {
 
@@ -23,9 +25,31 @@ struct TrialSetOutput {
   RunInfo info;
 };
 
+// An evaluation's trials kept in a run journal as each ends (`evaluate --resume`):
+// trial_NNN.json, its result with every number in exact form, and trial_NNN.csv, its record in
+// the CSV form of its recording, written before the JSON.
+class JournalTrialStore : public TrialStore {
+ public:
+  explicit JournalTrialStore(RunJournal& journal) : journal_(journal) {}
+  // Throws InputError naming the file for an entry that does not read back.
+  std::optional<EvaluatedTrial> kept(std::size_t index) const override;
+  void keep(std::size_t index, const EvaluatedTrial& trial) override;
+  // How many trials kept() found.
+  int kept_count() const { return kept_count_; }
+
+ private:
+  RunJournal& journal_;
+  mutable std::atomic<int> kept_count_{0};
+};
+
 // Writes the trial files, evaluation.json (both atomically) and the history's row, in this
 // order. Returns the run's id in the history.
 std::int64_t write_trial_set(const EvaluationRun& run, const TrialSetOutput& output,
                              History& history);
+// The same for a run whose trials a JournalTrialStore kept: the trial files are the journal's
+// bytes, the history's row is recorded once under the journal's key and start time (also when a
+// run killed after recording it is resumed), and the journal is finished with the run's id.
+std::int64_t write_trial_set(const EvaluationRun& run, const TrialSetOutput& output,
+                             History& history, RunJournal& journal);
 
 }  // namespace gaitcoach::controller

@@ -1,11 +1,14 @@
 #include "robot/io/atomic_write.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <regex>
 #include <string>
 
 #include "robot/error.hpp"
@@ -27,6 +30,13 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
                    ")");
 }
 
+// The test hook GAITCOACH_KILL_WRITING=NAME: the process kills itself (SIGKILL) half-way through
+// writing the temporary file of a file named NAME, as a crash or a power cut would stop it.
+bool killed_while_writing(const std::filesystem::path& path) {
+  const char* name = std::getenv("GAITCOACH_KILL_WRITING");
+  return name != nullptr && path.filename() == name;
+}
+
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
@@ -35,6 +45,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
   const auto tmp = temporary_beside(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) fail(path, "cannot create a temporary file in its directory", errno);
+  if (killed_while_writing(path)) {
+    if (::write(fd, bytes.data(), bytes.size() / 2) >= 0) ::fsync(fd);
+    ::raise(SIGKILL);
+  }
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -57,6 +71,24 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
     const int err = errno;
     ::unlink(tmp.c_str());
     fail(path, "rename failed", err);
+  }
+}
+
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  static const std::regex temporary(R"(\..+\.tmp-(\d+)-\d+)");
+  std::error_code ec;
+  std::filesystem::recursive_directory_iterator it(
+      dir, std::filesystem::directory_options::skip_permission_denied, ec);
+  for (; !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    std::smatch match;
+    const std::string name = it->path().filename().string();
+    std::error_code type_error;
+    if (!it->is_regular_file(type_error) || !std::regex_match(name, match, temporary)) continue;
+    const long pid = std::strtol(match[1].str().c_str(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      std::filesystem::remove(it->path(), ignored);
+    }
   }
 }
 
