@@ -1,10 +1,12 @@
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "controller/capture/walk_trials.hpp"
 #include "controller/uses.hpp"
+#include "robot/io/run_journal.hpp"
 
 namespace gaitcoach::controller {
 
@@ -16,5 +18,30 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
                                             const WalkTrialSpec& spec, std::uint64_t seed,
                                             const std::vector<WalkTrialOutcome>& outcomes,
                                             const nlohmann::json& extra = nlohmann::json::object());
+
+// Walk trials kept in a run journal as each ends (`walk --resume`): the trial's CSV written in
+// its place, DIR/trial_NNN.csv, then the journal's trial_NNN.json, its outcome with every
+// number in exact form.
+class JournalWalkStore : public WalkTrialStore {
+ public:
+  JournalWalkStore(RunJournal& journal, std::filesystem::path dir)
+      : journal_(journal), dir_(std::move(dir)) {}
+  // Throws InputError naming the file for an entry that does not read back.
+  std::optional<WalkTrialOutcome> kept(std::size_t index) const override;
+  void keep(std::size_t index, const WalkTrialOutcome& outcome) override;
+  int kept_count() const { return kept_count_; }
+
+ private:
+  RunJournal& journal_;
+  std::filesystem::path dir_;
+  mutable std::atomic<int> kept_count_{0};
+};
+
+// The same for trials a JournalWalkStore kept: their CSVs are in place already; writes
+// summary.json and finishes the journal.
+nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
+                                            const WalkTrialSpec& spec, std::uint64_t seed,
+                                            const std::vector<WalkTrialOutcome>& outcomes,
+                                            const nlohmann::json& extra, RunJournal& journal);
 
 }  // namespace gaitcoach::controller

@@ -139,19 +139,39 @@ WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const 
 
 std::vector<WalkTrialOutcome> run_walk_trials(
     const RobotFactory& factory, const WalkTrialSpec& spec, const std::vector<std::uint64_t>& seeds,
-    int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  return parallel_map<WalkTrialOutcome>(seeds.size(), threads, [&](std::size_t i) {
-    auto robot = factory(seeds[i]);
-    auto engine = make_walk_engine(spec.engine);
-    WalkTrialOutcome outcome = run_walk_trial(*robot, *engine, spec, seeds[i]);
-    if (progress) {
-      std::lock_guard lock(progress_mutex);
-      progress(++done, seeds.size());
+    int threads, const std::function<void(std::size_t, std::size_t)>& progress,
+    WalkTrialStore* store) {
+  std::vector<WalkTrialOutcome> outcomes(seeds.size());
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    std::optional<WalkTrialOutcome> kept = store ? store->kept(i) : std::nullopt;
+    if (kept) {
+      outcomes[i] = std::move(*kept);
+    } else {
+      missing.push_back(i);
     }
-    return outcome;
-  });
+  }
+  std::mutex progress_mutex;
+  std::size_t done = seeds.size() - missing.size();
+  if (progress && done > 0) progress(done, seeds.size());
+  std::vector<WalkTrialOutcome> ran =
+      parallel_map<WalkTrialOutcome>(missing.size(), threads, [&](std::size_t k) {
+        const std::size_t i = missing[k];
+        auto robot = factory(seeds[i]);
+        auto engine = make_walk_engine(spec.engine);
+        WalkTrialOutcome outcome = run_walk_trial(*robot, *engine, spec, seeds[i]);
+        if (store) {
+          store->keep(i, outcome);
+          std::vector<TrialRecord>().swap(outcome.record);
+        }
+        if (progress) {
+          std::lock_guard lock(progress_mutex);
+          progress(++done, seeds.size());
+        }
+        return outcome;
+      });
+  for (std::size_t k = 0; k < missing.size(); ++k) outcomes[missing[k]] = std::move(ran[k]);
+  return outcomes;
 }
 
 }  // namespace gaitcoach::controller

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "controller/loop/trial_record.hpp"
@@ -39,9 +40,23 @@ struct WalkTrialOutcome {
 WalkTrialOutcome run_walk_trial(ObservedRobot& robot, WalkEngine& engine, const WalkTrialSpec& spec,
                                 std::uint64_t seed);
 
-// Seeded trials in parallel; outcomes in seed order, identical at any thread count.
+// Where walk trials are kept as each ends, and found when an earlier run, killed, had finished
+// them (capture/walk_recording.hpp keeps them on disk).
+class WalkTrialStore {
+ public:
+  virtual ~WalkTrialStore() = default;
+  // Trial `index` as an earlier run kept it (its record left in the store), or nullopt.
+  virtual std::optional<WalkTrialOutcome> kept(std::size_t index) const = 0;
+  // Called from the thread that ran the trial, as it ends; trials end in any order.
+  virtual void keep(std::size_t index, const WalkTrialOutcome& outcome) = 0;
+};
+
+// Seeded trials in parallel; outcomes in seed order, identical at any thread count. With a
+// store, the trials it kept are not run again and every trial run is handed to it as it ends;
+// a trial's record is then in the store, not in the outcome.
 std::vector<WalkTrialOutcome> run_walk_trials(
     const RobotFactory& factory, const WalkTrialSpec& spec, const std::vector<std::uint64_t>& seeds,
-    int threads, const std::function<void(std::size_t done, std::size_t total)>& progress = {});
+    int threads, const std::function<void(std::size_t done, std::size_t total)>& progress = {},
+    WalkTrialStore* store = nullptr);
 
 }  // namespace gaitcoach::controller

@@ -7,6 +7,7 @@
 #include "controller/capture/walk_recording.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/resume_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
@@ -37,16 +38,30 @@ int run_walk(const Args& args) {
   const RobotFactory factory = sim_factory(model, config);
   std::vector<std::uint64_t> seeds;
   for (long i = 0; i < trials; ++i) seeds.push_back(seed + static_cast<std::uint64_t>(i));
+  // Each trial is kept as it ends; --resume runs only the trials missing in out/.resume/.
+  const std::unique_ptr<RunJournal> journal =
+      open_journal(args, out_dir, iso_now(), {"threads", "out"});
+  if (journal->finished()) {
+    std::cout << out_dir.string() << " holds this recording finished already: nothing to resume\n";
+    return 0;
+  }
+  JournalWalkStore store(*journal, out_dir);
   const bool tty = isatty(STDERR_FILENO);
-  const auto outcomes =
-      run_walk_trials(factory, spec, seeds, threads, [&](std::size_t d, std::size_t n) {
+  const auto outcomes = run_walk_trials(
+      factory, spec, seeds, threads,
+      [&](std::size_t d, std::size_t n) {
         if (tty)
           std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "")
                     << std::flush;
-      });
+      },
+      &store);
+  if (journal->resumed()) {
+    std::cerr << "resumed " << out_dir.string() << ": " << store.kept_count() << " of " << trials
+              << " trials kept by the killed run, " << trials - store.kept_count() << " run now\n";
+  }
 
   nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s}};
-  const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra);
+  const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra, *journal);
   int completed = 0;
   for (const auto& t : summary["trials"]) {
     const bool done = t["completed"].get<bool>();
@@ -68,12 +83,13 @@ Command walk_command() {
   Command c;
   c.name = "walk";
   c.summary = "record seeded trials of a walk engine on the simulated Nao";
-  c.usage = "--engine zmp|sine --speed V --distance D --trials N --seed S --out DIR";
+  c.usage = "--engine zmp|sine --speed V --distance D --trials N --seed S [--resume] --out DIR";
   c.description =
       "Each trial starts from standing, walks straight forward until the torso has covered the\n"
       "distance, then stops and stands. Writes DIR/trial_NNN.csv (one row per control cycle:\n"
       "commands, measured joints, sensors, ground truth, the engine's phase; docs/recordings.md)\n"
-      "and DIR/summary.json.";
+      "and DIR/summary.json. Each trial is kept as it ends (DIR/.resume/): a killed run given\n"
+      "again with --resume runs only the trials missing there.";
   c.flags = {
       {"engine", "NAME", "zmp (preview control, the papers' W2) or sine (open loop, W1)", "zmp"},
       {"speed", "V", "forward speed in m/s", "0.1"},
@@ -83,7 +99,8 @@ Command walk_command() {
        std::to_string(default_threads())},
       {"max-seconds", "S", "simulated time limit per trial", "120"},
       {"param", "NAME=VALUE", "override an engine parameter", "", true},
-      {"out", "DIR", "output directory", ""}};
+      {"out", "DIR", "output directory", ""},
+      resume_flag("trials")};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_walk;

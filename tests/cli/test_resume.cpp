@@ -290,6 +290,41 @@ TEST_F(CliResume, OtherFlagsAreRefusedInOneLineAndTheJournalKept) {
   EXPECT_EQ(runs_in_history(), 2u);
 }
 
+TEST_F(CliResume, WalkKilledThenResumedEndsAsAnUninterruptedRun) {
+  const auto walk = [&](const fs::path& out) {
+    return std::vector<std::string>{
+        "walk",      "--engine", "zmp",           "--distance", "0.1",   "--trials",  "2",
+        "--threads", "1",        "--max-seconds", "5",          "--out", out.string()};
+  };
+  ASSERT_EQ(run(walk(base_ / "reference")).status, 0);
+  const auto expected = output_files(base_ / "reference");
+  ASSERT_EQ(expected.size(), 3u);  // summary.json, trial_000.csv, trial_001.csv
+
+  // Killed once the first trial is kept, then killed again writing summary.json.
+  const fs::path out = base_ / "walk";
+  const pid_t pid = spawn(walk(out), base_ / "walk.log");
+  ASSERT_GT(pid, 0);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (trials_kept(out) < 1) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no trial kept";
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  setenv("GAITCOACH_KILL_WRITING", "summary.json", 1);
+  auto r = run(walk(out), "--resume");
+  unsetenv("GAITCOACH_KILL_WRITING");
+  ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("1 of 2 trials kept by the killed run, 1 run now"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  r = run(walk(out), "--resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("2 of 2 trials kept by the killed run, 0 run now"));
+  EXPECT_EQ(output_files(out), expected);
+}
+
 // Two `evaluate` processes, 20 runs each, into one fresh history at the same time.
 TEST(CliHistory, TwoEvaluateProcessesAppendingToOneHistoryLoseNothing) {
   const fs::path base = testing::temp_dir("cli-two-writers");
