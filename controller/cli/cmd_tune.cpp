@@ -5,11 +5,13 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/policy_flags.hpp"
+#include "controller/cli/resume_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/evaluation/tune.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 
@@ -52,9 +54,30 @@ int run_tune_command(const Args& args) {
   const CycleDirectory cycle = load_cycle_directory(cycle_dir);
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
+  // Every candidate's trials are kept as they end; --resume runs only those missing.
+  const std::unique_ptr<RunJournal> journal =
+      open_journal(args, out, iso_now(), {"threads", "out"});
+  if (journal->finished()) {
+    std::cout << out.string() << " holds this tune finished already: nothing to resume\n";
+    return 0;
+  }
+  std::vector<std::unique_ptr<JournalTrialStore>> stores;
+  spec.row_store = [&](std::size_t row) {
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "row_%03zu_", row);
+    stores.push_back(std::make_unique<JournalTrialStore>(*journal, prefix));
+    return stores.back().get();
+  };
   const TuneResult result =
       run_tune(cycle, sim_factory(model, config), spec,
                [](const std::string& line) { std::cerr << "tune: " << line << "\n"; });
+  if (journal->resumed()) {
+    int kept = 0;
+    for (const auto& s : stores) kept += s->kept_count();
+    std::cerr << "resumed " << out.string() << ": " << kept << " of "
+              << stores.size() * static_cast<std::size_t>(spec.evaluation.trials)
+              << " trials kept by the killed run\n";
+  }
   nlohmann::ordered_json extra;
   extra["cycle"] = cycle_dir.string();
   extra["uncertainty"] = args.declared("uncertainty") ? args.str("uncertainty") : "default";
@@ -64,6 +87,7 @@ int run_tune_command(const Args& args) {
   extra["commit"] = git_commit();
   std::filesystem::create_directories(out);
   write_file_atomic(out / "tune.json", to_json(result, spec, extra).dump(2) + "\n");
+  journal->finish(nlohmann::json::object());
 
   const TuneRow& c = result.rows[result.chosen];
   std::cout << "tuned " << spec.policy << " on seeds " << result.tuning_seeds.first << "-"
@@ -95,7 +119,8 @@ Command tune_command() {
       "that overlap the tuning seeds. Parameters: closed-loop K, smoothing_window (refits the\n"
       "policy on its demonstrations re-smoothed), sigma_floor, correction_rate_mm_per_s,\n"
       "bandwidth (the Gaussian kernel's); sensor-joint correction_interval; hand-tuned a_roll,\n"
-      "b_roll_rad, a_pitch, b_pitch_rad.";
+      "b_roll_rad, a_pitch, b_pitch_rad. Every trial is kept as it ends (DIR/.resume/): a killed\n"
+      "tune given again with --resume runs only the trials missing there.";
   c.flags = {
       {"cycle", "CYCLE_DIR", "a cycle directory", ""},
       {"policy", "NAME", "the policy to tune (as evaluate's --policy)", ""},
@@ -110,7 +135,8 @@ Command tune_command() {
       {"max-seconds", "S", "simulated time limit of a trial", "600"},
       {"evaluation-seeds", "FIRST-LAST",
        "seeds an evaluation will report: refused when the tuning seeds overlap them", ""},
-      {"out", "DIR", "where tune.json goes", ""}};
+      {"out", "DIR", "where tune.json goes", ""},
+      resume_flag("candidates' trials")};
   append(c.flags, policy_addition_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

@@ -238,7 +238,8 @@ TuneResult run_tune(const CycleDirectory& cycle, const RobotFactory& factory, co
       row.values.emplace_back(spec.parameters[i].name, x[i]);
     const auto policy =
         make_policy(spec.policy, cycle, spec.policy_dir, candidate_options(spec, row.values));
-    row.evaluation = evaluate(*policy, factory, evaluation).evaluation;
+    TrialStore* store = spec.row_store ? spec.row_store(result.rows.size()) : nullptr;
+    row.evaluation = evaluate(*policy, factory, evaluation, {}, store).evaluation;
     row.summary = summarize(row.evaluation);
     if (log) {
       std::ostringstream line;

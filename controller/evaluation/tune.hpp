@@ -48,6 +48,9 @@ struct TuneSpec {
   // Seeds tune must never evaluate (the evaluation's range, [first, last]); refused up front
   // when they overlap [seed, seed + trials - 1].
   std::optional<std::pair<std::uint64_t, std::uint64_t>> evaluation_seeds;
+  // Where the trials of the candidate evaluated `row`-th (0, 1, ...) are kept as they end and
+  // found again when a killed tune is resumed (`tune --resume`); none: not kept.
+  std::function<TrialStore*(std::size_t row)> row_store;
 };
 
 struct TuneRow {

@@ -11,7 +11,7 @@
 namespace gaitcoach::controller {
 namespace {
 
-std::string entry_name(std::size_t index) {
+std::string trial_entry_name(std::size_t index) {
   std::string name = trial_csv_name(index);
   return name.substr(0, name.size() - 4);  // without ".csv"
 }
@@ -49,6 +49,10 @@ std::int64_t record_and_write(const EvaluationRun& run, const TrialSetOutput& ou
 }
 
 }  // namespace
+
+std::string JournalTrialStore::entry_name(std::size_t index) const {
+  return prefix_ + trial_entry_name(index);
+}
 
 std::optional<EvaluatedTrial> JournalTrialStore::kept(std::size_t index) const {
   const std::string name = entry_name(index);
@@ -116,7 +120,7 @@ std::int64_t write_trial_set(const EvaluationRun& run, const TrialSetOutput& out
     if (!trial_csv_form(run.trials[i].recording)) continue;
     std::filesystem::create_directories(output.dir / "trials");
     write_file_atomic(output.dir / "trials" / trial_csv_name(i),
-                      read_text_file(journal.file(entry_name(i) + ".csv")));
+                      read_text_file(journal.file(trial_entry_name(i) + ".csv")));
   }
   RunInfo info = output.info;
   info.run_key = journal.run_key();

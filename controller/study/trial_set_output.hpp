@@ -26,11 +26,13 @@ struct TrialSetOutput {
 };
 
 // An evaluation's trials kept in a run journal as each ends (`evaluate --resume`):
-// trial_NNN.json, its result with every number in exact form, and trial_NNN.csv, its record in
-// the CSV form of its recording, written before the JSON.
+// PREFIXtrial_NNN.json, its result with every number in exact form, and PREFIXtrial_NNN.csv, its
+// record in the CSV form of its recording, written before the JSON. A prefix tells several
+// evaluations of one run apart (tune's candidates).
 class JournalTrialStore : public TrialStore {
  public:
-  explicit JournalTrialStore(RunJournal& journal) : journal_(journal) {}
+  explicit JournalTrialStore(RunJournal& journal, std::string prefix = "")
+      : journal_(journal), prefix_(std::move(prefix)) {}
   // Throws InputError naming the file for an entry that does not read back.
   std::optional<EvaluatedTrial> kept(std::size_t index) const override;
   void keep(std::size_t index, const EvaluatedTrial& trial) override;
@@ -38,7 +40,10 @@ class JournalTrialStore : public TrialStore {
   int kept_count() const { return kept_count_; }
 
  private:
+  std::string entry_name(std::size_t index) const;
+
   RunJournal& journal_;
+  std::string prefix_;
   mutable std::atomic<int> kept_count_{0};
 };
 

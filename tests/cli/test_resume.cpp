@@ -61,12 +61,13 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   _exit(127);
 }
 
+// The trials a run's journal holds (its entries: every JSON file but run.json).
 int trials_kept(const fs::path& out) {
   int n = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(out / ".resume", ec)) {
     const std::string name = e.path().filename().string();
-    n += name.rfind("trial_", 0) == 0 && e.path().extension() == ".json" ? 1 : 0;
+    n += name != "run.json" && e.path().extension() == ".json" ? 1 : 0;
   }
   return n;
 }
@@ -322,6 +323,50 @@ TEST_F(CliResume, WalkKilledThenResumedEndsAsAnUninterruptedRun) {
   r = run(walk(out), "--resume");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("2 of 2 trials kept by the killed run, 0 run now"));
+  EXPECT_EQ(output_files(out), expected);
+}
+
+TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
+  const auto tune = [&](const fs::path& out) {
+    return std::vector<std::string>{"tune",
+                                    "--cycle",
+                                    cycle_.string(),
+                                    "--policy",
+                                    "hand-tuned",
+                                    "--param",
+                                    "a_roll=0,0.2,0.4",
+                                    "--trials",
+                                    "3",
+                                    "--seed",
+                                    "4001",
+                                    "--course",
+                                    "0.5",
+                                    "--max-seconds",
+                                    "1",
+                                    "--threads",
+                                    "2",
+                                    "--out",
+                                    out.string()};
+  };
+  ASSERT_EQ(run(tune(base_ / "reference")).status, 0);
+  const auto expected = output_files(base_ / "reference");
+  ASSERT_EQ(expected.size(), 1u);  // tune.json
+  // Killed in the second candidate's trials (the first candidate's three kept, and one more).
+  const fs::path out = base_ / "tune";
+  const pid_t pid = spawn(tune(out), base_ / "tune.log");
+  ASSERT_GT(pid, 0);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (trials_kept(out) < 4) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no progress";
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_FALSE(fs::exists(out / "tune.json"));
+  const auto r = run(tune(out), "--resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("trials kept by the killed run"));
   EXPECT_EQ(output_files(out), expected);
 }
 
