@@ -45,7 +45,7 @@ nlohmann::ordered_json write_summary(const std::filesystem::path& dir, const Wal
 }  // namespace
 
 std::optional<WalkTrialOutcome> JournalWalkStore::kept(std::size_t index) const {
-  const std::string name = entry_name(index);
+  const std::string name = prefix_ + entry_name(index);
   const std::optional<nlohmann::json> j = journal_.entry(name);
   if (!j) return std::nullopt;
   const std::string where = journal_.file(name + ".json").string();
@@ -76,7 +76,7 @@ void JournalWalkStore::keep(std::size_t index, const WalkTrialOutcome& o) {
                       {"single_support_phases", o.single_support_phases},
                       {"recorded", o.recorded}};
   for (const auto& [key, member] : kNumbers) j[key] = exact_json(o.*member);
-  journal_.keep(entry_name(index), j);
+  journal_.keep(prefix_ + entry_name(index), j);
 }
 
 nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,

@@ -24,8 +24,10 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
 // number in exact form.
 class JournalWalkStore : public WalkTrialStore {
  public:
-  JournalWalkStore(RunJournal& journal, std::filesystem::path dir)
-      : journal_(journal), dir_(std::move(dir)) {}
+  // A prefix tells several sets of walk trials of one run apart (sensitivity's cells); their
+  // names in the journal are PREFIXtrial_NNN.
+  JournalWalkStore(RunJournal& journal, std::filesystem::path dir, std::string prefix = "")
+      : journal_(journal), dir_(std::move(dir)), prefix_(std::move(prefix)) {}
   // Throws InputError naming the file for an entry that does not read back.
   std::optional<WalkTrialOutcome> kept(std::size_t index) const override;
   void keep(std::size_t index, const WalkTrialOutcome& outcome) override;
@@ -34,6 +36,7 @@ class JournalWalkStore : public WalkTrialStore {
  private:
   RunJournal& journal_;
   std::filesystem::path dir_;
+  std::string prefix_;
   mutable std::atomic<int> kept_count_{0};
 };
 

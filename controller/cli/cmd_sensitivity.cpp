@@ -5,8 +5,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "controller/capture/walk_recording.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/resume_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uncertainty_spec.hpp"
 #include "controller/cli/uses.hpp"
@@ -14,6 +16,7 @@
 #include "controller/evaluation/sensitivity.hpp"
 #include "controller/policy/policy_factory.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "controller/walk/walk_engine.hpp"
 #include "reports/history.hpp"
 #include "robot/error.hpp"
@@ -107,7 +110,30 @@ int run_sensitivity_command(const Args& args) {
     }
   }
   History history = History::open(db);  // open first: a bad database fails before the trials
-  StagingDir staging(out);              // removed unless every file is written
+  // Every trial is kept as it ends in out/.resume/; --resume runs only those missing there.
+  const std::unique_ptr<RunJournal> journal =
+      open_journal(args, out, iso_now(), {"threads", "out"});
+  if (journal->finished()) {
+    std::cout << out.string() << " holds this sweep finished already: nothing to resume\n";
+    return 0;
+  }
+  StagingDir staging(out);  // removed unless every file is written
+  std::vector<std::unique_ptr<JournalTrialStore>> playback_stores;
+  std::vector<std::unique_ptr<JournalWalkStore>> engine_stores;
+  const auto cell_prefix = [](std::size_t cell) {
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "cell_%03zu_", cell);
+    return std::string(prefix);
+  };
+  spec.playback_store = [&](std::size_t cell) {
+    playback_stores.push_back(std::make_unique<JournalTrialStore>(*journal, cell_prefix(cell)));
+    return playback_stores.back().get();
+  };
+  spec.engine_store = [&](std::size_t cell) {
+    engine_stores.push_back(
+        std::make_unique<JournalWalkStore>(*journal, out, cell_prefix(cell) + "engine_"));
+    return engine_stores.back().get();
+  };
 
   const std::string model_key =
       args.maybe("urdf").value_or("builtin") + "/" + args.str("collision");
@@ -170,10 +196,21 @@ int run_sensitivity_command(const Args& args) {
   write_file_atomic(staging.path() / "sensitivity.csv", csv);
   write_file_atomic(staging.path() / "sensitivity.json", json);
   write_file_atomic(staging.path() / "sensitivity.png", png);
-  staging.commit();
+  if (journal->resumed()) {
+    int kept = 0;
+    for (const auto& s : playback_stores) kept += s->kept_count();
+    for (const auto& s : engine_stores) kept += s->kept_count();
+    const std::size_t total =
+        result.cells.size() * static_cast<std::size_t>(spec.trials) * (spec.engine ? 2u : 1u);
+    std::cerr << "resumed " << out.string() << ": " << kept << " of " << total
+              << " trials kept by the killed run, " << total - static_cast<std::size_t>(kept)
+              << " run now\n";
+  }
 
+  // The rows before the folder is moved into place: a run killed between the two, resumed,
+  // finds its rows by their keys and records nothing twice.
   RunInfo info;
-  info.run_time = iso_now();
+  info.run_time = journal->run_time();
   info.git_commit = git_commit();
   info.scenario = args.str("scenario");
   std::vector<std::int64_t> run_ids;
@@ -191,8 +228,11 @@ int run_sensitivity_command(const Args& args) {
     info.config_hash = config_hash(canonical.dump());
     info.cell =
         "sensitivity:" + cell.label + "/" + playback->name() + "@" + cycle_dir.filename().string();
+    info.run_key = journal->run_key() + "/" + std::to_string(run_ids.size());
     run_ids.push_back(history.record(cell.evaluation, info));
   }
+  journal->finish_staged(staging.path(), {{"history", db.string()}, {"run_ids", run_ids}});
+  staging.commit();
 
   std::cout << sensitivity_table(result);
   std::cout << "wrote " << (staging.final_path() / "sensitivity.csv").string()
@@ -210,7 +250,7 @@ Command sensitivity_command() {
   c.usage =
       "--cycle CYCLE_DIR [--engine zmp|sine] [--sources servo,floor,...] "
       "[--scales 0,0.25,0.5,1,2,4] [--base none|default] [--trials N] [--seed S] [--threads T] "
-      "--out DIR";
+      "[--resume] --out DIR";
   c.description =
       "For each source of the uncertainty model and each scale: starts from the base world\n"
       "(--base), switches that source on at that scale (0: the source has no effect) and leaves\n"
@@ -222,7 +262,9 @@ Command sensitivity_command() {
       "q25_cm, q75_cm, finished, engine_completed), DIR/sensitivity.json (the same, each cell's\n"
       "uncertainty parameters and trials, and the run's configuration) and DIR/sensitivity.png,\n"
       "all at once or none; prints the table; records each cell in the results history as an\n"
-      "evaluation (scenario --scenario, cell sensitivity:BASE+SOURCE@SCALE/open-loop@CYCLE).";
+      "evaluation (scenario --scenario, cell sensitivity:BASE+SOURCE@SCALE/open-loop@CYCLE).\n"
+      "Every trial is kept as it ends (DIR/.resume/): a killed sweep given again with --resume\n"
+      "runs only the trials missing there and records each cell once.";
   c.flags = {
       {"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
       {"sources", "LIST",
@@ -251,7 +293,8 @@ Command sensitivity_command() {
       {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
       {"db", "PATH", "the results history", "gaitcoach.db"},
       {"scenario", "NAME", "label of the runs in the history", "sensitivity"},
-      {"out", "DIR", "output directory", ""}};
+      {"out", "DIR", "output directory", ""},
+      resume_flag("trials")};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_sensitivity_command;

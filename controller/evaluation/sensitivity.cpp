@@ -111,19 +111,44 @@ SensitivityResult run_sensitivity(const WalkPolicy& playback, const SensitivityS
   std::optional<WalkTrialSpec> engine = spec.engine;
   if (engine) engine->record = false;
 
-  std::mutex progress_mutex;
-  std::size_t finished = 0;
-  const auto done = parallel_map<Done>(work.size(), spec.threads, [&](std::size_t k) {
+  std::vector<TrialStore*> playback_stores(result.cells.size(), nullptr);
+  std::vector<WalkTrialStore*> engine_stores(result.cells.size(), nullptr);
+  for (std::size_t c = 0; c < result.cells.size(); ++c) {
+    if (spec.playback_store) playback_stores[c] = spec.playback_store(c);
+    if (spec.engine && spec.engine_store) engine_stores[c] = spec.engine_store(c);
+  }
+  std::vector<Done> done(work.size());
+  std::vector<std::size_t> missing;
+  for (std::size_t k = 0; k < work.size(); ++k) {
     const Work& w = work[k];
+    const auto trial = static_cast<std::size_t>(w.trial);
+    bool kept = false;
+    if (w.engine && engine_stores[w.cell]) {
+      if (auto t = engine_stores[w.cell]->kept(trial)) done[k].engine = std::move(*t), kept = true;
+    } else if (!w.engine && playback_stores[w.cell]) {
+      if (auto t = playback_stores[w.cell]->kept(trial))
+        done[k].playback = std::move(*t), kept = true;
+    }
+    if (!kept) missing.push_back(k);
+  }
+
+  std::mutex progress_mutex;
+  std::size_t finished = work.size() - missing.size();
+  if (progress && finished > 0) progress(finished, work.size());
+  std::vector<Done> ran = parallel_map<Done>(missing.size(), spec.threads, [&](std::size_t m) {
+    const Work& w = work[missing[m]];
+    const auto trial = static_cast<std::size_t>(w.trial);
     const std::uint64_t seed = spec.seed + static_cast<std::uint64_t>(w.trial);
     auto robot = factories[w.cell](seed);
     Done d;
     if (w.engine) {
       auto walker = make_walk_engine(engine->engine);
       d.engine = run_walk_trial(*robot, *walker, *engine, seed);
+      if (engine_stores[w.cell]) engine_stores[w.cell]->keep(trial, d.engine);
     } else {
       auto controller = playback.start(robot->cycle_s());
       d.playback = run_evaluation_trial(*controller, *robot, evaluation, seed);
+      if (playback_stores[w.cell]) playback_stores[w.cell]->keep(trial, d.playback);
     }
     if (progress) {
       std::lock_guard lock(progress_mutex);
@@ -131,6 +156,7 @@ SensitivityResult run_sensitivity(const WalkPolicy& playback, const SensitivityS
     }
     return d;
   });
+  for (std::size_t m = 0; m < missing.size(); ++m) done[missing[m]] = std::move(ran[m]);
 
   for (auto& cell : result.cells) {
     cell.evaluation.policy = playback.name();

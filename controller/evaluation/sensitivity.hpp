@@ -9,6 +9,7 @@
 
 #include "controller/capture/walk_trials.hpp"
 #include "controller/cycle/policy.hpp"
+#include "controller/evaluation/evaluation.hpp"
 #include "controller/uses.hpp"
 #include "reports/results.hpp"
 #include "robot/observation.hpp"
@@ -45,6 +46,11 @@ struct SensitivitySpec {
   double max_time_s = 600.0;  // a playback trial that neither falls nor finishes stops here
   // The walk engine's own completion of engine->distance_m on the same seeds; none: not run.
   std::optional<WalkTrialSpec> engine;
+  // Where a cell's playback and engine trials are kept as they end and found again when a
+  // killed sweep is resumed (`sensitivity --resume`), by the cell's index in `cells`; none: not
+  // kept. Asked once per cell before the first trial.
+  std::function<TrialStore*(std::size_t cell)> playback_store;
+  std::function<WalkTrialStore*(std::size_t cell)> engine_store;
 };
 
 struct SensitivityCellResult {

@@ -142,6 +142,14 @@ void RunJournal::finish(const nlohmann::json& outcome) {
   remove_entries(folder_);
 }
 
+void RunJournal::finish_staged(const std::filesystem::path& staged, const nlohmann::json& outcome) {
+  outcome_ = outcome;
+  std::error_code ec;
+  std::filesystem::create_directories(staged / kFolder, ec);
+  if (ec) throw InputError("cannot create " + quoted(staged / kFolder) + ": " + ec.message());
+  write_file_atomic(staged / kFolder / kRunFile, run_json().dump(2) + "\n");
+}
+
 nlohmann::json exact_json(double value) {
   char text[64];
   std::snprintf(text, sizeof text, "%a", value);

@@ -49,6 +49,10 @@ class RunJournal {
   // run.json; the entries and their files are removed. A journal reopened after it is
   // finished() and keeps that outcome.
   void finish(const nlohmann::json& outcome);
+  // finish() for an output folder staged beside `out` that replaces it whole (StagingDir): the
+  // finished run.json is written into STAGED/.resume/, so that the journal is finished when, and
+  // only when, the staged folder is in place; out's journal goes with the folder it replaces.
+  void finish_staged(const std::filesystem::path& staged, const nlohmann::json& outcome);
   const std::optional<nlohmann::json>& finished() const { return outcome_; }
 
  private:

@@ -370,6 +370,70 @@ TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
   EXPECT_EQ(output_files(out), expected);
 }
 
+TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
+  const auto sweep = [&](const fs::path& out) {
+    return std::vector<std::string>{"sensitivity",
+                                    "--cycle",
+                                    cycle_.string(),
+                                    "--sources",
+                                    "mass",
+                                    "--scales",
+                                    "0,2",
+                                    "--engine",
+                                    "zmp",
+                                    "--engine-distance",
+                                    "0.2",
+                                    "--trials",
+                                    "2",
+                                    "--course",
+                                    "0.5",
+                                    "--max-seconds",
+                                    "1",
+                                    "--threads",
+                                    "2",
+                                    "--db",
+                                    db_.string(),
+                                    "--out",
+                                    out.string()};
+  };
+  ASSERT_EQ(run(sweep(base_ / "reference")).status, 0);
+  const auto expected = output_files(base_ / "reference");
+  ASSERT_EQ(expected.size(), 3u);    // sensitivity.csv, .json, .png
+  ASSERT_EQ(runs_in_history(), 2u);  // one row per cell
+
+  // Killed once 3 of its 8 trials (2 cells, 2 playbacks and 2 engine walks each) are kept.
+  const fs::path out = base_ / "sweep";
+  const pid_t pid = spawn(sweep(out), base_ / "sweep.log");
+  ASSERT_GT(pid, 0);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (trials_kept(out) < 3) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no progress";
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_FALSE(fs::exists(out / "sensitivity.json"));
+  // Resumed, and killed after its rows are recorded, marking the staged folder's journal
+  // finished: the folder not yet in place.
+  setenv("GAITCOACH_KILL_WRITING", "run.json", 1);
+  auto r = run(sweep(out), "--resume");
+  unsetenv("GAITCOACH_KILL_WRITING");
+  ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
+  EXPECT_FALSE(fs::exists(out / "sensitivity.json"));
+  EXPECT_EQ(runs_in_history(), 4u);
+  // Resumed again: nothing runs, the rows are not recorded twice, the reference's files.
+  r = run(sweep(out), "--resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("8 of 8 trials kept by the killed run, 0 run now"));
+  EXPECT_EQ(runs_in_history(), 4u);
+  EXPECT_EQ(output_files(out), expected);
+  r = run(sweep(out), "--resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("nothing to resume"));
+  EXPECT_EQ(runs_in_history(), 4u);
+}
+
 // Two `evaluate` processes, 20 runs each, into one fresh history at the same time.
 TEST(CliHistory, TwoEvaluateProcessesAppendingToOneHistoryLoseNothing) {
   const fs::path base = testing::temp_dir("cli-two-writers");
