@@ -7,12 +7,14 @@
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/resume_flags.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
 #include "controller/regress/regress.hpp"
 #include "controller/regress/regress_output.hpp"
 #include "controller/study/build_info.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "reports/detection_power.hpp"
 #include "reports/junit_xml.hpp"
 #include "robot/error.hpp"
@@ -148,12 +150,49 @@ int run_regress_command(const Args& args) {
   options.run_time = iso_now();
   options.git_commit = git_commit();
   options.label = options.run_time + "/" + std::to_string(getpid());
+  // With --out every cell's trials are kept as they end in out/.resume/; --resume runs only
+  // those missing there, under the killed run's label, start time and keys.
+  if (args.has("resume") && !out) {
+    throw InputError("gaitcoach regress: --resume needs --out DIR, where the run keeps its trials");
+  }
+  std::unique_ptr<RunJournal> journal;
+  std::vector<std::unique_ptr<JournalTrialStore>> stores;
+  if (out) {
+    journal = open_journal(args, *out, options.run_time, {"threads", "out"});
+    if (const auto& done = journal->finished()) {
+      std::cout << *out << " holds this regress run finished already (regress run "
+                << done->value("regress_run_id", std::int64_t{0}) << " in " << db.string()
+                << "): nothing to resume\n";
+      return done->value("exit_status", 0);
+    }
+    options.run_time = journal->run_time();
+    options.label = options.run_time + "/" + journal->run_key().substr(0, 8);
+    options.run_key = journal->run_key();
+    options.cell_store = [&](std::size_t cell) {
+      char prefix[32];
+      std::snprintf(prefix, sizeof prefix, "cell_%03zu_", cell);
+      stores.push_back(std::make_unique<JournalTrialStore>(*journal, prefix));
+      return stores.back().get();
+    };
+  }
   const RegressReport report =
       run_regress(scenario, history, options, setup,
                   [](const std::string& line) { std::cerr << "regress " << line << "\n"; });
+  if (journal && journal->resumed()) {
+    int kept = 0, trials = 0;
+    for (const auto& s : stores) kept += s->kept_count();
+    for (const auto& c : scenario.cells) trials += c.trials;
+    std::cerr << "resumed " << *out << ": " << kept << " of " << trials
+              << " trials kept by the killed run, " << trials - kept << " run now\n";
+  }
 
   if (out) write_regress_outputs(*out, report, history);
   if (junit) write_junit(*junit, regress_junit(report));
+  if (journal) {
+    journal->finish({{"history", db.string()},
+                     {"regress_run_id", report.regress_run_id},
+                     {"exit_status", exit_status(report)}});
+  }
   std::cout << regress_table(report);
   return exit_status(report);
 }
@@ -166,7 +205,7 @@ Command regress_command() {
   c.summary = "nightly stability regression over a scenario matrix, with JUnit XML";
   c.usage =
       "--scenarios FILE [--db PATH] [--baseline latest|marked|RUN_ID|FILE] [--out DIR] "
-      "[--junit FILE] [--alpha 0.01] [--update-baseline] [--threads N]";
+      "[--junit FILE] [--alpha 0.01] [--update-baseline] [--threads N] [--resume]";
   c.description =
       "Runs every cell of the scenario file (YAML or JSON, docs/nightly.md) one after the other,\n"
       "each cell's trials in parallel, records each in the results history, and compares it with\n"
@@ -176,7 +215,9 @@ Command regress_command() {
       "writes DIR/regress.md, DIR/regress.json (usable as --baseline FILE) and a trend figure\n"
       "per cell, with --junit a JUnit XML report. Exit status: 0 no cell regressed, 3 a cell\n"
       "regressed, 1 a cell failed to run, 2 bad input. --power runs nothing: it estimates, from\n"
-      "each cell's baseline, how large a drop in distance the comparison flags 9 times in 10.";
+      "each cell's baseline, how large a drop in distance the comparison flags 9 times in 10.\n"
+      "With --out every trial is kept as it ends (DIR/.resume/): a killed run given again with\n"
+      "--resume runs only the trials missing there and records each cell once.";
   c.flags = {
       {"scenarios", "FILE", "the scenario matrix (YAML or JSON)", ""},
       {"db", "PATH", "the results history", "gaitcoach.db"},
@@ -190,7 +231,8 @@ Command regress_command() {
       {"update-baseline", "", "mark this run's cells as their cells' baselines", ""},
       {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
       {"power", "", "estimate the detection power from the baselines instead of running", ""},
-      {"power-repetitions", "N", "resampled comparisons per drop for --power", "2000"}};
+      {"power-repetitions", "N", "resampled comparisons per drop for --power", "2000"},
+      resume_flag("cells' trials (with --out)")};
   append(c.flags, model_flags());
   c.run = run_regress_command;
   return c;

@@ -100,12 +100,17 @@ std::string cell_config_hash(const std::string& config_hash) {
 }
 
 Baselines resolve_baselines(const BaselineSpec& spec, const Scenario& scenario,
-                            const History& history) {
+                            const History& history, const std::string& own_label) {
   Baselines out;
   switch (spec.kind) {
     case BaselineSpec::Kind::kLatest:
       for (const auto& cell : scenario.cells) {
-        const auto runs = history.runs({scenario.name, cell.name});
+        auto runs = history.runs({scenario.name, cell.name});
+        if (!own_label.empty()) {
+          std::erase_if(runs, [&](const RunRecord& r) {
+            return regress_label(r.info.config_hash) == own_label;
+          });
+        }
         if (runs.empty()) {
           out.missing[cell.name] =
               "no earlier run of this cell of " + scenario.name + " in the " + in_history(history);
@@ -252,7 +257,7 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
       throw InputError(cell_where(scenario, cell) + ": " + e.what());
     }
   }
-  const Baselines baselines = resolve_baselines(options.baseline, scenario, history);
+  const Baselines baselines = resolve_baselines(options.baseline, scenario, history, options.label);
 
   RegressReport report;
   report.scenario = scenario.name;
@@ -277,7 +282,8 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
     spec.record = TrialRecording::kNone;
     const auto start = std::chrono::steady_clock::now();
     try {
-      EvaluationRun run = evaluate(*p.policy, p.setup.factory, spec);
+      TrialStore* store = options.cell_store ? options.cell_store(i) : nullptr;
+      EvaluationRun run = evaluate(*p.policy, p.setup.factory, spec, {}, store);
       run.evaluation.cycle = cell.cycle.string();
       run.evaluation.engine = p.engine;
       run.evaluation.uncertainty = cell.uncertainty;
@@ -295,6 +301,7 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
       info.config_hash = regress_config_hash(r.config_hash, options.label);
       info.scenario = scenario.name;
       info.cell = cell.name;
+      if (!options.run_key.empty()) info.run_key = options.run_key + "/" + std::to_string(i);
       r.run_id = history.record(*r.current, info);
       if (report.regress_run_id == 0) report.regress_run_id = r.run_id;
 

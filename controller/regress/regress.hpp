@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/evaluation/evaluation.hpp"
 #include "controller/regress/scenario.hpp"
 #include "controller/uses.hpp"
 #include "reports/history.hpp"
@@ -56,8 +57,10 @@ struct Baselines {
 // Every cell of `scenario` gets a baseline or a reason in `missing`. Throws InputError for a run
 // id that is not in the history or not part of a regress run, and for a baseline file that
 // cannot be read, is not JSON, or lacks a field (naming the file and the field).
+// `own_label`, when given, is the label of the regress run asking (a resumed run that recorded
+// some cells before it was killed): its own rows are never a baseline of `latest`.
 Baselines resolve_baselines(const BaselineSpec& spec, const Scenario& scenario,
-                            const History& history);
+                            const History& history, const std::string& own_label = "");
 
 // The label grouping a regress run's cells, and the configuration hash it is stored with.
 std::string regress_config_hash(const std::string& cell_hash, const std::string& label);
@@ -80,6 +83,12 @@ struct RegressOptions {
   std::string run_time;          // ISO-8601, for the history
   std::string git_commit;
   std::string label;  // groups this run's cells in the history; see regress_config_hash
+  // A key unique to the run (a run journal's): cell i's row is recorded under RUN_KEY/i, once
+  // also when a killed run is resumed. Empty: no key.
+  std::string run_key;
+  // Where cell i's trials are kept as they end and found again when a killed run is resumed
+  // (`regress --resume`); none: not kept.
+  std::function<TrialStore*(std::size_t cell)> cell_store;
 };
 
 enum class CellVerdict { kNoChange, kRegressed, kImproved, kMixed, kNoBaseline, kError };

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <random>
 #include <string>
@@ -18,6 +19,7 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "reports/history.hpp"
+#include "robot/joints.hpp"
 #include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
@@ -432,6 +434,81 @@ TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("nothing to resume"));
   EXPECT_EQ(runs_in_history(), 4u);
+}
+
+// regress.json without what differs between two uninterrupted runs: the run's time, label and
+// ids, the cells' wall times, the baselines' names (their run ids).
+nlohmann::json without_run_stamps(nlohmann::json j) {
+  if (j.is_object()) {
+    for (const char* key :
+         {"regress_run", "label", "run_time", "wall_time_s", "run_id", "source"}) {
+      j.erase(key);
+    }
+    for (auto& [key, value] : j.items()) value = without_run_stamps(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = without_run_stamps(value);
+  }
+  return j;
+}
+
+TEST_F(CliResume, RegressKilledThenResumedRecordsEachCellOnceAgainstTheSameBaseline) {
+  // A cycle leaning forward falls within a second: two cells of three short trials.
+  CycleDirectory c;
+  c.cycle = testing::stepping_cycle();
+  for (auto& q : c.cycle.commands) q[LHipPitch] -= 0.9, q[RHipPitch] -= 0.9;
+  c.sensors = testing::still_sensor_model(c.cycle.T());
+  c.info = {{"engine", "tipping (test)"}};
+  save_cycle_directory(base_ / "tip", c);
+  std::ofstream(base_ / "nightly.yaml")
+      << "cells:\n"
+         "  - {name: a, cycle: tip, policy: open-loop, uncertainty: none, trials: 3, course_m: "
+         "0.5, seed: 1}\n"
+         "  - {name: b, cycle: tip, policy: open-loop, uncertainty: default, trials: 3, "
+         "course_m: 0.5, seed: 1}\n";
+  const auto regress = [&](const fs::path& out) {
+    return std::vector<std::string>{"regress", "--scenarios", (base_ / "nightly.yaml").string(),
+                                    "--db",    db_.string(),  "--threads",
+                                    "2",       "--out",       out.string()};
+  };
+  ASSERT_EQ(run(regress(base_ / "first")).status, 0);
+  const auto second = run(regress(base_ / "second"));  // against the first: "~"
+  ASSERT_EQ(second.status, 0) << second.err;
+  ASSERT_EQ(runs_in_history(), 4u);
+
+  // Killed in cell b, after cell a's row is recorded.
+  const fs::path out = base_ / "killed";
+  const pid_t pid = spawn(regress(out), base_ / "killed.log");
+  ASSERT_GT(pid, 0);
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while (trials_kept(out) < 4) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no progress";
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << testing::read_file(base_ / "killed.log");
+  EXPECT_EQ(runs_in_history(), 5u);
+  // Resumed: cell b's missing trials run, each cell once in the history, compared with the
+  // second run (not with its own cell a), as the second was compared with the first.
+  auto r = run(regress(out), "--resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("trials kept by the killed run"));
+  EXPECT_EQ(runs_in_history(), 6u);
+  const auto resumed = nlohmann::json::parse(testing::read_file(out / "regress.json"));
+  EXPECT_EQ(without_run_stamps(resumed),
+            without_run_stamps(
+                nlohmann::json::parse(testing::read_file(base_ / "second" / "regress.json"))));
+  EXPECT_EQ(resumed["summary"]["no_change"], 2);
+  const auto second_json =
+      nlohmann::json::parse(testing::read_file(base_ / "second" / "regress.json"));
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(resumed["cells"][i]["baseline"]["run_id"], second_json["cells"][i]["run_id"]) << i;
+  }
+  r = run(regress(out), "--resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("nothing to resume"));
+  EXPECT_EQ(runs_in_history(), 6u);
 }
 
 // Two `evaluate` processes, 20 runs each, into one fresh history at the same time.
