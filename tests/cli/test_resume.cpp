@@ -124,6 +124,15 @@ class CliResume : public ::testing::Test {
                          const std::string& extra = "") const {
     return testing::run_gaitcoach(join(args) + " " + extra);
   }
+  // Runs gaitcoach, which kills itself (SIGKILL) half-way through writing a file named `file`.
+  testing::RunResult run_killed_writing(const std::string& file,
+                                        const std::vector<std::string>& args,
+                                        const std::string& extra = "") const {
+    setenv("GAITCOACH_KILL_WRITING", file.c_str(), 1);
+    testing::RunResult r = run(args, extra);
+    unsetenv("GAITCOACH_KILL_WRITING");
+    return r;
+  }
   std::size_t runs_in_history() const { return History::open(db_).runs().size(); }
 
   fs::path base_, cycle_, db_;
@@ -187,9 +196,7 @@ TEST_F(CliResume, KilledAtSeededMomentsThenResumedEndsAsAnUninterruptedRun) {
 TEST_F(CliResume, KilledWritingEvaluationJsonLeavesThePreviousOneWhole) {
   const fs::path out = base_ / "out";
   // Killed writing the first evaluation.json of a folder: none there, not half of one.
-  setenv("GAITCOACH_KILL_WRITING", "evaluation.json", 1);
-  auto r = run(flags(out, 3));
-  unsetenv("GAITCOACH_KILL_WRITING");
+  auto r = run_killed_writing("evaluation.json", flags(out, 3));
   EXPECT_EQ(r.status, 128 + SIGKILL) << r.err;
   EXPECT_FALSE(fs::exists(out / "evaluation.json"));
   EXPECT_EQ(runs_in_history(), 0u);
@@ -202,9 +209,7 @@ TEST_F(CliResume, KilledWritingEvaluationJsonLeavesThePreviousOneWhole) {
   // Killed writing the evaluation.json of a run on other seeds into it: the previous one whole.
   std::vector<std::string> other = flags(out, 3);
   other.insert(other.end(), {"--seed", "7"});
-  setenv("GAITCOACH_KILL_WRITING", "evaluation.json", 1);
-  r = run(other);
-  unsetenv("GAITCOACH_KILL_WRITING");
+  r = run_killed_writing("evaluation.json", other);
   EXPECT_EQ(r.status, 128 + SIGKILL) << r.err;
   EXPECT_EQ(testing::read_file(out / "evaluation.json"), previous);
   EXPECT_EQ(runs_in_history(), 1u);
@@ -225,14 +230,11 @@ TEST_F(CliResume, KilledWritingEvaluationJsonLeavesThePreviousOneWhole) {
 TEST_F(CliResume, KilledAfterItsHistoryRowTheResumedRunIsRecordedOnce) {
   const fs::path out = base_ / "out";
   // Killed in its final write: every trial kept, nothing recorded yet.
-  setenv("GAITCOACH_KILL_WRITING", "trials.csv", 1);
-  auto r = run(flags(out, 2));
+  auto r = run_killed_writing("trials.csv", flags(out, 2));
   ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
   // Resumed and killed once its row is in the history, marking the journal finished (a resumed
   // journal's run.json is written only then).
-  setenv("GAITCOACH_KILL_WRITING", "run.json", 1);
-  r = run(flags(out, 2), "--resume");
-  unsetenv("GAITCOACH_KILL_WRITING");
+  r = run_killed_writing("run.json", flags(out, 2), "--resume");
   ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
   ASSERT_EQ(runs_in_history(), 1u);
   ASSERT_TRUE(fs::exists(out / "evaluation.json"));
@@ -247,9 +249,7 @@ TEST_F(CliResume, KilledAfterItsHistoryRowTheResumedRunIsRecordedOnce) {
 
 TEST_F(CliResume, OtherFlagsAreRefusedInOneLineAndTheJournalKept) {
   const fs::path out = base_ / "out";
-  setenv("GAITCOACH_KILL_WRITING", "trials.csv", 1);
-  auto r = run(flags(out, 2));
-  unsetenv("GAITCOACH_KILL_WRITING");
+  auto r = run_killed_writing("trials.csv", flags(out, 2));
   ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
   ASSERT_EQ(trials_kept(out), 2);
   const auto before = testing::read_file(out / ".resume" / "run.json");
@@ -303,22 +303,13 @@ TEST_F(CliResume, WalkKilledThenResumedEndsAsAnUninterruptedRun) {
   const auto expected = output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 3u);  // summary.json, trial_000.csv, trial_001.csv
 
-  // Killed once the first trial is kept, then killed again writing summary.json.
+  // Killed as the second trial ends (keeping it), then again writing summary.json.
   const fs::path out = base_ / "walk";
-  const pid_t pid = spawn(walk(out), base_ / "walk.log");
-  ASSERT_GT(pid, 0);
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (trials_kept(out) < 1) {
-    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no trial kept";
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  auto r = run_killed_writing("trial_001.json", walk(out));
+  ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
+  EXPECT_EQ(trials_kept(out), 1);
   EXPECT_FALSE(fs::exists(out / "summary.json"));
-  setenv("GAITCOACH_KILL_WRITING", "summary.json", 1);
-  auto r = run(walk(out), "--resume");
-  unsetenv("GAITCOACH_KILL_WRITING");
+  r = run_killed_writing("summary.json", walk(out), "--resume");
   ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
   EXPECT_THAT(r.err, HasSubstr("1 of 2 trials kept by the killed run, 1 run now"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));
@@ -353,18 +344,11 @@ TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
   ASSERT_EQ(run(tune(base_ / "reference")).status, 0);
   const auto expected = output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 1u);  // tune.json
-  // Killed in the second candidate's trials (the first candidate's three kept, and one more).
+  // Killed in the second candidate's trials, the first candidate's three kept.
   const fs::path out = base_ / "tune";
-  const pid_t pid = spawn(tune(out), base_ / "tune.log");
-  ASSERT_GT(pid, 0);
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (trials_kept(out) < 4) {
-    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no progress";
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const auto killed = run_killed_writing("row_001_trial_001.json", tune(out));
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+  EXPECT_GE(trials_kept(out), 3);
   EXPECT_FALSE(fs::exists(out / "tune.json"));
   const auto r = run(tune(out), "--resume");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -403,24 +387,15 @@ TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
   ASSERT_EQ(expected.size(), 3u);    // sensitivity.csv, .json, .png
   ASSERT_EQ(runs_in_history(), 2u);  // one row per cell
 
-  // Killed once 3 of its 8 trials (2 cells, 2 playbacks and 2 engine walks each) are kept.
+  // Killed in the second cell (2 cells, each 2 playbacks and 2 engine walks: 8 trials).
   const fs::path out = base_ / "sweep";
-  const pid_t pid = spawn(sweep(out), base_ / "sweep.log");
-  ASSERT_GT(pid, 0);
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (trials_kept(out) < 3) {
-    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no progress";
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const auto killed = run_killed_writing("cell_001_trial_000.json", sweep(out));
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+  EXPECT_GE(trials_kept(out), 1);
   EXPECT_FALSE(fs::exists(out / "sensitivity.json"));
   // Resumed, and killed after its rows are recorded, marking the staged folder's journal
   // finished: the folder not yet in place.
-  setenv("GAITCOACH_KILL_WRITING", "run.json", 1);
-  auto r = run(sweep(out), "--resume");
-  unsetenv("GAITCOACH_KILL_WRITING");
+  auto r = run_killed_writing("run.json", sweep(out), "--resume");
   ASSERT_EQ(r.status, 128 + SIGKILL) << r.err;
   EXPECT_FALSE(fs::exists(out / "sensitivity.json"));
   EXPECT_EQ(runs_in_history(), 4u);
@@ -475,19 +450,10 @@ TEST_F(CliResume, RegressKilledThenResumedRecordsEachCellOnceAgainstTheSameBasel
   ASSERT_EQ(second.status, 0) << second.err;
   ASSERT_EQ(runs_in_history(), 4u);
 
-  // Killed in cell b, after cell a's row is recorded.
+  // Killed in cell b's trials, after cell a's row is recorded.
   const fs::path out = base_ / "killed";
-  const pid_t pid = spawn(regress(out), base_ / "killed.log");
-  ASSERT_GT(pid, 0);
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  while (trials_kept(out) < 4) {
-    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "no progress";
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << testing::read_file(base_ / "killed.log");
+  const auto killed = run_killed_writing("cell_001_trial_001.json", regress(out));
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
   EXPECT_EQ(runs_in_history(), 5u);
   // Resumed: cell b's missing trials run, each cell once in the history, compared with the
   // second run (not with its own cell a), as the second was compared with the first.
