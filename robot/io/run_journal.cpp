@@ -44,15 +44,16 @@ void check_same_config(const std::filesystem::path& out, const nlohmann::json& w
                      " was started with another configuration; run without --resume to start "
                      "again");
   }
-  const auto differs = [&](const std::string& key) {
+  // The first setting, in the order given, that differs or is given on one side only.
+  const auto same = [&](const std::string& key) {
     const nlohmann::json a = was.contains(key) ? was[key] : nlohmann::json();
     const nlohmann::json b = now.contains(key) ? now[key] : nlohmann::json();
-    if (a == b) return false;
+    if (a == b) return;
     throw InputError("--resume: " + quoted(out) + " was started with " + key + " " + shown(a) +
                      ", not " + shown(b) + "; run without --resume to start again");
   };
-  for (const auto& [key, value] : now.items()) differs(key);
-  for (const auto& [key, value] : was.items()) differs(key);
+  for (const auto& [key, value] : now.items()) same(key);
+  for (const auto& [key, value] : was.items()) same(key);
 }
 
 void remove_entries(const std::filesystem::path& folder) {
