@@ -45,6 +45,9 @@ int run_stand(const Args& args) {
   std::array<Eigen::Vector2d, 2> cop_truth_sum{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   Eigen::Vector2d com_sum = Eigen::Vector2d::Zero();
   std::array<int, 2> min_points{1 << 30, 1 << 30};
+  // Each joint's error, command minus true angle (RHipYawPitch follows LHipYawPitch's command, as
+  // on the robot), summed and squared-summed.
+  JointArray<double> error_sum{}, error_sq_sum{};
   long averaged = 0;
   bool fallen = false;
   double fell_at = -1;
@@ -84,6 +87,14 @@ int run_stand(const Args& args) {
         min_points[f] = std::min(min_points[f], contacts[f].points);
       }
       com_sum += robot.com_world_m().head<2>();
+      const GroundTruth now = robot.ground_truth();
+      for (const auto& info : joint_table()) {
+        const Joint j = info.joint;
+        const double commanded = command.position_rad[j == RHipYawPitch ? LHipYawPitch : j];
+        const double e = commanded - now.joint_position_rad[j];
+        error_sum[j] += e;
+        error_sq_sum[j] += e * e;
+      }
       ++averaged;
     }
   };
@@ -94,6 +105,23 @@ int run_stand(const Args& args) {
   fsr_total /= static_cast<double>(averaged);
   const double n = static_cast<double>(averaged);
   for (auto& v : fsr_kg) v /= n;
+  // The joints' errors over the last second: each joint's mean (signed), the RMS over every
+  // joint and sample, and the joint whose mean error is largest.
+  nlohmann::ordered_json joint_error = nlohmann::ordered_json::object();
+  double sq_total = 0.0;
+  double worst_rad = 0.0;
+  std::string worst_joint;
+  for (const auto& info : joint_table()) {
+    const double mean = error_sum[info.joint] / n;
+    joint_error[std::string(info.name)] = mean;
+    sq_total += error_sq_sum[info.joint];
+    if (std::abs(mean) >= std::abs(worst_rad)) {
+      worst_rad = mean;
+      worst_joint = info.name;
+    }
+  }
+  const double error_rms_rad =
+      std::sqrt(sq_total / (n * static_cast<double>(joint_table().size())));
   auto xy = [n](const Eigen::Vector2d& sum) {
     const Eigen::Vector2d m = sum / n;
     return std::isfinite(m.x()) && std::isfinite(m.y())
@@ -120,6 +148,9 @@ int run_stand(const Args& args) {
     j["sole"] = sole_contact_name(config.sole.contact);
     j["physics"] = physics_name(config.physics);
     j["accelerometer"] = accel;
+    j["joint_error_rms_rad"] = error_rms_rad;
+    j["joint_error_worst"] = {{"joint", worst_joint}, {"mean_rad", worst_rad}};
+    j["joint_error_mean_rad"] = joint_error;
     j["steps_per_second"] = steps_per_second;
     j["real_time_factor"] = truth.time_s / std::max(wall_s, 1e-9);
     j["model"] = model.source;
@@ -135,6 +166,8 @@ int run_stand(const Args& args) {
               << "  FSR (kg)       L " << fsr_kg[0] << " " << fsr_kg[1] << " " << fsr_kg[2] << " "
               << fsr_kg[3] << "  R " << fsr_kg[4] << " " << fsr_kg[5] << " " << fsr_kg[6] << " "
               << fsr_kg[7] << " (FL FR RL RR, last second)\n"
+              << "  joint error    rms " << error_rms_rad << " rad, largest mean " << worst_joint
+              << " " << worst_rad << " rad (command - angle, last second)\n"
               << "  speed          " << steps_per_second << " physics steps/s, real-time factor "
               << truth.time_s / std::max(wall_s, 1e-9) << "\n";
   }
@@ -153,14 +186,16 @@ Command stand_command() {
   c.description =
       "Puts the Nao in a slightly bent-knee posture on the carpet floor and holds it with its\n"
       "servos. Exits 0 when it stood the whole time, 1 when it fell.";
-  c.flags = {{"seconds", "S", "simulated seconds to stand", "10"},
-             {"json", "",
-              "print one JSON object: fallen, seconds, torso_height_m, total_mass_kg, "
-              "fsr_total_kg, fsr_kg (8, LoLA's order), cop_m (from the FSRs: both feet, left, "
-              "right; world x, y), com_ground_m, contact_cop_m (from the contact forces), "
-              "contact_points_min (per foot), accelerometer, steps_per_second; FSR and pressure "
-              "figures are means over the last second",
-              ""}};
+  c.flags = {
+      {"seconds", "S", "simulated seconds to stand", "10"},
+      {"json", "",
+       "print one JSON object: fallen, seconds, torso_height_m, total_mass_kg, "
+       "fsr_total_kg, fsr_kg (8, LoLA's order), cop_m (from the FSRs: both feet, left, "
+       "right; world x, y), com_ground_m, contact_cop_m (from the contact forces), "
+       "contact_points_min (per foot), accelerometer, joint_error_rms_rad, joint_error_worst, "
+       "joint_error_mean_rad (per joint: command minus true angle), steps_per_second; "
+       "FSR, pressure and joint error figures are over the last second",
+       ""}};
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_stand;

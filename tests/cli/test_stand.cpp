@@ -6,9 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "robot/joints.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
@@ -101,6 +103,32 @@ TEST(CliStand, EachFootStandsOnItsWholeSole) {
   const auto r = testing::run_gaitcoach("stand --seconds 10 --json --uncertainty none");
   ASSERT_EQ(r.status, 0) << r.err;
   expect_soles_stand(nlohmann::json::parse(r.out));
+}
+
+// The joints' errors standing: one mean per joint, and the servos' calibration error of the
+// default world shows in them (the servo holds its encoder's reading, offset from the angle).
+TEST(CliStand, ReportsEachJointsErrorAndTheServoCalibrationShowsInIt) {
+  std::map<std::string, double> rms;
+  for (const std::string world : {"none", "default"}) {
+    for (const std::string physics : {"bullet", "mujoco"}) {
+      const auto r = testing::run_gaitcoach("stand --seconds 2 --json --uncertainty " + world +
+                                            " --physics " + physics);
+      ASSERT_EQ(r.status, 0) << r.err;
+      const auto j = nlohmann::json::parse(r.out);
+      ASSERT_TRUE(j["joint_error_mean_rad"].is_object());
+      EXPECT_EQ(j["joint_error_mean_rad"].size(), joint_table().size());
+      for (const auto& info : joint_table()) {
+        EXPECT_TRUE(j["joint_error_mean_rad"][std::string(info.name)].is_number()) << info.name;
+      }
+      const std::string worst = j["joint_error_worst"]["joint"];
+      EXPECT_EQ(j["joint_error_worst"]["mean_rad"], j["joint_error_mean_rad"][worst]);
+      rms[world + "/" + physics] = j["joint_error_rms_rad"].get<double>();
+    }
+  }
+  for (const std::string physics : {"bullet", "mujoco"}) {
+    EXPECT_GT(rms["none/" + physics], 0.0) << physics;  // gravity sags a PD servo
+    EXPECT_GT(rms["default/" + physics], rms["none/" + physics]) << physics;
+  }
 }
 
 TEST(CliStand, BadSoleIsAOneLineError) {
