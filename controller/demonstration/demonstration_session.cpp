@@ -65,15 +65,8 @@ class TeachingController : public CycleController {
     request_ = teacher_.request();
     if (request_ == teacher::TeacherRequest::kNone && player_.position() >= 0) {
       q = apply_(q, correction_);
-      Point d;
-      d.t = player_.position();
-      d.sensors = smoothed_;
-      d.raw = {reading[kAccX], reading[kAccY]};
-      d.correction = correction_;
-      d.session = run_.session;
-      d.run = run_.run;
-      d.time_s = sight_.time_s;
-      out_.push_back(d);
+      out_.push_back(recorded_point(player_.position(), smoothed_, {reading[kAccX], reading[kAccY]},
+                                    correction_, run_.session, run_.run, sight_.time_s));
     }
     return full_stiffness(q);
   }

@@ -42,6 +42,25 @@ using Demonstration = DemonstrationPoint<FootCorrection>;
 // The AAMAS paper's: C = the offsets of the hip roll and hip pitch joints of each leg, rad.
 using HipDemonstration = DemonstrationPoint<HipCorrection>;
 
+// The point a teaching loop records in a control cycle: C received at cycle position t, with S
+// (smoothed) and the raw readings it was smoothed from, in run `run` of `session`, time_s into
+// the run; its time to a fall is filled in once the run ends (mark_fall).
+template <typename Correction>
+DemonstrationPoint<Correction> recorded_point(int t, const std::array<double, 2>& sensors,
+                                              const std::array<double, 2>& raw,
+                                              const Correction& correction, int session, int run,
+                                              double time_s) {
+  DemonstrationPoint<Correction> d;
+  d.t = t;
+  d.sensors = sensors;
+  d.raw = raw;
+  d.correction = correction;
+  d.session = session;
+  d.run = run;
+  d.time_s = time_s;
+  return d;
+}
+
 struct DemonstrationSet {
   std::vector<Demonstration> points;  // in recording order
   std::size_t size() const { return points.size(); }

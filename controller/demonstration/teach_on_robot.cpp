@@ -73,15 +73,8 @@ class TeachingController : public CycleController {
     }
     if (player_.position() >= 0) {
       q = apply_(q, correction);
-      Point d;
-      d.t = player_.position();
-      d.sensors = smoothed;
-      d.raw = {reading[kAccX], reading[kAccY]};
-      d.correction = correction;
-      d.session = run_.session;
-      d.run = run_.run;
-      d.time_s = time_s;
-      out_.push_back(d);
+      out_.push_back(recorded_point(player_.position(), smoothed, {reading[kAccX], reading[kAccY]},
+                                    correction, run_.session, run_.run, time_s));
     }
     if (observe_) {
       DemonstrateCycle c;
