@@ -6,6 +6,7 @@
 #include "controller/uses.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
+#include "robot/io/json_file.hpp"
 
 namespace gaitcoach::controller {
 
@@ -14,16 +15,6 @@ namespace {
 std::string entry_name(std::size_t index) {
   const std::string name = trial_csv_name(index);
   return name.substr(0, name.size() - 4);  // without ".csv"
-}
-
-template <typename T>
-T entry_field(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw InputError(where + ": missing field \"" + key + "\"");
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(where + ": field \"" + key + "\" has the wrong type");
-  }
 }
 
 // The outcome's numbers, each in exact form, by name.
@@ -51,13 +42,13 @@ std::optional<WalkTrialOutcome> JournalWalkStore::kept(std::size_t index) const 
   const std::string where = journal_.file(name + ".json").string();
   if (!j->is_object()) throw InputError(where + ": not a JSON object");
   WalkTrialOutcome o;
-  o.seed = entry_field<std::uint64_t>(*j, "seed", where);
-  o.fell = entry_field<bool>(*j, "fell", where);
-  o.completed = entry_field<bool>(*j, "completed", where);
-  o.single_support_phases = entry_field<int>(*j, "single_support_phases", where);
-  o.recorded = entry_field<bool>(*j, "recorded", where);
+  o.seed = json_field<std::uint64_t>(*j, "seed", where);
+  o.fell = json_field<bool>(*j, "fell", where);
+  o.completed = json_field<bool>(*j, "completed", where);
+  o.single_support_phases = json_field<int>(*j, "single_support_phases", where);
+  o.recorded = json_field<bool>(*j, "recorded", where);
   for (const auto& [key, member] : kNumbers) {
-    o.*member = exact_double(entry_field<nlohmann::json>(*j, key, where), where);
+    o.*member = exact_double(json_field<nlohmann::json>(*j, key, where), where);
   }
   std::error_code ec;
   if (o.recorded && !std::filesystem::exists(dir_ / trial_csv_name(index), ec)) {

@@ -6,6 +6,7 @@
 #include "reports/evaluation_io.hpp"
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
+#include "robot/io/json_file.hpp"
 #include "robot/io/text_file.hpp"
 
 namespace gaitcoach::controller {
@@ -26,16 +27,6 @@ std::string recording_word(TrialRecording recording) {
       return "full";
   }
   return "none";
-}
-
-template <typename T>
-T entry_field(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw InputError(where + ": missing field \"" + key + "\"");
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(where + ": field \"" + key + "\" has the wrong type");
-  }
 }
 
 std::int64_t record_and_write(const EvaluationRun& run, const TrialSetOutput& output,
@@ -61,21 +52,21 @@ std::optional<EvaluatedTrial> JournalTrialStore::kept(std::size_t index) const {
   const std::string where = journal_.file(name + ".json").string();
   if (!j->is_object()) throw InputError(where + ": not a JSON object");
   EvaluatedTrial t;
-  t.result.seed = entry_field<std::uint64_t>(*j, "seed", where);
-  t.result.distance_cm = exact_double(entry_field<nlohmann::json>(*j, "distance_cm", where), where);
-  t.result.fell = entry_field<bool>(*j, "fell", where);
-  t.result.time_s = exact_double(entry_field<nlohmann::json>(*j, "time_s", where), where);
+  t.result.seed = json_field<std::uint64_t>(*j, "seed", where);
+  t.result.distance_cm = exact_double(json_field<nlohmann::json>(*j, "distance_cm", where), where);
+  t.result.fell = json_field<bool>(*j, "fell", where);
+  t.result.time_s = exact_double(json_field<nlohmann::json>(*j, "time_s", where), where);
   t.result.fall_direction =
-      fall_direction_from_string(entry_field<std::string>(*j, "fall_direction", where));
-  t.result.control_cycles = entry_field<long>(*j, "control_cycles", where);
+      fall_direction_from_string(json_field<std::string>(*j, "fall_direction", where));
+  t.result.control_cycles = json_field<long>(*j, "control_cycles", where);
   if (j->contains("corrected_cycles")) {
-    t.result.corrected_cycles = entry_field<long>(*j, "corrected_cycles", where);
+    t.result.corrected_cycles = json_field<long>(*j, "corrected_cycles", where);
   }
-  t.timed_out = entry_field<bool>(*j, "timed_out", where);
+  t.timed_out = json_field<bool>(*j, "timed_out", where);
   if (j->contains("perturbed_at_s")) {
     t.perturbed_at_s = exact_double((*j)["perturbed_at_s"], where);
   }
-  t.recording = trial_recording_from_string(entry_field<std::string>(*j, "recording", where));
+  t.recording = trial_recording_from_string(json_field<std::string>(*j, "recording", where));
   std::error_code ec;
   if (trial_csv_form(t.recording) && !std::filesystem::exists(journal_.file(name + ".csv"), ec)) {
     throw InputError(where + ": its record " + name + ".csv is missing");
