@@ -94,7 +94,7 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
     r.distance_cm = t["distance_cm"].get<double>();
     if (!std::isfinite(r.distance_cm)) throw InputError(where + ": distance_cm is not finite");
     // A trial ends at the course's end or in a fall, which moves the torso by less than a metre.
-    if (std::abs(r.distance_cm) > e.course_cm + 100.0) {
+    if (r.distance_cm > e.course_cm + 100.0) {
       throw InputError(where + ": distance_cm = " + t["distance_cm"].dump() +
                        " is beyond the course of " + j["course_cm"].dump() + " cm");
     }
@@ -102,6 +102,14 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
     r.time_s = field<double>(t, "time_s", where);
     if (!(r.time_s >= 0.0 && std::isfinite(r.time_s))) {
       throw InputError(where + ": time_s = " + t["time_s"].dump() + " is not a time (>= 0)");
+    }
+    // Backwards no course ends a trial: a walk that drifts back can go on for its whole time
+    // limit (seen on MuJoCo: -20.8 m in 600 s). A Nao walks at well under 1 m/s, so farther back
+    // than that in the trial's time, plus the metre of a fall, is no measurement.
+    if (r.distance_cm < -(100.0 * r.time_s + 100.0)) {
+      throw InputError(where + ": distance_cm = " + t["distance_cm"].dump() +
+                       " is farther back than a walk of 1 m/s goes in its " + t["time_s"].dump() +
+                       " s");
     }
     r.fall_direction = fall_direction_from_string(field<std::string>(t, "fall_direction", where));
     // Absent from older files and for policies that never correct.

@@ -96,5 +96,28 @@ TEST(CliCompare, AMissingSideOrABadToleranceIsAClearError) {
   EXPECT_THAT(r.err, HasSubstr("none: missing (not an evaluation directory?)"));
 }
 
+TEST(CliCompare, AWalkThatDriftedFarBackIsComparedAndOneFasterThanAWalkIsRefused) {
+  // A trial that walks backwards for its whole time limit (MuJoCo's open loop did: -20.8 m in
+  // 600 s) is a result like any other; 1 km back in the same time is no walk.
+  const fs::path base = testing::temp_dir("cli-compare-back");
+  Evaluation back = evaluation("open-loop", 1, {-2080.0, 300.0});
+  back.trials[0].time_s = 600.0;
+  back.trials[0].fell = false;
+  write_evaluation(base / "back", back);
+  write_evaluation(base / "ahead", evaluation("advised", 1, {400.0, 500.0}));
+  const std::string back_dir = "'" + (base / "back").string() + "'";
+  auto r = testing::run_gaitcoach("compare --baseline " + back_dir + " --candidate '" +
+                                  (base / "ahead").string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+
+  back.trials[0].distance_cm = -100000.0;
+  write_evaluation(base / "too-far", back);
+  r = testing::run_gaitcoach("compare --baseline '" + (base / "too-far").string() +
+                             "' --candidate '" + (base / "ahead").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("trial 0: distance_cm = -100000.0 is farther back than a walk of "
+                               "1 m/s goes in its 600.0 s"));
+}
+
 }  // namespace
 }  // namespace gaitcoach
