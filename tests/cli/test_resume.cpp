@@ -35,15 +35,6 @@ std::string q(const fs::path& p) {
   return "'" + p.string() + "'";
 }
 
-fs::path stepping_cycle_dir(const fs::path& base) {
-  CycleDirectory c;
-  c.cycle = testing::stepping_cycle();
-  c.sensors = testing::still_sensor_model(c.cycle.T());
-  c.info = {{"engine", "stepping (test)"}};
-  save_cycle_directory(base / "cycle", c);
-  return base / "cycle";
-}
-
 // Starts `gaitcoach ARGS...` (no shell: the pid is gaitcoach's own), its output to files.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   const pid_t pid = fork();
@@ -74,28 +65,11 @@ int trials_kept(const fs::path& out) {
   return n;
 }
 
-// Every file of an evaluation folder but its journal, by path inside it, with its bytes.
-std::map<std::string, std::string> output_files(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const fs::path rel = fs::relative(e.path(), dir);
-    if (!e.is_regular_file() || *rel.begin() == ".resume") continue;
-    files[rel.string()] = testing::read_file(e.path());
-  }
-  return files;
-}
-
-std::string join(const std::vector<std::string>& args) {
-  std::string line;
-  for (const auto& a : args) line += (line.empty() ? "" : " ") + q(a);
-  return line;
-}
-
 class CliResume : public ::testing::Test {
  protected:
   void SetUp() override {
     base_ = testing::temp_dir("cli-resume");
-    cycle_ = stepping_cycle_dir(base_);
+    cycle_ = testing::save_stepping_cycle(base_);
     db_ = base_ / "gaitcoach.db";
   }
   // Six trials two at a time, every cycle recorded: each trial's CSV is in the comparison.
@@ -122,7 +96,7 @@ class CliResume : public ::testing::Test {
   }
   testing::RunResult run(const std::vector<std::string>& args,
                          const std::string& extra = "") const {
-    return testing::run_gaitcoach(join(args) + " " + extra);
+    return testing::run_gaitcoach(testing::shell_join(args) + " " + extra);
   }
   // Runs gaitcoach, which kills itself (SIGKILL) half-way through writing a file named `file`.
   testing::RunResult run_killed_writing(const std::string& file,
@@ -141,7 +115,7 @@ class CliResume : public ::testing::Test {
 TEST_F(CliResume, KilledAtSeededMomentsThenResumedEndsAsAnUninterruptedRun) {
   const auto reference = run(flags(base_ / "reference"));
   ASSERT_EQ(reference.status, 0) << reference.err;
-  const auto expected = output_files(base_ / "reference");
+  const auto expected = testing::output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 8u);  // evaluation.json, trials.csv, six trials/trial_NNN.csv
 
   // Each moment: once K trials are kept, up to about a trial's time more (a trial of one
@@ -177,7 +151,7 @@ TEST_F(CliResume, KilledAtSeededMomentsThenResumedEndsAsAnUninterruptedRun) {
 
     const auto resumed = run(flags(out), "--resume");
     ASSERT_EQ(resumed.status, 0) << "moment " << m << ": " << resumed.err;
-    EXPECT_EQ(output_files(out), expected) << "moment " << m;
+    EXPECT_EQ(testing::output_files(out), expected) << "moment " << m;
   }
   // The reference and every resumed run once each, with the reference's trials.
   const History history = History::open(db_);
@@ -219,7 +193,7 @@ TEST_F(CliResume, KilledWritingEvaluationJsonLeavesThePreviousOneWhole) {
   std::vector<std::string> uninterrupted = flags(base_ / "seed7", 3);
   uninterrupted.insert(uninterrupted.end(), {"--seed", "7"});
   ASSERT_EQ(run(uninterrupted).status, 0);
-  EXPECT_EQ(output_files(out), output_files(base_ / "seed7"));
+  EXPECT_EQ(testing::output_files(out), testing::output_files(base_ / "seed7"));
   EXPECT_NE(testing::read_file(out / "evaluation.json"), previous);
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     EXPECT_THAT(e.path().filename().string(), ::testing::Not(HasSubstr(".tmp-"))) << e.path();
@@ -244,7 +218,7 @@ TEST_F(CliResume, KilledAfterItsHistoryRowTheResumedRunIsRecordedOnce) {
   EXPECT_THAT(r.out, HasSubstr("run 1 in"));
   EXPECT_EQ(runs_in_history(), 1u);
   ASSERT_EQ(run(flags(base_ / "uninterrupted", 2)).status, 0);
-  EXPECT_EQ(output_files(out), output_files(base_ / "uninterrupted"));
+  EXPECT_EQ(testing::output_files(out), testing::output_files(base_ / "uninterrupted"));
 }
 
 TEST_F(CliResume, OtherFlagsAreRefusedInOneLineAndTheJournalKept) {
@@ -300,7 +274,7 @@ TEST_F(CliResume, WalkKilledThenResumedEndsAsAnUninterruptedRun) {
         "--threads", "1",        "--max-seconds", "5",          "--out", out.string()};
   };
   ASSERT_EQ(run(walk(base_ / "reference")).status, 0);
-  const auto expected = output_files(base_ / "reference");
+  const auto expected = testing::output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 3u);  // summary.json, trial_000.csv, trial_001.csv
 
   // Killed as the second trial ends (keeping it), then again writing summary.json.
@@ -316,7 +290,7 @@ TEST_F(CliResume, WalkKilledThenResumedEndsAsAnUninterruptedRun) {
   r = run(walk(out), "--resume");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("2 of 2 trials kept by the killed run, 0 run now"));
-  EXPECT_EQ(output_files(out), expected);
+  EXPECT_EQ(testing::output_files(out), expected);
 }
 
 TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
@@ -342,7 +316,7 @@ TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
                                     out.string()};
   };
   ASSERT_EQ(run(tune(base_ / "reference")).status, 0);
-  const auto expected = output_files(base_ / "reference");
+  const auto expected = testing::output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 1u);  // tune.json
   // Killed in the second candidate's trials, the first candidate's three kept.
   const fs::path out = base_ / "tune";
@@ -353,7 +327,7 @@ TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
   const auto r = run(tune(out), "--resume");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("trials kept by the killed run"));
-  EXPECT_EQ(output_files(out), expected);
+  EXPECT_EQ(testing::output_files(out), expected);
 }
 
 TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
@@ -383,7 +357,7 @@ TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
                                     out.string()};
   };
   ASSERT_EQ(run(sweep(base_ / "reference")).status, 0);
-  const auto expected = output_files(base_ / "reference");
+  const auto expected = testing::output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 3u);    // sensitivity.csv, .json, .png
   ASSERT_EQ(runs_in_history(), 2u);  // one row per cell
 
@@ -404,7 +378,7 @@ TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("8 of 8 trials kept by the killed run, 0 run now"));
   EXPECT_EQ(runs_in_history(), 4u);
-  EXPECT_EQ(output_files(out), expected);
+  EXPECT_EQ(testing::output_files(out), expected);
   r = run(sweep(out), "--resume");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("nothing to resume"));
@@ -480,7 +454,7 @@ TEST_F(CliResume, RegressKilledThenResumedRecordsEachCellOnceAgainstTheSameBasel
 // Two `evaluate` processes, 20 runs each, into one fresh history at the same time.
 TEST(CliHistory, TwoEvaluateProcessesAppendingToOneHistoryLoseNothing) {
   const fs::path base = testing::temp_dir("cli-two-writers");
-  const fs::path cycle = stepping_cycle_dir(base);
+  const fs::path cycle = testing::save_stepping_cycle(base);
   const fs::path db = base / "gaitcoach.db";
   constexpr int kRuns = 20;
   std::vector<pid_t> writers;

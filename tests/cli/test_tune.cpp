@@ -18,14 +18,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-std::filesystem::path stepping_cycle_dir(const std::filesystem::path& base) {
-  CycleDirectory cycle;
-  cycle.cycle = testing::stepping_cycle(50);
-  cycle.sensors = testing::still_sensor_model(50);
-  save_cycle_directory(base / "cycle", cycle);
-  return base / "cycle";
-}
-
 int lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -53,7 +45,7 @@ TEST(CliTune, ABadParamGetsOneClearLineAndExitTwo) {
 
 TEST(CliTune, TunesOnTheTuningSeedsAndEvaluateRefusesToReportThem) {
   const auto base = testing::temp_dir("cli-tune");
-  const auto cycle = stepping_cycle_dir(base);
+  const auto cycle = testing::save_stepping_cycle(base);
   // Two candidates, one trial each, on a course the robot walks in a few seconds.
   auto r = testing::run_gaitcoach("tune --cycle '" + cycle.string() +
                                   "' --policy hand-tuned --param a_roll=0,0.2 --trials 1 --seed "

@@ -115,4 +115,15 @@ inline WalkCycle tiny_cycle(double timestep_s) {
   return c;
 }
 
+// The stepping cycle with a still sensor model, saved as BASE/cycle: a cycle directory for the
+// tests that run the binary.
+inline std::filesystem::path save_stepping_cycle(const std::filesystem::path& base, int T = 50) {
+  CycleDirectory c;
+  c.cycle = stepping_cycle(T);
+  c.sensors = still_sensor_model(c.cycle.T());
+  c.info = {{"engine", "stepping (test)"}};
+  save_cycle_directory(base / "cycle", c);
+  return base / "cycle";
+}
+
 }  // namespace gaitcoach::testing

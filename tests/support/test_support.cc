@@ -59,6 +59,23 @@ std::string read_file(const std::filesystem::path& path) {
   return s.str();
 }
 
+std::map<std::string, std::string> output_files(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::filesystem::path rel = std::filesystem::relative(e.path(), dir);
+    const std::string top = rel.begin()->string();
+    if (!e.is_regular_file() || top == ".resume" || top == ".shards" || top == "slurm") continue;
+    files[rel.string()] = read_file(e.path());
+  }
+  return files;
+}
+
+std::string shell_join(const std::vector<std::string>& args) {
+  std::string line;
+  for (const auto& a : args) line += (line.empty() ? "'" : " '") + a + "'";
+  return line;
+}
+
 RunResult run_gaitcoach(const std::string& args, double timeout_s) {
   // Tests run in processes of their own, two at a time: the folder is this process's, and gone
   // once the output is read.

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "tests/support/uses.hpp"
 
@@ -19,6 +21,12 @@ struct RunResult {
   std::string err;
 };
 RunResult run_gaitcoach(const std::string& args, double timeout_s = 0.0);
+
+// Every file of an output folder but the run's bookkeeping (.resume/, .shards/, slurm/), by its
+// path inside the folder, with its bytes.
+std::map<std::string, std::string> output_files(const std::filesystem::path& dir);
+// Each argument in single quotes, joined by spaces: a command line for run_gaitcoach.
+std::string shell_join(const std::vector<std::string>& args);
 
 std::filesystem::path source_dir();
 std::filesystem::path shared_dir();
