@@ -42,6 +42,34 @@ foreach(room robot sim controller cli teacher_bot reports end_to_end)
   endif()
 endforeach()
 
+# The Slurm tests (tests/slurm/): `--executor slurm` on a one-node cluster that
+# scripts/slurm-single-node brings up before them (installing Slurm and munge through
+# scripts/install-deps) and takes down after, by its own pids: ctest's fixture slurm_cluster. They
+# take the machine's cores one after another (RESOURCE_LOCK), and the label `slurm`
+# (`ctest -LE slurm` leaves them out).
+set(_slurm_state ${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster)
+add_executable(test_slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.cpp
+                          ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
+target_include_directories(test_slurm PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(test_slurm PRIVATE gaitcoach_cli GTest::gtest GTest::gtest_main GTest::gmock
+                                         gaitcoach_warnings)
+target_compile_definitions(test_slurm PRIVATE
+  GAITCOACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAITCOACH_BINARY="$<TARGET_FILE:gaitcoach>"
+  GAITCOACH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  GAITCOACH_SLURM_CONF="${_slurm_state}/slurm.conf")
+add_dependencies(test_slurm gaitcoach)
+add_test(NAME slurm.cluster_up
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-single-node up ${_slurm_state})
+add_test(NAME slurm.cluster_down
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-single-node down ${_slurm_state})
+set_tests_properties(slurm.cluster_up PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm
+                                                 RESOURCE_LOCK slurm)
+set_tests_properties(slurm.cluster_down PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm
+                                                   RESOURCE_LOCK slurm)
+gtest_discover_tests(test_slurm DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm TIMEOUT 900)
+
 # Benchmarks (Google Benchmark): built with everything, run by `make bench`, never by ctest.
 # `make sanitize` leaves them out (GAITCOACH_BENCHMARKS=OFF): they are no test, and an
 # instrumented benchmark measures the sanitizers.

@@ -1,5 +1,6 @@
 #include "controller/cli/args.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -112,6 +113,20 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Args::settings() c
       out.emplace_back(s.name, std::vector<std::string>{});
     }
   }
+  return out;
+}
+
+std::vector<std::string> Args::given(const std::vector<std::string>& leave_out) const {
+  std::vector<std::string> out;
+  for (const auto& s : specs_) {
+    const auto it = values_.find(s.name);
+    if (it == values_.end()) continue;
+    if (std::find(leave_out.begin(), leave_out.end(), s.name) != leave_out.end()) continue;
+    for (const auto& v : it->second) {
+      out.push_back(s.value_name.empty() ? "--" + s.name : "--" + s.name + "=" + v);
+    }
+  }
+  out.insert(out.end(), positional_.begin(), positional_.end());
   return out;
 }
 

@@ -44,6 +44,11 @@ class Args {
   // the default (none for a flag without one and a switch not given; "1" for a switch given).
   std::vector<std::pair<std::string, std::vector<std::string>>> settings() const;
 
+  // The flags as given (defaults left out), in the declared order, each as one argument
+  // ("--NAME=VALUE", "--NAME" for a switch), then the positional arguments; the flags named in
+  // `leave_out` are left out. What a command passes on to a run of itself (a shard).
+  std::vector<std::string> given(const std::vector<std::string>& leave_out) const;
+
   std::string help_text(const std::string& summary, const std::string& usage) const;
   const std::string& command() const { return command_; }
 

@@ -7,6 +7,7 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/policy_flags.hpp"
 #include "controller/cli/resume_flags.hpp"
+#include "controller/cli/shards.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/evaluation.hpp"
@@ -75,29 +76,48 @@ int run_evaluate(const Args& args) {
   }
   const std::filesystem::path out = args.str("out");
   const std::filesystem::path db = args.str("db");
+  const ShardOptions shards = read_shard_options(args, spec.trials);
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
+  const bool tty = isatty(STDERR_FILENO);
+  const auto progress = [&](std::size_t d, std::size_t n) {
+    if (tty)
+      std::cerr << "\revaluate " << policy_name << ": " << d << "/" << n << " trials"
+                << (d == n ? "\n" : "") << std::flush;
+  };
+  if (shards.shard) {
+    // One shard: its trials kept in out/.shards/K/, no output and no history row.
+    const std::unique_ptr<RunJournal> journal =
+        open_shard_journal(args, out, *shards.shard, iso_now());
+    if (!shard_done(*journal)) {
+      JournalTrialStore kept(*journal);
+      ShardTrialStore store(kept, *shards.shard, spec.trials, next_shard_attempt(*journal));
+      evaluate(*policy, sim_factory(model, config), spec, progress, &store);
+      mark_shard_done(*journal, *shards.shard);
+    }
+    const auto [first, last] = shard_range(*shards.shard, spec.trials);
+    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
+              << out.string() << ": trials " << first << "-" << last - 1 << " (seeds "
+              << spec.seed + first << "-" << spec.seed + last - 1 << ") done\n";
+    return 0;
+  }
   History history = History::open(db);  // open first: a bad database fails before hours of work
 
   // Each trial is kept in out/.resume/ as it ends; --resume runs only the trials missing there.
   const std::unique_ptr<RunJournal> journal =
-      open_journal(args, out, iso_now(), {"threads", "out"});
+      open_journal(args, out, iso_now(), output_neutral_flags());
   if (const auto& done = journal->finished()) {
     std::cout << out.string() << " holds this evaluation finished already (run "
               << done->value("run_id", std::int64_t{0}) << " in " << db.string()
               << "): nothing to resume\n";
     return 0;
   }
+  if (shards.gathers()) {
+    run_shards(args, shards, out, *journal,
+               ShardCost{spec.trials, 1, spec.max_time_s, spec.threads});
+  }
   JournalTrialStore store(*journal);
-  const bool tty = isatty(STDERR_FILENO);
-  EvaluationRun run = evaluate(
-      *policy, sim_factory(model, config), spec,
-      [&](std::size_t d, std::size_t n) {
-        if (tty)
-          std::cerr << "\revaluate " << policy_name << ": " << d << "/" << n << " trials"
-                    << (d == n ? "\n" : "") << std::flush;
-      },
-      &store);
+  EvaluationRun run = evaluate(*policy, sim_factory(model, config), spec, progress, &store);
   if (journal->resumed()) {
     std::cerr << "resumed " << out.string() << ": " << store.kept_count() << " of " << spec.trials
               << " trials kept by the killed run, " << spec.trials - store.kept_count()
@@ -150,6 +170,7 @@ int run_evaluate(const Args& args) {
   output.info.scenario = args.str("scenario");
   output.info.cell = args.maybe("cell").value_or(policy_name + "@" + cycle_dir.filename().string());
   const auto run_id = write_trial_set(run, output, history, *journal);
+  remove_shard_journals(out);
 
   const DistanceSummary s = summarize(run.evaluation);
   std::cout << policy_name << " on " << cycle_dir.string() << ": median " << s.median_cm
@@ -183,13 +204,16 @@ Command evaluate_command() {
   c.summary = "measure distance walked before falling over seeded trials";
   c.usage =
       "--cycle CYCLE_DIR --policy NAME [--trials 10] [--course 11.3] [--seed S] [--threads N] "
-      "[--perturb JOINT:DELTA_RAD@TIME_S] [--resume] --out DIR";
+      "[--perturb JOINT:DELTA_RAD@TIME_S] [--resume] [--shards N [--executor local|slurm]] --out "
+      "DIR";
   c.description =
       "Each trial plays the cycle with the policy until the robot falls or its torso has covered\n"
       "the course. Writes DIR/evaluation.json, DIR/trials.csv and DIR/trials/trial_NNN.csv, and\n"
       "appends the run to the results history (an SQLite database). Each trial is kept in\n"
       "DIR/.resume/ as it ends: a killed run given again with --resume runs only the trials\n"
-      "missing there and writes the same files and history row as an uninterrupted run.";
+      "missing there and writes the same files and history row as an uninterrupted run.\n"
+      "With --shards N the trials are cut into N ranges of seeds, run one by one (--executor\n"
+      "local) or as a Slurm job array (--executor slurm), and gathered into the same files.";
   c.flags = {
       {"cycle", "CYCLE_DIR", "a cycle directory made by `gaitcoach capture`", ""},
       {"policy", "NAME",
@@ -234,6 +258,7 @@ Command evaluate_command() {
       {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},
       {"out", "DIR", "output directory", ""},
       resume_flag("trials")};
+  append(c.flags, shard_flags());
   append(c.flags, policy_addition_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

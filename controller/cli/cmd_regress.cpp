@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/resume_flags.hpp"
+#include "controller/cli/shards.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
@@ -114,14 +116,27 @@ int run_regress_command(const Args& args) {
   options.threads = static_cast<int>(args.integer("threads", 1, 256));
   options.update_baseline = args.has("update-baseline");
   const fs::path db = args.str("db");
-  History history = History::open(db);
+  int fewest_trials = std::numeric_limits<int>::max(), most_trials = 0;
+  for (const auto& cell : scenario.cells) {
+    fewest_trials = std::min(fewest_trials, cell.trials);
+    most_trials = std::max(most_trials, cell.trials);
+  }
+  const ShardOptions shards = read_shard_options(args, fewest_trials);
+  const std::optional<std::string> out = args.maybe("out");
+  if ((shards.shard || shards.gathers()) && (!out || args.has("power"))) {
+    throw InputError(
+        "gaitcoach regress: --shard and --shards need --out DIR, where the shards "
+        "keep their trials, and no --power");
+  }
+  // A shard reads no baseline and writes no history: only the run that gathers them does.
+  std::optional<History> history;
+  if (!shards.shard) history.emplace(History::open(db));
 
   if (args.has("power")) {
-    return run_power(scenario, history, options.baseline, alpha,
+    return run_power(scenario, *history, options.baseline, alpha,
                      static_cast<int>(args.integer("power-repetitions", 1, 1000000)));
   }
 
-  const std::optional<std::string> out = args.maybe("out");
   const std::optional<std::string> junit = args.maybe("junit");
   if (out) check_creatable_dir(*out, "out");
   if (junit) check_writable_parent(*junit, "junit");
@@ -159,10 +174,37 @@ int run_regress_command(const Args& args) {
   if (args.has("resume") && !out) {
     throw InputError("gaitcoach regress: --resume needs --out DIR, where the run keeps its trials");
   }
+  const auto cell_prefix = [](std::size_t cell) {
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "cell_%03zu_", cell);
+    return std::string(prefix);
+  };
+  const auto log = [](const std::string& line) { std::cerr << "regress " << line << "\n"; };
+  if (shards.shard) {
+    // One shard: its range of every cell's trials, kept in out/.shards/K/.
+    const std::unique_ptr<RunJournal> journal =
+        open_shard_journal(args, *out, *shards.shard, options.run_time);
+    if (!shard_done(*journal)) {
+      const int attempt = next_shard_attempt(*journal);
+      std::vector<std::unique_ptr<JournalTrialStore>> kept;
+      std::vector<std::unique_ptr<ShardTrialStore>> cell_stores;
+      options.cell_store = [&](std::size_t cell) {
+        kept.push_back(std::make_unique<JournalTrialStore>(*journal, cell_prefix(cell)));
+        cell_stores.push_back(std::make_unique<ShardTrialStore>(
+            *kept.back(), *shards.shard, scenario.cells[cell].trials, attempt));
+        return cell_stores.back().get();
+      };
+      run_regress_trials(scenario, options, setup, log);
+      mark_shard_done(*journal, *shards.shard);
+    }
+    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of " << *out
+              << " done\n";
+    return 0;
+  }
   std::unique_ptr<RunJournal> journal;
   std::vector<std::unique_ptr<JournalTrialStore>> stores;
   if (out) {
-    journal = open_journal(args, *out, options.run_time, {"threads", "out"});
+    journal = open_journal(args, *out, options.run_time, output_neutral_flags());
     if (const auto& done = journal->finished()) {
       std::cout << *out << " holds this regress run finished already (regress run "
                 << done->value("regress_run_id", std::int64_t{0}) << " in " << db.string()
@@ -172,16 +214,17 @@ int run_regress_command(const Args& args) {
     options.run_time = journal->run_time();
     options.label = options.run_time + "/" + journal->run_key().substr(0, 8);
     options.run_key = journal->run_key();
+    if (shards.gathers()) {
+      run_shards(args, shards, *out, *journal,
+                 ShardCost{most_trials, static_cast<int>(scenario.cells.size()),
+                           EvaluationSpec{}.max_time_s, options.threads});
+    }
     options.cell_store = [&](std::size_t cell) {
-      char prefix[32];
-      std::snprintf(prefix, sizeof prefix, "cell_%03zu_", cell);
-      stores.push_back(std::make_unique<JournalTrialStore>(*journal, prefix));
+      stores.push_back(std::make_unique<JournalTrialStore>(*journal, cell_prefix(cell)));
       return stores.back().get();
     };
   }
-  const RegressReport report =
-      run_regress(scenario, history, options, setup,
-                  [](const std::string& line) { std::cerr << "regress " << line << "\n"; });
+  const RegressReport report = run_regress(scenario, *history, options, setup, log);
   if (journal && journal->resumed()) {
     int kept = 0, trials = 0;
     for (const auto& s : stores) kept += s->kept_count();
@@ -190,12 +233,13 @@ int run_regress_command(const Args& args) {
               << " trials kept by the killed run, " << trials - kept << " run now\n";
   }
 
-  if (out) write_regress_outputs(*out, report, history);
+  if (out) write_regress_outputs(*out, report, *history);
   if (junit) write_junit(*junit, regress_junit(report));
   if (journal) {
     journal->finish({{"history", db.string()},
                      {"regress_run_id", report.regress_run_id},
                      {"exit_status", exit_status(report)}});
+    remove_shard_journals(*out);
   }
   std::cout << regress_table(report);
   return exit_status(report);
@@ -237,6 +281,7 @@ Command regress_command() {
       {"power", "", "estimate the detection power from the baselines instead of running", ""},
       {"power-repetitions", "N", "resampled comparisons per drop for --power", "2000"},
       resume_flag("cells' trials (with --out)")};
+  append(c.flags, shard_flags());
   append(c.flags, model_flags());
   c.run = run_regress_command;
   return c;

@@ -6,6 +6,7 @@
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/policy_flags.hpp"
 #include "controller/cli/resume_flags.hpp"
+#include "controller/cli/shards.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
@@ -51,21 +52,58 @@ int run_tune_command(const Args& args) {
   if (const auto e = args.maybe("evaluation-seeds")) {
     spec.evaluation_seeds = parse_seed_range(*e, "--evaluation-seeds");
   }
+  const ShardOptions shards = read_shard_options(args, spec.evaluation.trials);
+  if ((shards.shard || shards.gathers()) && spec.search != TuneSearch::kGrid) {
+    throw InputError(
+        "--shards and --shard need --search grid: a coordinate search chooses its "
+        "next candidate from the trials of the last");
+  }
   const CycleDirectory cycle = load_cycle_directory(cycle_dir);
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
+  const auto row_prefix = [](std::size_t row) {
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "row_%03zu_", row);
+    return std::string(prefix);
+  };
+  if (shards.shard) {
+    // One shard: its range of every candidate's trials, kept in out/.shards/K/; no tune.json.
+    const std::unique_ptr<RunJournal> journal =
+        open_shard_journal(args, out, *shards.shard, iso_now());
+    if (!shard_done(*journal)) {
+      const int attempt = next_shard_attempt(*journal);
+      std::vector<std::unique_ptr<JournalTrialStore>> kept;
+      std::vector<std::unique_ptr<ShardTrialStore>> stores;
+      spec.row_store = [&](std::size_t row) {
+        kept.push_back(std::make_unique<JournalTrialStore>(*journal, row_prefix(row)));
+        stores.push_back(std::make_unique<ShardTrialStore>(*kept.back(), *shards.shard,
+                                                           spec.evaluation.trials, attempt));
+        return stores.back().get();
+      };
+      run_tune(cycle, sim_factory(model, config), spec, {});
+      mark_shard_done(*journal, *shards.shard);
+    }
+    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
+              << out.string() << " done\n";
+    return 0;
+  }
   // Every candidate's trials are kept as they end; --resume runs only those missing.
   const std::unique_ptr<RunJournal> journal =
-      open_journal(args, out, iso_now(), {"threads", "out"});
+      open_journal(args, out, iso_now(), output_neutral_flags());
   if (journal->finished()) {
     std::cout << out.string() << " holds this tune finished already: nothing to resume\n";
     return 0;
   }
+  if (shards.gathers()) {
+    int candidates = 1;
+    for (const auto& p : spec.parameters) candidates *= static_cast<int>(p.values.size());
+    run_shards(args, shards, out, *journal,
+               ShardCost{spec.evaluation.trials, candidates, spec.evaluation.max_time_s,
+                         spec.evaluation.threads});
+  }
   std::vector<std::unique_ptr<JournalTrialStore>> stores;
   spec.row_store = [&](std::size_t row) {
-    char prefix[32];
-    std::snprintf(prefix, sizeof prefix, "row_%03zu_", row);
-    stores.push_back(std::make_unique<JournalTrialStore>(*journal, prefix));
+    stores.push_back(std::make_unique<JournalTrialStore>(*journal, row_prefix(row)));
     return stores.back().get();
   };
   const TuneResult result =
@@ -88,6 +126,7 @@ int run_tune_command(const Args& args) {
   std::filesystem::create_directories(out);
   write_file_atomic(out / "tune.json", to_json(result, spec, extra).dump(2) + "\n");
   journal->finish(nlohmann::json::object());
+  remove_shard_journals(out);
 
   const TuneRow& c = result.rows[result.chosen];
   std::cout << "tuned " << spec.policy << " on seeds " << result.tuning_seeds.first << "-"
@@ -120,7 +159,9 @@ Command tune_command() {
       "policy on its demonstrations re-smoothed), sigma_floor, correction_rate_mm_per_s,\n"
       "bandwidth (the Gaussian kernel's); sensor-joint correction_interval; hand-tuned a_roll,\n"
       "b_roll_rad, a_pitch, b_pitch_rad. Every trial is kept as it ends (DIR/.resume/): a killed\n"
-      "tune given again with --resume runs only the trials missing there.";
+      "tune given again with --resume runs only the trials missing there. With --shards N (grid\n"
+      "search) every candidate's trials are cut into N ranges of seeds, run apart (--executor\n"
+      "local or slurm) and gathered into the same tune.json.";
   c.flags = {
       {"cycle", "CYCLE_DIR", "a cycle directory", ""},
       {"policy", "NAME", "the policy to tune (as evaluate's --policy)", ""},
@@ -137,6 +178,7 @@ Command tune_command() {
        "seeds an evaluation will report: refused when the tuning seeds overlap them", ""},
       {"out", "DIR", "where tune.json goes", ""},
       resume_flag("candidates' trials")};
+  append(c.flags, shard_flags());
   append(c.flags, policy_addition_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());

@@ -14,9 +14,7 @@ FlagSpec resume_flag(const std::string& work) {
           ""};
 }
 
-std::unique_ptr<RunJournal> open_journal(const Args& args, const std::filesystem::path& out,
-                                         const std::string& run_time,
-                                         const std::vector<std::string>& ignored) {
+nlohmann::json journal_config(const Args& args, const std::vector<std::string>& ignored) {
   nlohmann::json config = nlohmann::json::object();
   for (const auto& [name, values] : args.settings()) {
     if (name == "resume" || values.empty()) continue;
@@ -24,7 +22,14 @@ std::unique_ptr<RunJournal> open_journal(const Args& args, const std::filesystem
     config["--" + name] =
         values.size() == 1 ? nlohmann::json(values.front()) : nlohmann::json(values);
   }
-  return std::make_unique<RunJournal>(out, args.command(), config, run_time, args.has("resume"));
+  return config;
+}
+
+std::unique_ptr<RunJournal> open_journal(const Args& args, const std::filesystem::path& out,
+                                         const std::string& run_time,
+                                         const std::vector<std::string>& ignored) {
+  return std::make_unique<RunJournal>(out, args.command(), journal_config(args, ignored), run_time,
+                                      args.has("resume"));
 }
 
 }  // namespace gaitcoach::cli

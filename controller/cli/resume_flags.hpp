@@ -18,6 +18,9 @@ FlagSpec resume_flag(const std::string& work);
 // configuration it keeps and compares is every flag as it stands ("--NAME": the value, or the
 // values of a repeatable flag; flags given no value and having no default left out), but
 // --resume and the flags in `ignored`, which change nothing in the output (e.g. --threads).
+// The configuration open_journal keeps: every flag as it stands but --resume and `ignored`.
+nlohmann::json journal_config(const Args& args, const std::vector<std::string>& ignored);
+
 std::unique_ptr<RunJournal> open_journal(const Args& args, const std::filesystem::path& out,
                                          const std::string& run_time,
                                          const std::vector<std::string>& ignored);

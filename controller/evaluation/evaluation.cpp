@@ -150,17 +150,21 @@ EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
   EvaluationRun run;
   run.trials.resize(n);
   std::vector<std::size_t> missing;
+  std::size_t n_wanted = n;  // the trials kept or run here
   for (std::size_t i = 0; i < n; ++i) {
     std::optional<EvaluatedTrial> kept = store ? store->kept(i) : std::nullopt;
     if (kept) {
       run.trials[i] = std::move(*kept);
-    } else {
+    } else if (!store || store->wanted(i)) {
       missing.push_back(i);
+    } else {
+      run.trials[i].result.seed = spec.seed + i;
+      --n_wanted;
     }
   }
   std::mutex progress_mutex;
-  std::size_t done = n - missing.size();
-  if (progress && done > 0) progress(done, n);
+  std::size_t done = n_wanted - missing.size();
+  if (progress && done > 0) progress(done, n_wanted);
   std::vector<EvaluatedTrial> ran =
       parallel_map<EvaluatedTrial>(missing.size(), spec.threads, [&](std::size_t k) {
         const std::size_t i = missing[k];
@@ -174,7 +178,7 @@ EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
         }
         if (progress) {
           std::lock_guard lock(progress_mutex);
-          progress(++done, n);
+          progress(++done, n_wanted);
         }
         return t;
       });

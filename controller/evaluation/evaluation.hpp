@@ -63,12 +63,17 @@ class TrialStore {
   virtual std::optional<EvaluatedTrial> kept(std::size_t index) const = 0;
   // Called from the thread that ran the trial, as it ends; trials end in any order.
   virtual void keep(std::size_t index, const EvaluatedTrial& trial) = 0;
+  // Whether trial `index`, when not kept, is to be run now: a shard (`--shard K/N`) runs its
+  // own range of the trials and leaves the others to the other shards.
+  virtual bool wanted(std::size_t /*index*/) const { return true; }
 };
 
 // Runs policy on robots made by factory. Trials run in parallel; the results are identical at
 // any thread count (each trial depends on its seed alone). With a store, the trials it kept are
 // not run again and every trial run is handed to it as it ends; a trial's record is then in the
-// store, not in the returned run. `progress` counts kept trials as done.
+// store, not in the returned run. A trial neither kept nor wanted by the store is not run: its
+// place in the returned run holds only its seed (a shard's run, which writes no output).
+// `progress` counts kept trials as done.
 EvaluationRun evaluate(const WalkPolicy& policy, const RobotFactory& factory,
                        const EvaluationSpec& spec,
                        const std::function<void(std::size_t, std::size_t)>& progress = {},

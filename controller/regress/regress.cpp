@@ -231,23 +231,22 @@ int exit_status(const RegressReport& report) {
   return 0;
 }
 
-RegressReport run_regress(const Scenario& scenario, History& history, const RegressOptions& options,
-                          const CellSetupFunction& setup,
-                          const std::function<void(const std::string&)>& log) {
-  if (!(options.alpha > 0.0 && options.alpha < 1.0)) {
-    throw InputError("--alpha must lie strictly between 0 and 1");
-  }
-  // Everything that can be wrong with the input fails here, before hours of simulation.
-  struct Prepared {
-    std::unique_ptr<CycleDirectory> cycle;  // kept alive and in place for the policy
-    std::string engine;
-    std::unique_ptr<WalkPolicy> policy;
-    CellSetup setup;
-  };
-  std::vector<Prepared> prepared;
+namespace {
+
+// A cell ready to run: everything that can be wrong with the input fails here, before hours
+// of simulation.
+struct PreparedCell {
+  std::unique_ptr<CycleDirectory> cycle;  // kept alive and in place for the policy
+  std::string engine;
+  std::unique_ptr<WalkPolicy> policy;
+  CellSetup setup;
+};
+
+std::vector<PreparedCell> prepare_cells(const Scenario& scenario, const CellSetupFunction& setup) {
+  std::vector<PreparedCell> prepared;
   for (const auto& cell : scenario.cells) {
     try {
-      Prepared p;
+      PreparedCell p;
       p.cycle = std::make_unique<CycleDirectory>(load_cycle_directory(cell.cycle));
       p.engine = engine_of(*p.cycle);
       p.policy = make_policy(cell.policy, *p.cycle, cell.policy_dir, cell.options);
@@ -257,6 +256,45 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
       throw InputError(cell_where(scenario, cell) + ": " + e.what());
     }
   }
+  return prepared;
+}
+
+EvaluationSpec cell_spec(const ScenarioCell& cell, const RegressOptions& options) {
+  EvaluationSpec spec;
+  spec.course_m = cell.course_m;
+  spec.trials = cell.trials;
+  spec.seed = cell.seed;
+  spec.threads = options.threads;
+  spec.record = TrialRecording::kNone;
+  return spec;
+}
+
+}  // namespace
+
+void run_regress_trials(const Scenario& scenario, const RegressOptions& options,
+                        const CellSetupFunction& setup,
+                        const std::function<void(const std::string&)>& log) {
+  std::vector<PreparedCell> prepared = prepare_cells(scenario, setup);
+  for (std::size_t i = 0; i < scenario.cells.size(); ++i) {
+    try {
+      TrialStore* store = options.cell_store ? options.cell_store(i) : nullptr;
+      evaluate(*prepared[i].policy, prepared[i].setup.factory,
+               cell_spec(scenario.cells[i], options), {}, store);
+    } catch (const std::exception& e) {
+      // The cell's missing trials run again when the shards are gathered, and its error is
+      // reported there.
+      if (log) log(scenario.cells[i].name + ": " + e.what());
+    }
+  }
+}
+
+RegressReport run_regress(const Scenario& scenario, History& history, const RegressOptions& options,
+                          const CellSetupFunction& setup,
+                          const std::function<void(const std::string&)>& log) {
+  if (!(options.alpha > 0.0 && options.alpha < 1.0)) {
+    throw InputError("--alpha must lie strictly between 0 and 1");
+  }
+  std::vector<PreparedCell> prepared = prepare_cells(scenario, setup);
   const Baselines baselines = resolve_baselines(options.baseline, scenario, history, options.label);
 
   RegressReport report;
@@ -270,20 +308,14 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
 
   for (std::size_t i = 0; i < scenario.cells.size(); ++i) {
     const ScenarioCell& cell = scenario.cells[i];
-    Prepared& p = prepared[i];
+    PreparedCell& p = prepared[i];
     CellReport r;
     r.cell = cell;
     r.config_hash = p.setup.config_hash;
-    EvaluationSpec spec;
-    spec.course_m = cell.course_m;
-    spec.trials = cell.trials;
-    spec.seed = cell.seed;
-    spec.threads = options.threads;
-    spec.record = TrialRecording::kNone;
     const auto start = std::chrono::steady_clock::now();
     try {
       TrialStore* store = options.cell_store ? options.cell_store(i) : nullptr;
-      EvaluationRun run = evaluate(*p.policy, p.setup.factory, spec, {}, store);
+      EvaluationRun run = evaluate(*p.policy, p.setup.factory, cell_spec(cell, options), {}, store);
       run.evaluation.cycle = cell.cycle.string();
       run.evaluation.engine = p.engine;
       run.evaluation.uncertainty = cell.uncertainty;

@@ -146,6 +146,12 @@ int exit_status(const RegressReport& report);
 RegressReport run_regress(const Scenario& scenario, History& history, const RegressOptions& options,
                           const CellSetupFunction& setup,
                           const std::function<void(const std::string&)>& log = {});
+// Only the cells' trials, each cell's kept in options.cell_store(i): one shard of a regress run
+// (`--shard K/N`), which reads no baseline and writes no history. A cell that throws is logged
+// and the others still run.
+void run_regress_trials(const Scenario& scenario, const RegressOptions& options,
+                        const CellSetupFunction& setup,
+                        const std::function<void(const std::string&)>& log = {});
 
 // The cell's runs of this scenario in the history, oldest first, for its trend figure.
 std::vector<TrendPoint> cell_trend(const History& history, const std::string& scenario,

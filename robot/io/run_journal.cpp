@@ -1,5 +1,6 @@
 #include "robot/io/run_journal.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -8,6 +9,7 @@
 #include "robot/error.hpp"
 #include "robot/io/atomic_write.hpp"
 #include "robot/io/json_file.hpp"
+#include "robot/io/text_file.hpp"
 
 namespace gaitcoach::robot {
 namespace {
@@ -135,6 +137,26 @@ std::optional<nlohmann::json> RunJournal::entry(const std::string& name) const {
 void RunJournal::keep(const std::string& name, const nlohmann::json& entry) {
   write_file_atomic(file(name + ".json"), entry.dump() + "\n");
   kept_any_ = true;
+}
+
+int RunJournal::adopt(const RunJournal& other, const std::vector<std::string>& skip) {
+  std::vector<std::filesystem::path> files, entries;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(other.folder_, ec)) {
+    const std::string name = e.path().filename().string();
+    // run.json is the other run's own; a name starting with '.' is a writer's temporary file.
+    if (!e.is_regular_file() || name == kRunFile || name.front() == '.') continue;
+    const std::string stem = e.path().stem().string();
+    if (std::find(skip.begin(), skip.end(), stem) != skip.end()) continue;
+    if (std::filesystem::exists(file(name), ec)) continue;
+    (e.path().extension() == ".json" ? entries : files).push_back(e.path());
+  }
+  if (ec)
+    throw InputError("cannot read the journal " + quoted(other.folder_) + ": " + ec.message());
+  for (const auto& f : files) write_file_atomic(file(f.filename().string()), read_text_file(f));
+  for (const auto& f : entries) write_file_atomic(file(f.filename().string()), read_text_file(f));
+  if (!entries.empty()) kept_any_ = true;
+  return static_cast<int>(entries.size());
 }
 
 void RunJournal::finish(const nlohmann::json& outcome) {

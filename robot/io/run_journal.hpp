@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gaitcoach::robot {
 
@@ -44,6 +45,12 @@ class RunJournal {
   // valid JSON.
   std::optional<nlohmann::json> entry(const std::string& name) const;
   void keep(const std::string& name, const nlohmann::json& entry);
+
+  // Copies into this journal every entry of `other` (a journal of the same work, e.g. one
+  // shard's, `--shard K/N`) that this one lacks, with the files beside it, each atomically and
+  // every file before the entries, so a run killed while adopting leaves whole entries. Entries
+  // named in `skip` (and their files, NAME.*) stay behind. Returns how many entries it copied.
+  int adopt(const RunJournal& other, const std::vector<std::string>& skip = {});
 
   // Once the run's output is complete: what it became (e.g. the history's run id), kept in
   // run.json; the entries and their files are removed. A journal reopened after it is
