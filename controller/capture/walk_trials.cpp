@@ -143,17 +143,21 @@ std::vector<WalkTrialOutcome> run_walk_trials(
     WalkTrialStore* store) {
   std::vector<WalkTrialOutcome> outcomes(seeds.size());
   std::vector<std::size_t> missing;
+  std::size_t wanted = seeds.size();  // the trials kept or run here
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     std::optional<WalkTrialOutcome> kept = store ? store->kept(i) : std::nullopt;
     if (kept) {
       outcomes[i] = std::move(*kept);
-    } else {
+    } else if (!store || store->wanted(i)) {
       missing.push_back(i);
+    } else {
+      outcomes[i].seed = seeds[i];
+      --wanted;
     }
   }
   std::mutex progress_mutex;
-  std::size_t done = seeds.size() - missing.size();
-  if (progress && done > 0) progress(done, seeds.size());
+  std::size_t done = wanted - missing.size();
+  if (progress && done > 0) progress(done, wanted);
   std::vector<WalkTrialOutcome> ran =
       parallel_map<WalkTrialOutcome>(missing.size(), threads, [&](std::size_t k) {
         const std::size_t i = missing[k];
@@ -166,7 +170,7 @@ std::vector<WalkTrialOutcome> run_walk_trials(
         }
         if (progress) {
           std::lock_guard lock(progress_mutex);
-          progress(++done, seeds.size());
+          progress(++done, wanted);
         }
         return outcome;
       });

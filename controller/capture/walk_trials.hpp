@@ -49,11 +49,14 @@ class WalkTrialStore {
   virtual std::optional<WalkTrialOutcome> kept(std::size_t index) const = 0;
   // Called from the thread that ran the trial, as it ends; trials end in any order.
   virtual void keep(std::size_t index, const WalkTrialOutcome& outcome) = 0;
+  // Whether trial `index`, when not kept, is to be run now (a shard runs its own range).
+  virtual bool wanted(std::size_t /*index*/) const { return true; }
 };
 
 // Seeded trials in parallel; outcomes in seed order, identical at any thread count. With a
 // store, the trials it kept are not run again and every trial run is handed to it as it ends;
-// a trial's record is then in the store, not in the outcome.
+// a trial's record is then in the store, not in the outcome. A trial neither kept nor wanted
+// is not run: its outcome holds only its seed.
 std::vector<WalkTrialOutcome> run_walk_trials(
     const RobotFactory& factory, const WalkTrialSpec& spec, const std::vector<std::uint64_t>& seeds,
     int threads, const std::function<void(std::size_t done, std::size_t total)>& progress = {},

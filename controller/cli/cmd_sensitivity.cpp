@@ -9,6 +9,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/resume_flags.hpp"
+#include "controller/cli/shards.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uncertainty_spec.hpp"
 #include "controller/cli/uses.hpp"
@@ -109,30 +110,53 @@ int run_sensitivity_command(const Args& args) {
       worlds.push_back(world);
     }
   }
-  History history = History::open(db);  // open first: a bad database fails before the trials
-  // Every trial is kept as it ends in out/.resume/; --resume runs only those missing there.
+  const ShardOptions shards = read_shard_options(args, spec.trials);
+  // A shard writes no history; the run that gathers the shards opens it first, so a bad
+  // database fails before the trials.
+  std::optional<History> history;
+  if (!shards.shard) history.emplace(History::open(db));
+  // Every trial is kept as it ends in out/.resume/ (a shard's in out/.shards/K/); --resume runs
+  // only those missing there.
   const std::unique_ptr<RunJournal> journal =
-      open_journal(args, out, iso_now(), {"threads", "out"});
-  if (journal->finished()) {
-    std::cout << out.string() << " holds this sweep finished already: nothing to resume\n";
+      shards.shard ? open_shard_journal(args, out, *shards.shard, iso_now())
+                   : open_journal(args, out, iso_now(), output_neutral_flags());
+  if (journal->finished() || (shards.shard && shard_done(*journal))) {
+    std::cout << out.string() << " holds this " << (shards.shard ? "shard" : "sweep")
+              << " finished already: nothing to resume\n";
     return 0;
   }
-  StagingDir staging(out);  // removed unless every file is written
+  if (shards.gathers()) {
+    const int cells = static_cast<int>(worlds.size()) * (spec.engine ? 2 : 1);
+    run_shards(args, shards, out, *journal,
+               ShardCost{spec.trials, cells,
+                         spec.engine ? std::max(spec.max_time_s, spec.engine->max_time_s)
+                                     : spec.max_time_s,
+                         spec.threads});
+  }
+  const int attempt = shards.shard ? next_shard_attempt(*journal) : 0;
   std::vector<std::unique_ptr<JournalTrialStore>> playback_stores;
   std::vector<std::unique_ptr<JournalWalkStore>> engine_stores;
+  std::vector<std::unique_ptr<TrialStore>> playback_windows;
+  std::vector<std::unique_ptr<WalkTrialStore>> engine_windows;
   const auto cell_prefix = [](std::size_t cell) {
     char prefix[32];
     std::snprintf(prefix, sizeof prefix, "cell_%03zu_", cell);
     return std::string(prefix);
   };
-  spec.playback_store = [&](std::size_t cell) {
+  spec.playback_store = [&](std::size_t cell) -> TrialStore* {
     playback_stores.push_back(std::make_unique<JournalTrialStore>(*journal, cell_prefix(cell)));
-    return playback_stores.back().get();
+    if (!shards.shard) return playback_stores.back().get();
+    playback_windows.push_back(std::make_unique<ShardTrialStore>(
+        *playback_stores.back(), *shards.shard, spec.trials, attempt));
+    return playback_windows.back().get();
   };
-  spec.engine_store = [&](std::size_t cell) {
+  spec.engine_store = [&](std::size_t cell) -> WalkTrialStore* {
     engine_stores.push_back(
         std::make_unique<JournalWalkStore>(*journal, out, cell_prefix(cell) + "engine_"));
-    return engine_stores.back().get();
+    if (!shards.shard) return engine_stores.back().get();
+    engine_windows.push_back(std::make_unique<ShardWalkTrialStore>(
+        *engine_stores.back(), *shards.shard, spec.trials, attempt));
+    return engine_windows.back().get();
   };
 
   const std::string model_key =
@@ -154,6 +178,13 @@ int run_sensitivity_command(const Args& args) {
           std::cerr << "\rsensitivity: " << d << "/" << n << " trials" << (d == n ? "\n" : "")
                     << std::flush;
       });
+  if (shards.shard) {
+    mark_shard_done(*journal, *shards.shard);
+    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
+              << out.string() << " done\n";
+    return 0;
+  }
+  StagingDir staging(out);  // removed unless every file is written
   const std::string cycle_engine = cycle.info.contains("engine") && cycle.info["engine"].is_string()
                                        ? cycle.info["engine"].get<std::string>()
                                        : "";
@@ -229,7 +260,7 @@ int run_sensitivity_command(const Args& args) {
     info.cell =
         "sensitivity:" + cell.label + "/" + playback->name() + "@" + cycle_dir.filename().string();
     info.run_key = journal->run_key() + "/" + std::to_string(run_ids.size());
-    run_ids.push_back(history.record(cell.evaluation, info));
+    run_ids.push_back(history->record(cell.evaluation, info));
   }
   journal->finish_staged(staging.path(), {{"history", db.string()}, {"run_ids", run_ids}});
   staging.commit();
@@ -295,6 +326,7 @@ Command sensitivity_command() {
       {"scenario", "NAME", "label of the runs in the history", "sensitivity"},
       {"out", "DIR", "output directory", ""},
       resume_flag("trials")};
+  append(c.flags, shard_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_sensitivity_command;

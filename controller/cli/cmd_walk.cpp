@@ -8,6 +8,7 @@
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/resume_flags.hpp"
+#include "controller/cli/shards.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
@@ -38,23 +39,40 @@ int run_walk(const Args& args) {
   const RobotFactory factory = sim_factory(model, config);
   std::vector<std::uint64_t> seeds;
   for (long i = 0; i < trials; ++i) seeds.push_back(seed + static_cast<std::uint64_t>(i));
+  const ShardOptions shards = read_shard_options(args, static_cast<int>(trials));
+  const bool tty = isatty(STDERR_FILENO);
+  const auto progress = [&](std::size_t d, std::size_t n) {
+    if (tty)
+      std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "") << std::flush;
+  };
+  if (shards.shard) {
+    // One shard: its trials' CSVs in out/, their results in out/.shards/K/; no summary.json.
+    const std::unique_ptr<RunJournal> journal =
+        open_shard_journal(args, out_dir, *shards.shard, iso_now());
+    if (!shard_done(*journal)) {
+      JournalWalkStore kept(*journal, out_dir);
+      ShardWalkTrialStore store(kept, *shards.shard, static_cast<int>(trials),
+                                next_shard_attempt(*journal));
+      run_walk_trials(factory, spec, seeds, threads, progress, &store);
+      mark_shard_done(*journal, *shards.shard);
+    }
+    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
+              << out_dir.string() << " done\n";
+    return 0;
+  }
   // Each trial is kept as it ends; --resume runs only the trials missing in out/.resume/.
   const std::unique_ptr<RunJournal> journal =
-      open_journal(args, out_dir, iso_now(), {"threads", "out"});
+      open_journal(args, out_dir, iso_now(), output_neutral_flags());
   if (journal->finished()) {
     std::cout << out_dir.string() << " holds this recording finished already: nothing to resume\n";
     return 0;
   }
+  if (shards.gathers()) {
+    run_shards(args, shards, out_dir, *journal,
+               ShardCost{static_cast<int>(trials), 1, spec.max_time_s, threads});
+  }
   JournalWalkStore store(*journal, out_dir);
-  const bool tty = isatty(STDERR_FILENO);
-  const auto outcomes = run_walk_trials(
-      factory, spec, seeds, threads,
-      [&](std::size_t d, std::size_t n) {
-        if (tty)
-          std::cerr << "\rwalk: " << d << "/" << n << " trials" << (d == n ? "\n" : "")
-                    << std::flush;
-      },
-      &store);
+  const auto outcomes = run_walk_trials(factory, spec, seeds, threads, progress, &store);
   if (journal->resumed()) {
     std::cerr << "resumed " << out_dir.string() << ": " << store.kept_count() << " of " << trials
               << " trials kept by the killed run, " << trials - store.kept_count() << " run now\n";
@@ -62,6 +80,7 @@ int run_walk(const Args& args) {
 
   nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s}};
   const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra, *journal);
+  remove_shard_journals(out_dir);
   int completed = 0;
   for (const auto& t : summary["trials"]) {
     const bool done = t["completed"].get<bool>();
@@ -101,6 +120,7 @@ Command walk_command() {
       {"param", "NAME=VALUE", "override an engine parameter", "", true},
       {"out", "DIR", "output directory", ""},
       resume_flag("trials")};
+  append(c.flags, shard_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_walk;

@@ -555,10 +555,8 @@ void mark_shard_done(RunJournal& journal, const ShardIndex& shard) {
                                           1e-6 * static_cast<double>(usage.ru_utime.tv_usec)}});
 }
 
-ShardTrialStore::ShardTrialStore(TrialStore& inner, const ShardIndex& shard, int trials,
-                                 int attempt)
-    : inner_(inner), shard_(shard), range_(shard_range(shard, trials)) {
-  // GAITCOACH_SHARD_DIES=K:A: shard K dies after its first trial on its first A attempts.
+ShardWindow::ShardWindow(const ShardIndex& shard, int trials, int attempt)
+    : range_(shard_range(shard, trials)) {
   if (const char* hook = std::getenv("GAITCOACH_SHARD_DIES")) {
     int k = -1, attempts = 0;
     if (std::sscanf(hook, "%d:%d", &k, &attempts) == 2) {
@@ -567,17 +565,8 @@ ShardTrialStore::ShardTrialStore(TrialStore& inner, const ShardIndex& shard, int
   }
 }
 
-std::optional<EvaluatedTrial> ShardTrialStore::kept(std::size_t index) const {
-  return wanted(index) ? inner_.kept(index) : std::nullopt;
-}
-
-void ShardTrialStore::keep(std::size_t index, const EvaluatedTrial& trial) {
+void ShardWindow::before_keep() const {
   if (dies_) ::raise(SIGKILL);  // its first trial run, not kept: the attempt leaves nothing
-  inner_.keep(index, trial);
-}
-
-bool ShardTrialStore::wanted(std::size_t index) const {
-  return index >= range_.first && index < range_.second;
 }
 
 void run_shards(const Args& args, const ShardOptions& o, const fs::path& out, RunJournal& journal,

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "controller/capture/walk_trials.hpp"
 #include "controller/cli/args.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/evaluation.hpp"
@@ -15,7 +16,8 @@
 
 namespace gaitcoach::cli {
 
-// Shards: a command that runs many seeded trials (`evaluate`, `tune`) cut into N contiguous
+// Shards: a command that runs many seeded trials (`evaluate`, `tune`, `regress`, `walk`,
+// `sensitivity`) cut into N contiguous
 // ranges of its trials, run apart and gathered again.
 //
 //   --shard K/N    runs shard K of N: the trials [K*T/N, (K+1)*T/N) of each of the command's
@@ -69,23 +71,45 @@ std::unique_ptr<RunJournal> open_shard_journal(const Args& args, const std::file
 bool shard_done(const RunJournal& journal);
 void mark_shard_done(RunJournal& journal, const ShardIndex& shard);
 
-// A trial store for one shard: the journal's store for the shard's own range of trials, the
-// others left to the other shards. It also carries the test hook GAITCOACH_SHARD_DIES=K:A,
-// which makes shard K kill itself (SIGKILL) as its first trial ends, before keeping it, on its
-// first A attempts, as a node lost mid-run would (the re-queue and failure tests).
-class ShardTrialStore : public TrialStore {
+// Which trials one shard runs: its own range of a trial set, the others left to the other
+// shards. It also carries the test hook GAITCOACH_SHARD_DIES=K:A, which makes shard K kill
+// itself (SIGKILL) as its first trial ends, before keeping it, on its first A attempts, as a node
+// lost mid-run would (the re-queue and failure tests).
+class ShardWindow {
  public:
-  ShardTrialStore(TrialStore& inner, const ShardIndex& shard, int trials, int attempt);
-  std::optional<EvaluatedTrial> kept(std::size_t index) const override;
-  void keep(std::size_t index, const EvaluatedTrial& trial) override;
-  bool wanted(std::size_t index) const override;
+  ShardWindow(const ShardIndex& shard, int trials, int attempt);
+  bool wanted(std::size_t index) const { return index >= range_.first && index < range_.second; }
+  // Before a trial is kept: the test hook's death, when it is set for this shard and attempt.
+  void before_keep() const;
 
  private:
-  TrialStore& inner_;
-  ShardIndex shard_;
   std::pair<std::size_t, std::size_t> range_;
   bool dies_ = false;
 };
+
+// A store (TrialStore, WalkTrialStore) for one shard: `inner`, the shard's journal, for the
+// trials of its window; the others are neither kept nor wanted.
+template <typename Store, typename Outcome>
+class ShardStore : public Store {
+ public:
+  ShardStore(Store& inner, const ShardIndex& shard, int trials, int attempt)
+      : inner_(inner), window_(shard, trials, attempt) {}
+  std::optional<Outcome> kept(std::size_t index) const override {
+    return window_.wanted(index) ? inner_.kept(index) : std::nullopt;
+  }
+  void keep(std::size_t index, const Outcome& outcome) override {
+    window_.before_keep();
+    inner_.keep(index, outcome);
+  }
+  bool wanted(std::size_t index) const override { return window_.wanted(index); }
+
+ private:
+  Store& inner_;
+  ShardWindow window_;
+};
+using ShardTrialStore = ShardStore<TrialStore, EvaluatedTrial>;
+using ShardWalkTrialStore = ShardStore<WalkTrialStore, WalkTrialOutcome>;
+
 // The attempt this run of a shard is (1 for the first), counted in the shard's journal.
 int next_shard_attempt(RunJournal& journal);
 

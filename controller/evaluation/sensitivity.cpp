@@ -119,22 +119,26 @@ SensitivityResult run_sensitivity(const WalkPolicy& playback, const SensitivityS
   }
   std::vector<Done> done(work.size());
   std::vector<std::size_t> missing;
+  std::size_t total = work.size();  // the trials kept or run here
   for (std::size_t k = 0; k < work.size(); ++k) {
     const Work& w = work[k];
     const auto trial = static_cast<std::size_t>(w.trial);
-    bool kept = false;
+    bool kept = false, wanted = true;
     if (w.engine && engine_stores[w.cell]) {
       if (auto t = engine_stores[w.cell]->kept(trial)) done[k].engine = std::move(*t), kept = true;
+      wanted = engine_stores[w.cell]->wanted(trial);
     } else if (!w.engine && playback_stores[w.cell]) {
       if (auto t = playback_stores[w.cell]->kept(trial))
         done[k].playback = std::move(*t), kept = true;
+      wanted = playback_stores[w.cell]->wanted(trial);
     }
-    if (!kept) missing.push_back(k);
+    if (!kept && wanted) missing.push_back(k);
+    if (!kept && !wanted) --total;  // another shard's trial
   }
 
   std::mutex progress_mutex;
-  std::size_t finished = work.size() - missing.size();
-  if (progress && finished > 0) progress(finished, work.size());
+  std::size_t finished = total - missing.size();
+  if (progress && finished > 0) progress(finished, total);
   std::vector<Done> ran = parallel_map<Done>(missing.size(), spec.threads, [&](std::size_t m) {
     const Work& w = work[missing[m]];
     const auto trial = static_cast<std::size_t>(w.trial);
@@ -152,7 +156,7 @@ SensitivityResult run_sensitivity(const WalkPolicy& playback, const SensitivityS
     }
     if (progress) {
       std::lock_guard lock(progress_mutex);
-      progress(++finished, work.size());
+      progress(++finished, total);
     }
     return d;
   });

@@ -275,5 +275,59 @@ TEST_F(CliShards, ARegressMatrixInShardsRecordsEachCellOnceWithTheUnshardedTrial
   EXPECT_THAT(r.err, HasSubstr("need --out DIR"));
 }
 
+TEST_F(CliShards, AWalkRecordingAndASensitivitySweepInShardsWriteTheFilesOfOneRun) {
+  // A walk: each shard writes its own trials' CSVs; gathered, summary.json as one run writes it.
+  const auto walk = [&](const fs::path& out, const std::string& extra) {
+    return testing::run_gaitcoach(
+        testing::shell_join({"walk", "--engine", "zmp", "--distance", "0.1", "--trials", "3",
+                             "--threads", "1", "--max-seconds", "5", "--out", out.string()}) +
+        " " + extra);
+  };
+  auto r = walk(base_ / "walk-one", "");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = walk(base_ / "walk-three", "--shards 3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto walked = testing::output_files(base_ / "walk-one");
+  EXPECT_EQ(walked.size(), 4u);  // summary.json and three trial CSVs
+  EXPECT_EQ(testing::output_files(base_ / "walk-three"), walked);
+  EXPECT_FALSE(fs::exists(base_ / "walk-three" / ".shards"));
+
+  // A sweep of two cells, the playback's trials and the engine's, in two shards.
+  const auto sweep = [&](const fs::path& out, const std::string& extra) {
+    return testing::run_gaitcoach(testing::shell_join({"sensitivity",
+                                                       "--cycle",
+                                                       cycle_.string(),
+                                                       "--sources",
+                                                       "mass",
+                                                       "--scales",
+                                                       "0,2",
+                                                       "--engine",
+                                                       "zmp",
+                                                       "--engine-distance",
+                                                       "0.2",
+                                                       "--trials",
+                                                       "2",
+                                                       "--course",
+                                                       "0.5",
+                                                       "--max-seconds",
+                                                       "1",
+                                                       "--threads",
+                                                       "2",
+                                                       "--db",
+                                                       db_.string(),
+                                                       "--out",
+                                                       out.string()}) +
+                                  " " + extra);
+  };
+  r = sweep(base_ / "sweep-one", "");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = sweep(base_ / "sweep-two", "--shards 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto swept = testing::output_files(base_ / "sweep-one");
+  EXPECT_EQ(swept.size(), 3u);  // sensitivity.csv, .json, .png
+  EXPECT_EQ(testing::output_files(base_ / "sweep-two"), swept);
+  EXPECT_EQ(History::open(db_).runs().size(), 4u) << "each sweep's two cells once";
+}
+
 }  // namespace
 }  // namespace gaitcoach
