@@ -197,8 +197,7 @@ int run_regress_command(const Args& args) {
       run_regress_trials(scenario, options, setup, log);
       mark_shard_done(*journal, *shards.shard);
     }
-    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of " << *out
-              << " done\n";
+    say_shard_done(*shards.shard, *out);
     return 0;
   }
   std::unique_ptr<RunJournal> journal;

@@ -180,8 +180,7 @@ int run_sensitivity_command(const Args& args) {
       });
   if (shards.shard) {
     mark_shard_done(*journal, *shards.shard);
-    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
-              << out.string() << " done\n";
+    say_shard_done(*shards.shard, out);
     return 0;
   }
   StagingDir staging(out);  // removed unless every file is written

@@ -83,8 +83,7 @@ int run_tune_command(const Args& args) {
       run_tune(cycle, sim_factory(model, config), spec, {});
       mark_shard_done(*journal, *shards.shard);
     }
-    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
-              << out.string() << " done\n";
+    say_shard_done(*shards.shard, out);
     return 0;
   }
   // Every candidate's trials are kept as they end; --resume runs only those missing.

@@ -56,8 +56,7 @@ int run_walk(const Args& args) {
       run_walk_trials(factory, spec, seeds, threads, progress, &store);
       mark_shard_done(*journal, *shards.shard);
     }
-    std::cout << "shard " << shards.shard->index << "/" << shards.shard->count << " of "
-              << out_dir.string() << " done\n";
+    say_shard_done(*shards.shard, out_dir);
     return 0;
   }
   // Each trial is kept as it ends; --resume runs only the trials missing in out/.resume/.

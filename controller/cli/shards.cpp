@@ -555,6 +555,10 @@ void mark_shard_done(RunJournal& journal, const ShardIndex& shard) {
                                           1e-6 * static_cast<double>(usage.ru_utime.tv_usec)}});
 }
 
+void say_shard_done(const ShardIndex& shard, const fs::path& out) {
+  std::cout << "shard " << shard.index << "/" << shard.count << " of " << out.string() << " done\n";
+}
+
 ShardWindow::ShardWindow(const ShardIndex& shard, int trials, int attempt)
     : range_(shard_range(shard, trials)) {
   if (const char* hook = std::getenv("GAITCOACH_SHARD_DIES")) {

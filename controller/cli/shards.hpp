@@ -70,6 +70,8 @@ std::unique_ptr<RunJournal> open_shard_journal(const Args& args, const std::file
 // peak memory and CPU time).
 bool shard_done(const RunJournal& journal);
 void mark_shard_done(RunJournal& journal, const ShardIndex& shard);
+// "shard K/N of OUT done", on stdout.
+void say_shard_done(const ShardIndex& shard, const std::filesystem::path& out);
 
 // Which trials one shard runs: its own range of a trial set, the others left to the other
 // shards. It also carries the test hook GAITCOACH_SHARD_DIES=K:A, which makes shard K kill

@@ -332,30 +332,9 @@ TEST_F(CliResume, TuneKilledThenResumedWritesTheSameChoice) {
 
 TEST_F(CliResume, SensitivityKilledThenResumedWritesTheSameFilesAndRowsOnce) {
   const auto sweep = [&](const fs::path& out) {
-    return std::vector<std::string>{"sensitivity",
-                                    "--cycle",
-                                    cycle_.string(),
-                                    "--sources",
-                                    "mass",
-                                    "--scales",
-                                    "0,2",
-                                    "--engine",
-                                    "zmp",
-                                    "--engine-distance",
-                                    "0.2",
-                                    "--trials",
-                                    "2",
-                                    "--course",
-                                    "0.5",
-                                    "--max-seconds",
-                                    "1",
-                                    "--threads",
-                                    "2",
-                                    "--db",
-                                    db_.string(),
-                                    "--out",
-                                    out.string()};
+    return testing::short_sensitivity_sweep(cycle_, db_, out);
   };
+
   ASSERT_EQ(run(sweep(base_ / "reference")).status, 0);
   const auto expected = testing::output_files(base_ / "reference");
   ASSERT_EQ(expected.size(), 3u);    // sensitivity.csv, .json, .png
@@ -402,18 +381,7 @@ nlohmann::json without_run_stamps(nlohmann::json j) {
 
 TEST_F(CliResume, RegressKilledThenResumedRecordsEachCellOnceAgainstTheSameBaseline) {
   // A cycle leaning forward falls within a second: two cells of three short trials.
-  CycleDirectory c;
-  c.cycle = testing::stepping_cycle();
-  for (auto& q : c.cycle.commands) q[LHipPitch] -= 0.9, q[RHipPitch] -= 0.9;
-  c.sensors = testing::still_sensor_model(c.cycle.T());
-  c.info = {{"engine", "tipping (test)"}};
-  save_cycle_directory(base_ / "tip", c);
-  std::ofstream(base_ / "nightly.yaml")
-      << "cells:\n"
-         "  - {name: a, cycle: tip, policy: open-loop, uncertainty: none, trials: 3, course_m: "
-         "0.5, seed: 1}\n"
-         "  - {name: b, cycle: tip, policy: open-loop, uncertainty: default, trials: 3, "
-         "course_m: 0.5, seed: 1}\n";
+  testing::save_tipping_matrix(base_);
   const auto regress = [&](const fs::path& out) {
     return std::vector<std::string>{"regress", "--scenarios", (base_ / "nightly.yaml").string(),
                                     "--db",    db_.string(),  "--threads",

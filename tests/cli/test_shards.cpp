@@ -231,18 +231,7 @@ TEST_F(CliShards, ATuneGridInShardsWritesTheTuneJsonOfOneRun) {
 TEST_F(CliShards, ARegressMatrixInShardsRecordsEachCellOnceWithTheUnshardedTrials) {
   // A cycle leaning forward falls within a second: two cells of three short trials, each cut
   // into three ranges of seeds.
-  CycleDirectory c;
-  c.cycle = testing::stepping_cycle();
-  for (auto& q : c.cycle.commands) q[LHipPitch] -= 0.9, q[RHipPitch] -= 0.9;
-  c.sensors = testing::still_sensor_model(c.cycle.T());
-  c.info = {{"engine", "tipping (test)"}};
-  save_cycle_directory(base_ / "tip", c);
-  std::ofstream(base_ / "nightly.yaml")
-      << "cells:\n"
-         "  - {name: a, cycle: tip, policy: open-loop, uncertainty: none, trials: 3, course_m: "
-         "0.5, seed: 1}\n"
-         "  - {name: b, cycle: tip, policy: open-loop, uncertainty: default, trials: 3, "
-         "course_m: 0.5, seed: 7}\n";
+  testing::save_tipping_matrix(base_, 7);
   const auto regress = [&](const fs::path& out, const std::string& extra) {
     return testing::run_gaitcoach(
         testing::shell_join({"regress", "--scenarios", (base_ / "nightly.yaml").string(), "--db",
@@ -294,31 +283,10 @@ TEST_F(CliShards, AWalkRecordingAndASensitivitySweepInShardsWriteTheFilesOfOneRu
 
   // A sweep of two cells, the playback's trials and the engine's, in two shards.
   const auto sweep = [&](const fs::path& out, const std::string& extra) {
-    return testing::run_gaitcoach(testing::shell_join({"sensitivity",
-                                                       "--cycle",
-                                                       cycle_.string(),
-                                                       "--sources",
-                                                       "mass",
-                                                       "--scales",
-                                                       "0,2",
-                                                       "--engine",
-                                                       "zmp",
-                                                       "--engine-distance",
-                                                       "0.2",
-                                                       "--trials",
-                                                       "2",
-                                                       "--course",
-                                                       "0.5",
-                                                       "--max-seconds",
-                                                       "1",
-                                                       "--threads",
-                                                       "2",
-                                                       "--db",
-                                                       db_.string(),
-                                                       "--out",
-                                                       out.string()}) +
-                                  " " + extra);
+    return testing::run_gaitcoach(
+        testing::shell_join(testing::short_sensitivity_sweep(cycle_, db_, out)) + " " + extra);
   };
+
   r = sweep(base_ / "sweep-one", "");
   ASSERT_EQ(r.status, 0) << r.err;
   r = sweep(base_ / "sweep-two", "--shards 2");

@@ -32,7 +32,6 @@ class SlurmShards : public ::testing::Test {
     cycle_ = testing::save_stepping_cycle(base_);
     db_ = base_ / "gaitcoach.db";
   }
-  void TearDown() override { unsetenv("GAITCOACH_SHARD_DIES"); }
   // Six short trials, every cycle recorded; one CPU a shard, so the two-core node runs two
   // shards at once and a third waits.
   testing::RunResult run(const fs::path& out, const std::string& extra) const {
@@ -41,6 +40,15 @@ class SlurmShards : public ::testing::Test {
         "--max-seconds", "1",          "--record",      "full",     "--threads", "1",        "--db",
         db_.string(),    "--scenario", "slurm",         "--out",    out.string()};
     return testing::run_gaitcoach(testing::shell_join(flags) + " " + extra, 600.0);
+  }
+  // Three shards through Slurm, one resubmission allowed, with the test hook
+  // GAITCOACH_SHARD_DIES=`dies` (shard K kills itself as its first trial ends on its first A
+  // attempts); sbatch hands the job this process's environment.
+  testing::RunResult run_dying(const fs::path& out, const char* dies) const {
+    setenv("GAITCOACH_SHARD_DIES", dies, 1);
+    auto r = run(out, "--shards 3 --executor slurm --retries 1");
+    unsetenv("GAITCOACH_SHARD_DIES");
+    return r;
   }
   std::map<std::string, std::string> local_run() {
     const auto r = run(base_ / "local", "");
@@ -74,11 +82,7 @@ TEST_F(SlurmShards, ThreeShardsAsAJobArrayEqualTheLocalRun) {
 TEST_F(SlurmShards, AShardKilledMidRunIsSubmittedAgainAndTheResultIsStillEqual) {
   const auto expected = local_run();
   const fs::path out = base_ / "killed";
-  // Shard 1 kills itself (SIGKILL) after its first trial on its first attempt; sbatch hands the
-  // job this process's environment.
-  setenv("GAITCOACH_SHARD_DIES", "1:1", 1);
-  const auto r = run(out, "--shards 3 --executor slurm --retries 1");
-  unsetenv("GAITCOACH_SHARD_DIES");
+  const auto r = run_dying(out, "1:1");  // shard 1, on its first attempt
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("slurm: shard 1 (job"));
   EXPECT_THAT(r.err, HasSubstr("submitting it again (attempt 2 of 2)"));
@@ -87,9 +91,7 @@ TEST_F(SlurmShards, AShardKilledMidRunIsSubmittedAgainAndTheResultIsStillEqual) 
 
 TEST_F(SlurmShards, AShardThatAlwaysFailsEndsInAnErrorNamingItAndNoMergedOutput) {
   const fs::path out = base_ / "failing";
-  setenv("GAITCOACH_SHARD_DIES", "2:99", 1);
-  const auto r = run(out, "--shards 3 --executor slurm --retries 1");
-  unsetenv("GAITCOACH_SHARD_DIES");
+  const auto r = run_dying(out, "2:99");  // shard 2, on every attempt
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("1 of 3 shards failed: shard 2 (2 attempts; log "));
   EXPECT_FALSE(fs::exists(out / "evaluation.json"));

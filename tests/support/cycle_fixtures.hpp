@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/walk/gait_common.hpp"
@@ -124,6 +125,34 @@ inline std::filesystem::path save_stepping_cycle(const std::filesystem::path& ba
   c.info = {{"engine", "stepping (test)"}};
   save_cycle_directory(base / "cycle", c);
   return base / "cycle";
+}
+
+// The stepping cycle leaning forward, which falls within a second, saved as BASE/NAME.
+inline std::filesystem::path save_tipping_cycle(const std::filesystem::path& base,
+                                                const std::string& name = "tip") {
+  CycleDirectory c;
+  c.cycle = stepping_cycle();
+  for (auto& q : c.cycle.commands) q[LHipPitch] -= 0.9, q[RHipPitch] -= 0.9;
+  c.sensors = still_sensor_model(c.cycle.T());
+  c.info = {{"engine", "tipping (test)"}};
+  save_cycle_directory(base / name, c);
+  return base / name;
+}
+
+// A nightly matrix that runs in seconds: BASE/nightly.yaml, two open-loop cells of three trials
+// on a 0.5 m course of the tipping cycle (saved as BASE/tip), `a` in a perfect world from seed 1,
+// `b` in the default world from `b_seed`. Returns the file.
+inline std::filesystem::path save_tipping_matrix(const std::filesystem::path& base,
+                                                 int b_seed = 1) {
+  save_tipping_cycle(base);
+  std::ofstream(base / "nightly.yaml")
+      << "cells:\n"
+         "  - {name: a, cycle: tip, policy: open-loop, uncertainty: none, trials: 3, course_m: "
+         "0.5, seed: 1}\n"
+         "  - {name: b, cycle: tip, policy: open-loop, uncertainty: default, trials: 3, "
+         "course_m: 0.5, seed: "
+      << b_seed << "}\n";
+  return base / "nightly.yaml";
 }
 
 }  // namespace gaitcoach::testing

@@ -76,6 +76,34 @@ std::string shell_join(const std::vector<std::string>& args) {
   return line;
 }
 
+std::vector<std::string> short_sensitivity_sweep(const std::filesystem::path& cycle,
+                                                 const std::filesystem::path& db,
+                                                 const std::filesystem::path& out) {
+  return {"sensitivity",
+          "--cycle",
+          cycle.string(),
+          "--sources",
+          "mass",
+          "--scales",
+          "0,2",
+          "--engine",
+          "zmp",
+          "--engine-distance",
+          "0.2",
+          "--trials",
+          "2",
+          "--course",
+          "0.5",
+          "--max-seconds",
+          "1",
+          "--threads",
+          "2",
+          "--db",
+          db.string(),
+          "--out",
+          out.string()};
+}
+
 RunResult run_gaitcoach(const std::string& args, double timeout_s) {
   // Tests run in processes of their own, two at a time: the folder is this process's, and gone
   // once the output is read.

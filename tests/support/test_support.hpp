@@ -28,6 +28,12 @@ std::map<std::string, std::string> output_files(const std::filesystem::path& dir
 // Each argument in single quotes, joined by spaces: a command line for run_gaitcoach.
 std::string shell_join(const std::vector<std::string>& args);
 
+// A sensitivity sweep that runs in seconds: two cells (the mass source at 0 and 2), two trials
+// each of the playback of `cycle` on a 0.5 m course and of the ZMP engine over 0.2 m, into `out`.
+std::vector<std::string> short_sensitivity_sweep(const std::filesystem::path& cycle,
+                                                 const std::filesystem::path& db,
+                                                 const std::filesystem::path& out);
+
 std::filesystem::path source_dir();
 std::filesystem::path shared_dir();
 std::string read_file(const std::filesystem::path& path);
