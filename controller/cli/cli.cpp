@@ -88,6 +88,11 @@ int run(int argc, char** argv) {
     }
     try {
       parsed.parse(rest);
+      if (!command.takes_positional && !parsed.positional().empty()) {
+        throw InputError("gaitcoach " + command.name + ": unexpected argument '" +
+                         parsed.positional().front() + "' (every value is given by a flag; see " +
+                         "gaitcoach " + command.name + " --help)");
+      }
       return command.run(parsed);
     } catch (const InputError& e) {
       std::cerr << "error: " << one_line(e.what()) << "\n";

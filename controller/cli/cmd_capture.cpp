@@ -49,6 +49,7 @@ int run_capture(const Args& args) {
 Command capture_command() {
   Command c;
   c.name = "capture";
+  c.takes_positional = true;
   c.summary = "average recorded walks into one walk cycle and a sensor model (phase 1)";
   c.usage = "--trials DIR... --out CYCLE_DIR";
   c.description =

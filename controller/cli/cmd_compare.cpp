@@ -166,6 +166,7 @@ int run_compare(const Args& args) {
 Command compare_command() {
   Command c;
   c.name = "compare";
+  c.takes_positional = true;
   c.summary = "compare two policies trial by trial on the same seeds (sign and McNemar tests)";
   c.usage = "--baseline EVAL_DIR... --candidate EVAL_DIR... [--tie-cm CM] [--json FILE]";
   c.description =

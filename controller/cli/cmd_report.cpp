@@ -66,6 +66,7 @@ int run_report(const Args& args) {
 Command report_command() {
   Command c;
   c.name = "report";
+  c.takes_positional = true;
   c.summary = "write the report of a pipeline run (index.html, figures, summary.md)";
   c.usage = "--run DIR --out REPORT_DIR  |  --evaluations DIR... --out REPORT_DIR";
   c.description =

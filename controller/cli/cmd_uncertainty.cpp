@@ -32,6 +32,7 @@ int run_uncertainty(const Args& args) {
 Command uncertainty_command() {
   Command c;
   c.name = "uncertainty";
+  c.takes_positional = true;
   c.summary = "show the effective parameters of an uncertainty spec as JSON";
   c.usage = "show [--uncertainty none|default|FILE]";
   c.description =

@@ -16,6 +16,9 @@ struct Command {
   std::string description;  // a paragraph for `gaitcoach NAME --help`
   std::vector<FlagSpec> flags;
   std::function<int(const Args&)> run;
+  // Whether the command reads arguments that are not flags (capture's trial folders, report's
+  // evaluations, uncertainty's `show`); for any other a stray word is refused, not ignored.
+  bool takes_positional = false;
 };
 
 // Each subcommand lives in its own cmd_*.cpp.

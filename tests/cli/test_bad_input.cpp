@@ -4,6 +4,7 @@
 // UTF-8), and the command that reads it run as a subprocess with a time limit. Every run must
 // exit with status 2 and print one line naming the file, and leave no output folder behind:
 // never a crash, a hang or a half-written result.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -485,6 +486,19 @@ class BadInput : public ::testing::Test {
   GoodFiles good_;
   Tally tally_;
 };
+
+TEST(BadArguments, AStrayWordIsRefusedByACommandThatTakesOnlyFlags) {
+  // A shell glob that matched two folders once passed one of them on unread.
+  const auto base = testing::temp_dir("bad-arguments");
+  const auto r =
+      testing::run_gaitcoach("evaluate --cycle '" + (base / "a").string() + "' '" +
+                             (base / "b").string() + "' --out '" + (base / "out").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("gaitcoach evaluate: unexpected argument '" +
+                                          (base / "b").string() + "'"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(base / "out"));
+}
 
 TEST_F(BadInput, CycleDirectory) {
   run({{"cycle/walk_cycle.csv", good_.cycle / "walk_cycle.csv", Format::kCsv,
