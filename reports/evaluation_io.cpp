@@ -52,68 +52,22 @@ nlohmann::ordered_json evaluation_to_json(const Evaluation& e, const nlohmann::j
   return j;
 }
 
-namespace {
-
-// A whole number of T's range, or InputError. nlohmann's get<T>() converts a JSON float to an
-// integer type with a plain cast, undefined behaviour when the float is outside T's range (a
-// seed of 1e26, found by baseline_fuzz; -1.5 for an unsigned seed), and wraps a negative integer
-// into an unsigned type: neither is read as some other number.
-template <typename T>
-T whole_number(const nlohmann::json& v, const char* key, const std::string& where) {
-  if (v.is_number_unsigned()) {
-    const auto u = v.get<std::uint64_t>();
-    if (std::in_range<T>(u)) return static_cast<T>(u);
-  } else if (v.is_number_integer()) {
-    const auto i = v.get<std::int64_t>();
-    if (std::in_range<T>(i)) return static_cast<T>(i);
-  } else if (v.is_number_float()) {
-    // 1001.0 is 1001; the bounds are T's, exactly representable as doubles.
-    const double d = v.get<double>();
-    if (std::isfinite(d) && d == std::trunc(d) &&
-        d >= static_cast<double>(std::numeric_limits<T>::min()) &&
-        d < std::ldexp(1.0, std::numeric_limits<T>::digits)) {
-      return static_cast<T>(d);
-    }
-  } else {
-    throw InputError(where + ": field \"" + key + "\" has the wrong type");
-  }
-  throw InputError(where + ": field \"" + key + "\" = " + v.dump() +
-                   " is not a whole number from " + std::to_string(std::numeric_limits<T>::min()) +
-                   " to " + std::to_string(std::numeric_limits<T>::max()));
-}
-
-template <typename T>
-T field(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw InputError(where + ": missing field \"" + key + "\"");
-  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-    return whole_number<T>(j.at(key), key, where);
-  } else {
-    try {
-      return j.at(key).get<T>();
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(where + ": field \"" + key + "\" has the wrong type");
-    }
-  }
-}
-
-}  // namespace
-
 Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source + ": not a JSON object");
   Evaluation e;
-  e.policy = field<std::string>(j, "policy", source);
+  e.policy = json_field<std::string>(j, "policy", source);
   e.engine = j.contains("engine") && j["engine"].is_string() ? j["engine"].get<std::string>() : "";
   e.trained_on = j.contains("trained_on") && j["trained_on"].is_string()
                      ? j["trained_on"].get<std::string>()
                      : "";
   e.cycle = j.contains("cycle") && j["cycle"].is_string() ? j["cycle"].get<std::string>() : "";
-  e.course_cm = field<double>(j, "course_cm", source);
+  e.course_cm = json_field<double>(j, "course_cm", source);
   // A course of at most a kilometre (1e999 parses as infinity).
   if (!(e.course_cm > 0.0 && e.course_cm <= 1.0e5)) {
     throw InputError(source + ": course_cm = " + j["course_cm"].dump() +
                      " is not a course length (more than 0, at most 100000 cm)");
   }
-  e.seed = j.contains("seed") ? field<std::uint64_t>(j, "seed", source) : 0;
+  e.seed = j.contains("seed") ? json_field<std::uint64_t>(j, "seed", source) : 0;
   e.uncertainty = j.contains("uncertainty") && j["uncertainty"].is_string()
                       ? j["uncertainty"].get<std::string>()
                       : "";
@@ -124,7 +78,7 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
   for (const auto& t : j["trials"]) {
     const std::string where = source + ": trial " + std::to_string(index++);
     TrialResult r;
-    r.seed = field<std::uint64_t>(t, "seed", where);
+    r.seed = json_field<std::uint64_t>(t, "seed", where);
     if (!t.contains("distance_cm") || !t["distance_cm"].is_number()) {
       throw InputError(where + ": distance_cm is missing or not a number (NaN is written as null)");
     }
@@ -135,8 +89,8 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
       throw InputError(where + ": distance_cm = " + t["distance_cm"].dump() +
                        " is beyond the course of " + j["course_cm"].dump() + " cm");
     }
-    r.fell = field<bool>(t, "fell", where);
-    r.time_s = field<double>(t, "time_s", where);
+    r.fell = json_field<bool>(t, "fell", where);
+    r.time_s = json_field<double>(t, "time_s", where);
     if (!(r.time_s >= 0.0 && std::isfinite(r.time_s))) {
       throw InputError(where + ": time_s = " + t["time_s"].dump() + " is not a time (>= 0)");
     }
@@ -148,11 +102,13 @@ Evaluation evaluation_from_json(const nlohmann::json& j, const std::string& sour
                        " is farther back than a walk of 1 m/s goes in its " + t["time_s"].dump() +
                        " s");
     }
-    r.fall_direction = fall_direction_from_string(field<std::string>(t, "fall_direction", where));
+    r.fall_direction =
+        fall_direction_from_string(json_field<std::string>(t, "fall_direction", where));
     // Absent from older files and for policies that never correct.
-    if (t.contains("control_cycles")) r.control_cycles = field<long>(t, "control_cycles", where);
+    if (t.contains("control_cycles"))
+      r.control_cycles = json_field<long>(t, "control_cycles", where);
     if (t.contains("corrected_cycles")) {
-      r.corrected_cycles = field<long>(t, "corrected_cycles", where);
+      r.corrected_cycles = json_field<long>(t, "corrected_cycles", where);
       if (*r.corrected_cycles < 0 || *r.corrected_cycles > r.control_cycles) {
         throw InputError(where + ": corrected_cycles must lie between 0 and control_cycles");
       }

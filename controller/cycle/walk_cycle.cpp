@@ -216,7 +216,7 @@ CycleDirectory load_cycle_directory(const std::filesystem::path& dir) {
       !c.info.contains("timestep_s") || !c.info["timestep_s"].is_number()) {
     throw InputError(info_path.string() + ": needs integer T and number timestep_s");
   }
-  const int T = c.info["T"].get<int>();
+  const int T = json_whole_number<int>(c.info["T"], "T", info_path.string());
   c.cycle.timestep_s = c.info["timestep_s"].get<double>();
   if (T <= 0 || !(c.cycle.timestep_s > 0)) {
     throw InputError(info_path.string() + ": T and timestep_s must be positive");

@@ -225,7 +225,7 @@ nlohmann::json load_policy_info(const std::filesystem::path& dir) {
 
 LwrPolicy load_policy_directory(const std::filesystem::path& dir, LwrKernel kernel) {
   const nlohmann::json info = load_policy_info(dir);
-  const int T = info["T"].get<int>();
+  const int T = json_whole_number<int>(info["T"], "T", (dir / "policy.json").string());
   if (T <= 0) throw InputError((dir / "policy.json").string() + ": T must be positive");
   const auto csv = dir / "demonstrations.csv";
   DemonstrationSet set = read_demonstrations_csv(csv, T);

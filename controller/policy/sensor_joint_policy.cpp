@@ -261,7 +261,7 @@ SensorJointModel sensor_joint_model_from_json(const nlohmann::json& j, const std
         throw InputError(at +
                          ": a level needs integer level and count, numbers mean_rad, sigma_rad");
       }
-      const int level = lj["level"].get<int>();
+      const int level = json_whole_number<int>(lj["level"], "level", at);
       if (level < 0 || level >= kAccelerometerLevels) {
         throw InputError(at + ": level " + std::to_string(level) + " is outside 0..255");
       }

@@ -518,8 +518,8 @@ void advice_rounds(ReportBuilder& b, double course_cm) {
     const std::string where = file.string() + ": round " + std::to_string(i);
     if (!r.is_object()) throw InputError(where + " is not an object");
     AdviceRoundPoint a;
-    a.round =
-        r.contains("round") && r["round"].is_number() ? r["round"].get<int>() : static_cast<int>(i);
+    a.round = r.contains("round") ? json_whole_number<int>(r["round"], "round", where)
+                                  : static_cast<int>(i);
     const nlohmann::json& advice =
         r.contains("advice") && r["advice"].is_object() ? r["advice"] : r;
     a.op = text_of(advice, "operator");

@@ -3,6 +3,8 @@
 
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "robot/error.hpp"
 #include "robot/io/fnv1a.hpp"
@@ -28,6 +30,30 @@ TEST(Fnv1a, ADoubleIsHashedAsItsEightBytesLeastSignificantFirst) {
   const auto bits = std::bit_cast<std::uint64_t>(1.5);
   for (int k = 0; k < 8; ++k) by_bytes.add_byte(static_cast<unsigned char>(bits >> (8 * k)));
   EXPECT_EQ(by_value.value(), by_bytes.value());
+}
+
+TEST(JsonFile, AnIntegerFieldIsAWholeNumberInItsTypesRangeOrAClearError) {
+  const auto j = nlohmann::json::parse(
+      R"({"a": 1001, "b": 1001.0, "c": 1e26, "d": -1, "e": 1.5, "f": "7", "g": 4294967300})");
+  EXPECT_EQ(json_field<std::uint64_t>(j, "a", "f.json"), 1001u);
+  EXPECT_EQ(json_field<std::uint64_t>(j, "b", "f.json"), 1001u);
+  EXPECT_EQ(json_field<long>(j, "d", "f.json"), -1);
+  // A float beyond the range (undefined behaviour as a plain cast), a negative number for an
+  // unsigned type, a fraction, a string, an integer beyond int: each refused, naming the field.
+  for (const auto& [key, message] : std::vector<std::pair<const char*, std::string>>{
+           {"c", "f.json: field \"c\" = 1e+26 is not a whole number from 0 to"},
+           {"d", "f.json: field \"d\" = -1 is not a whole number from 0 to"},
+           {"e", "f.json: field \"e\" = 1.5 is not a whole number"},
+           {"f", "f.json: field \"f\" has the wrong type"}}) {
+    try {
+      json_field<std::uint64_t>(j, key, "f.json");
+      ADD_FAILURE() << key << " was read";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(message)) << key;
+    }
+  }
+  EXPECT_THROW(json_field<int>(j, "g", "f.json"), InputError);
+  EXPECT_EQ(json_field<long>(j, "g", "f.json"), 4294967300L);
 }
 
 TEST(JsonFile, MissingAndBrokenFilesNameThePathAndTheProblem) {
