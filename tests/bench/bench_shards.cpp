@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   std::error_code ignored;
   std::filesystem::remove_all(std::filesystem::temp_directory_path() /
-                     ("gaitcoach-bench-shards-" + std::to_string(::getpid())),
-                 ignored);
+                                  ("gaitcoach-bench-shards-" + std::to_string(::getpid())),
+                              ignored);
   return 0;
 }
