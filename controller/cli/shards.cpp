@@ -227,7 +227,7 @@ struct SlurmTask {
 // Slurm's job states of a task that has ended.
 bool ended_state(const std::string& state) {
   static const std::set<std::string> ended = {"CD", "F",  "CA", "TO", "NF", "OOM",
-                                              "PR", "BF", "DL", "BF", "RV", "SE"};
+                                              "PR", "BF", "DL", "RV", "SE"};
   return ended.count(state) > 0;
 }
 
