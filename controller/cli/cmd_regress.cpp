@@ -185,14 +185,9 @@ int run_regress_command(const Args& args) {
     const std::unique_ptr<RunJournal> journal =
         open_shard_journal(args, *out, *shards.shard, options.run_time);
     if (!shard_done(*journal)) {
-      const int attempt = next_shard_attempt(*journal);
-      std::vector<std::unique_ptr<JournalTrialStore>> kept;
-      std::vector<std::unique_ptr<ShardTrialStore>> cell_stores;
+      ShardTrialStores cell_stores(*journal, *shards.shard, next_shard_attempt(*journal));
       options.cell_store = [&](std::size_t cell) {
-        kept.push_back(std::make_unique<JournalTrialStore>(*journal, cell_prefix(cell)));
-        cell_stores.push_back(std::make_unique<ShardTrialStore>(
-            *kept.back(), *shards.shard, scenario.cells[cell].trials, attempt));
-        return cell_stores.back().get();
+        return cell_stores.add(cell_prefix(cell), scenario.cells[cell].trials);
       };
       run_regress_trials(scenario, options, setup, log);
       mark_shard_done(*journal, *shards.shard);

@@ -71,14 +71,9 @@ int run_tune_command(const Args& args) {
     const std::unique_ptr<RunJournal> journal =
         open_shard_journal(args, out, *shards.shard, iso_now());
     if (!shard_done(*journal)) {
-      const int attempt = next_shard_attempt(*journal);
-      std::vector<std::unique_ptr<JournalTrialStore>> kept;
-      std::vector<std::unique_ptr<ShardTrialStore>> stores;
+      ShardTrialStores stores(*journal, *shards.shard, next_shard_attempt(*journal));
       spec.row_store = [&](std::size_t row) {
-        kept.push_back(std::make_unique<JournalTrialStore>(*journal, row_prefix(row)));
-        stores.push_back(std::make_unique<ShardTrialStore>(*kept.back(), *shards.shard,
-                                                           spec.evaluation.trials, attempt));
-        return stores.back().get();
+        return stores.add(row_prefix(row), spec.evaluation.trials);
       };
       run_tune(cycle, sim_factory(model, config), spec, {});
       mark_shard_done(*journal, *shards.shard);

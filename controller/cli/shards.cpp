@@ -555,6 +555,14 @@ void mark_shard_done(RunJournal& journal, const ShardIndex& shard) {
                                           1e-6 * static_cast<double>(usage.ru_utime.tv_usec)}});
 }
 
+TrialStore* ShardTrialStores::add(const std::string& prefix, int trials) {
+  auto kept = std::make_unique<JournalTrialStore>(journal_, prefix);
+  auto window = std::make_unique<ShardTrialStore>(*kept, shard_, trials, attempt_);
+  stores_.push_back(std::move(kept));
+  stores_.push_back(std::move(window));
+  return stores_.back().get();
+}
+
 void say_shard_done(const ShardIndex& shard, const fs::path& out) {
   std::cout << "shard " << shard.index << "/" << shard.count << " of " << out.string() << " done\n";
 }

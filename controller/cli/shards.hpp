@@ -12,6 +12,7 @@
 #include "controller/cli/args.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/evaluation.hpp"
+#include "controller/study/trial_set_output.hpp"
 #include "robot/io/run_journal.hpp"
 
 namespace gaitcoach::cli {
@@ -111,6 +112,22 @@ class ShardStore : public Store {
 };
 using ShardTrialStore = ShardStore<TrialStore, EvaluatedTrial>;
 using ShardWalkTrialStore = ShardStore<WalkTrialStore, WalkTrialOutcome>;
+
+// The trial stores of one shard's trial sets (tune's candidates, regress's cells, sensitivity's
+// playbacks): each set's journal store, its entries named PREFIXtrial_NNN, behind the shard's
+// window of that set's trials. The stores live as long as this object.
+class ShardTrialStores {
+ public:
+  ShardTrialStores(RunJournal& journal, const ShardIndex& shard, int attempt)
+      : journal_(journal), shard_(shard), attempt_(attempt) {}
+  TrialStore* add(const std::string& prefix, int trials);
+
+ private:
+  RunJournal& journal_;
+  ShardIndex shard_;
+  int attempt_;
+  std::vector<std::unique_ptr<TrialStore>> stores_;  // journal stores and their windows
+};
 
 // The attempt this run of a shard is (1 for the first), counted in the shard's journal.
 int next_shard_attempt(RunJournal& journal);
