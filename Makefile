@@ -68,7 +68,8 @@ bench: build
 # fixed, and `make test` replays it. FUZZ_TARGETS chooses some.
 FUZZ_TARGETS ?= lola_decoder_fuzz urdf_fuzz uncertainty_fuzz cycle_dir_fuzz demo_dir_fuzz \
   policy_dir_fuzz scenario_fuzz baseline_fuzz
-fuzz: deps
+fuzz:
+	./scripts/install-deps build fuzz
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) $(call GENERATOR,$(FUZZ_DIR)) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAITCOACH_FUZZ=ON
 	cmake --build $(FUZZ_DIR) --target $(FUZZ_TARGETS) -j $(JOBS)
 	set -e; export LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp; \
