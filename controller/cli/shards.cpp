@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -251,6 +252,36 @@ std::vector<int> task_ids(const std::string& tasks) {
   return ids;
 }
 
+// Ctrl-C (SIGINT), SIGTERM or SIGHUP while a Slurm job is followed: the handler only notes the
+// signal; the follower's loop cancels the jobs (scancel) and then dies of the signal, so that an
+// interrupted run leaves no array tasks running on the cluster.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void note_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+// The handler above for SIGINT, SIGTERM and SIGHUP, as long as it lives; the earlier ones after.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = note_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (std::size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &sa, &old_[i]);
+  }
+  ~StopSignals() { restore(); }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  void restore() {
+    for (std::size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &old_[i], nullptr);
+  }
+
+ private:
+  static constexpr std::array<int, 3> kSignals{SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> old_{};
+};
+
 class SlurmFollower {
  public:
   SlurmFollower(const ShardOptions& o, const fs::path& out, const fs::path& script)
@@ -281,7 +312,9 @@ class SlurmFollower {
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     std::string last_line;
     int squeue_failures = 0;
+    StopSignals signals;
     while (true) {
+      if (g_stop_signal != 0) cancel_and_stop(signals, tty);
       std::map<std::string, std::string> states;  // "JOB_TASK" -> state
       if (!poll_squeue(states)) {
         if (++squeue_failures > 30) {
@@ -333,9 +366,44 @@ class SlurmFollower {
         last_line = line;
       }
       if (done + failed == static_cast<int>(tasks_.size())) break;
-      std::this_thread::sleep_for(std::chrono::seconds(1));
+      for (int i = 0; i < 10 && g_stop_signal == 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
     }
     if (tty) std::cerr << "\n";
+  }
+
+  // The run was interrupted: cancels every job with a task still queued or running, says so,
+  // then dies of the signal it was sent. The shards done stay in OUT/.shards/ for --resume.
+  [[noreturn]] void cancel_and_stop(StopSignals& signals, bool tty) {
+    const int sig = g_stop_signal;
+    std::set<std::string> jobs;
+    for (const auto& [k, t] : tasks_) {
+      if (t.state == SlurmTask::kQueued) jobs.insert(t.job);
+    }
+    std::string list;
+    for (const auto& j : jobs) list += (list.empty() ? "" : ",") + j;
+    if (tty) std::cerr << "\n";
+    if (!jobs.empty()) {
+      std::vector<std::string> argv{"scancel"};
+      argv.insert(argv.end(), jobs.begin(), jobs.end());
+      const ProgramRun r = run_program(argv, true);
+      if (r.status == 0) {
+        std::cerr << "slurm: " << ::strsignal(sig) << ": cancelled job " << list;
+      } else {
+        std::cerr << "slurm: " << ::strsignal(sig) << ": scancel " << list
+                  << " failed: " << first_line(r.err.empty() ? r.out : r.err)
+                  << "; cancel them by hand";
+      }
+    } else {
+      std::cerr << "slurm: " << ::strsignal(sig) << ": no job left to cancel";
+    }
+    std::cerr << "; the shards done are kept in " << quoted(out_ / kShardsFolder)
+              << " (run the command again with --resume to go on)" << std::endl;
+    signals.restore();
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+    std::_Exit(128 + sig);  // a signal the process ignored, or one that did not end it
   }
 
   std::vector<std::string> failures() const {
@@ -479,7 +547,8 @@ ShardOptions read_shard_options(const Args& args, int trials) {
     throw InputError("--shards " + std::to_string(o.shards) + ": more shards than the " +
                      std::to_string(trials) + " trials");
   }
-  if (const auto text = args.maybe("shard")) {
+  // The pipeline takes no --shard: it runs its evaluations' shards itself.
+  if (const auto text = args.declared("shard") ? args.maybe("shard") : std::nullopt) {
     if (args.has("shards") || args.has("executor") || args.has("retries") ||
         args.has("slurm-arg")) {
       throw InputError(

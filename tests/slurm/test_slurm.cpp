@@ -2,11 +2,16 @@
 // tests (scripts/slurm-single-node, the fixture in tests/CMakeLists.txt) and takes down after:
 // three shards as a job array equal the local run byte for byte; a shard killed mid-run is
 // submitted again and the result is still equal; a shard that always dies ends the run with an
-// error naming it and its log, and no merged output.
+// error naming it and its log, and no merged output; a run sent SIGTERM cancels its job.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -34,12 +39,14 @@ class SlurmShards : public ::testing::Test {
   }
   // Six short trials, every cycle recorded; one CPU a shard, so the two-core node runs two
   // shards at once and a third waits.
-  testing::RunResult run(const fs::path& out, const std::string& extra) const {
-    const std::vector<std::string> flags = {
+  std::vector<std::string> flags(const fs::path& out) const {
+    return {
         "evaluate",      "--cycle",    cycle_.string(), "--trials", "6",         "--course", "0.5",
         "--max-seconds", "1",          "--record",      "full",     "--threads", "1",        "--db",
         db_.string(),    "--scenario", "slurm",         "--out",    out.string()};
-    return testing::run_gaitcoach(testing::shell_join(flags) + " " + extra, 600.0);
+  }
+  testing::RunResult run(const fs::path& out, const std::string& extra) const {
+    return testing::run_gaitcoach(testing::shell_join(flags(out)) + " " + extra, 600.0);
   }
   // Three shards through Slurm, one resubmission allowed, with the test hook
   // GAITCOACH_SHARD_DIES=`dies` (shard K kills itself as its first trial ends on its first A
@@ -100,6 +107,45 @@ TEST_F(SlurmShards, AShardThatAlwaysFailsEndsInAnErrorNamingItAndNoMergedOutput)
   std::smatch log;
   ASSERT_TRUE(std::regex_search(r.err, log, std::regex("log ([^ )]+\\.log)"))) << r.err;
   EXPECT_TRUE(fs::exists(log[1].str())) << log[1].str();
+}
+
+TEST_F(SlurmShards, ATerminatedRunCancelsItsJobAndDiesOfTheSignal) {
+  const fs::path out = base_ / "terminated";
+  const fs::path err = base_ / "terminated.err";
+  // The job may not start for two minutes (--begin), so it is still queued when the run is sent
+  // SIGTERM, as a nightly job runner or Ctrl-C (SIGINT) would end it.
+  std::vector<std::string> command = flags(out);
+  command.insert(command.begin(), GAITCOACH_BINARY);
+  for (const char* a : {"--shards", "3", "--executor", "slurm", "--slurm-arg=--begin=now+120"}) {
+    command.emplace_back(a);
+  }
+  const std::string script = testing::shell_join(command) + " >/dev/null 2>'" + err.string() +
+                             "' & p=$!; for i in $(seq 300); do grep -q 'submitted job' '" +
+                             err.string() + "' && break; sleep 0.1; done; kill -TERM $p; wait $p";
+  const fs::path script_file = base_ / "terminate.sh";
+  {
+    std::ofstream file(script_file);
+    file << script << "\n";
+  }
+  const int raw = std::system(("bash '" + script_file.string() + "'").c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 128 + SIGTERM);  // bash's status of a child killed by SIGTERM
+  const std::string text = testing::read_file(err);
+  std::smatch job;
+  ASSERT_TRUE(std::regex_search(text, job, std::regex("submitted job ([0-9]+)"))) << text;
+  EXPECT_THAT(text, HasSubstr("slurm: Terminated: cancelled job " + job[1].str() +
+                              "; the shards done are kept in"));
+  EXPECT_FALSE(fs::exists(out / "evaluation.json"));
+  // Every task of the job is cancelled: none pending or running on the cluster.
+  const std::string squeue =
+      "squeue --noheader --array --states=all --jobs=" + job[1].str() + " --format=%t 2>&1";
+  FILE* pipe = ::popen(squeue.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string states;
+  char buffer[256];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) states += buffer;
+  ::pclose(pipe);
+  EXPECT_THAT(states, ::testing::MatchesRegex("(CA[[:space:]]*)+")) << states;
 }
 
 }  // namespace
