@@ -10,7 +10,7 @@ ODR_DIR ?= build-odr
 # that a slow instrumented end-to-end test is given the time, not taken for a hang).
 SANITIZE_TIMEOUT ?= 1500
 
-.PHONY: deps configure build pipeline test odr-check sanitize bench fuzz clean format
+.PHONY: deps configure build pipeline test test-long odr-check sanitize bench fuzz clean format
 
 deps:
 	./scripts/install-deps
@@ -31,7 +31,12 @@ pipeline: build
 	./$(BUILD_DIR)/gaitcoach report --run $(RUN_DIR) --out $(RUN_DIR)/report
 
 test: build odr-check
-	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -LE long
+
+# The tests too long for `make test` (label `long`: the pipeline run twice, with and without
+# shards, about 5 minutes on 2 cores); `.ci/run` runs them after it.
+test-long: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L long
 
 # The One Definition Rule check (docs/architecture.md): the binary and the test programs linked
 # with -flto and -Werror=odr, unoptimised, in their own build directory; a type or function that
@@ -55,7 +60,7 @@ sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) $(call GENERATOR,$(SANITIZE_DIR)) -DCMAKE_BUILD_TYPE=Debug -DGAITCOACH_SANITIZE=ON \
 	  -DGAITCOACH_BENCHMARKS=OFF
 	$(SANITIZER_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS)
-	cd $(SANITIZE_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) \
+	cd $(SANITIZE_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) -LE long \
 	  --timeout $(SANITIZE_TIMEOUT)
 
 bench: build

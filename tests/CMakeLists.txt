@@ -1,7 +1,9 @@
 # One test executable per room (tests/<room>/, with tests/controller/ in the controller's rooms),
 # discovered by ctest. Each room's tests link only what that room may use; tests/cli/ holds the
 # tests that run the `gaitcoach` binary as a subprocess. Every test is labelled `fast` except the
-# end-to-end pipeline run (test_end_to_end, label `slow`): `ctest -L fast` skips it.
+# end-to-end pipeline run (test_end_to_end, label `slow`): `ctest -L fast` skips it; and the
+# pipeline run twice, with and without shards (test_long, label `long`), which `make test` leaves
+# to `make test-long`.
 set(_libs_robot gaitcoach_robot)
 set(_libs_sim gaitcoach_sim)
 set(_libs_teacher_bot gaitcoach_teacher_bot gaitcoach_controller)
@@ -9,13 +11,16 @@ set(_libs_reports gaitcoach_reports)
 set(_libs_controller gaitcoach_cli)
 set(_libs_cli gaitcoach_cli)
 set(_libs_end_to_end gaitcoach_cli)
+set(_libs_long gaitcoach_cli)
 set(_slow_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pipeline.cpp)
+set(_long_tests ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pipeline_shards.cpp)
 set(_tests_end_to_end ${_slow_tests})
+set(_tests_long ${_long_tests})
 foreach(room robot sim teacher_bot reports controller cli)
   file(GLOB_RECURSE _tests_${room} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
-  list(REMOVE_ITEM _tests_${room} ${_slow_tests})
+  list(REMOVE_ITEM _tests_${room} ${_slow_tests} ${_long_tests})
 endforeach()
-foreach(room robot sim controller cli teacher_bot reports end_to_end)
+foreach(room robot sim controller cli teacher_bot reports end_to_end long)
   if(_tests_${room})
     add_executable(test_${room} ${_tests_${room}} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
     target_include_directories(test_${room} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -25,7 +30,7 @@ foreach(room robot sim controller cli teacher_bot reports end_to_end)
       GAITCOACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       GAITCOACH_BINARY="$<TARGET_FILE:gaitcoach>"
       GAITCOACH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-    if(room MATCHES "^(controller|cli|end_to_end)$")
+    if(room MATCHES "^(controller|cli|end_to_end|long)$")
       add_dependencies(test_${room} gaitcoach)
     endif()
     # The slow test is given a high cost so that `ctest -j` starts it first, beside the fast ones,
@@ -35,6 +40,9 @@ foreach(room robot sim controller cli teacher_bot reports end_to_end)
     if(room STREQUAL "end_to_end")
       set(_label slow)
       set(_cost 1000)
+    elseif(room STREQUAL "long")
+      set(_label long)
+      set(_cost 2000)
     endif()
     gtest_discover_tests(test_${room} DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "GAITCOACH_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS ${_label}

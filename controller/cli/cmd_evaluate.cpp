@@ -55,6 +55,13 @@ int run_evaluate(const Args& args) {
     }
   }
   const auto policy = make_policy(policy_name, cycle, policy_dir, tuning);
+  if (const auto expected = args.maybe("expect-policy")) {
+    const std::string built = config_hash(policy->describe().dump());
+    if (built != *expected) {
+      throw InputError("--expect-policy " + *expected + ": these flags build the policy " + built +
+                       ", " + policy->describe().dump());
+    }
+  }
 
   EvaluationSpec spec;
   spec.trials = static_cast<int>(args.integer("trials", 1, 100000));
@@ -253,6 +260,10 @@ Command evaluate_command() {
        "disturbance carries (e.g. LHipPitch:1e-9@1.0)",
        ""},
       {"trained-on", "ENGINE", "the engine the policy was learned on (for the record)", ""},
+      {"expect-policy", "HASH",
+       "refuse to run unless the policy these flags build has this hash (of its description in "
+       "evaluation.json's policy_options): what a pipeline's evaluation shard is given",
+       ""},
       {"db", "PATH", "the results history", "gaitcoach.db"},
       {"scenario", "NAME", "label of the run in the history", "adhoc"},
       {"cell", "NAME", "cell name in the history (default: POLICY@CYCLE)", ""},

@@ -1,10 +1,14 @@
 #include <unistd.h>
-#include <algorithm>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
+#include "controller/cli/resume_flags.hpp"
+#include "controller/cli/shards.hpp"
 #include "controller/cli/sim_factory.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/evaluation/parallel.hpp"
@@ -12,6 +16,59 @@
 
 namespace gaitcoach::cli {
 namespace {
+
+// The shard flags the pipeline takes: all but --shard, since the pipeline runs its shards itself.
+std::vector<FlagSpec> pipeline_shard_flags() {
+  std::vector<FlagSpec> flags;
+  for (auto& f : shard_flags()) {
+    if (f.name != "shard") flags.push_back(f);
+  }
+  return flags;
+}
+
+// The pipeline's evaluation stages as shards: each stage's trials run as `gaitcoach evaluate
+// --shard K/N` processes, through --executor, with the flags that give the stage's trials, the
+// pipeline's own model, simulation and shard flags, and --expect-policy (a shard that would build
+// another policy than the stage's refuses to run); they are gathered into the stage's journal, from
+// which the pipeline writes the stage's output as it does without shards.
+EvaluationShards evaluation_shards(const Args& pipeline_args, const std::string& run_time) {
+  std::set<std::string> passed_on;
+  for (const auto& f : model_flags()) passed_on.insert(f.name);
+  for (const auto& f : sim_flags()) passed_on.insert(f.name);
+  for (const auto& f : pipeline_shard_flags()) passed_on.insert(f.name);
+  std::vector<std::string> forwarded;
+  for (const auto& a : pipeline_args.given({})) {
+    const std::string name =
+        a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
+    if (a.rfind("--", 0) == 0 && passed_on.count(name) > 0) forwarded.push_back(a);
+  }
+  EvaluationShards shards;
+  shards.gather = [forwarded, run_time](const EvaluationStage& stage) {
+    std::vector<std::string> argv = stage.evaluate_flags;
+    argv.insert(argv.end(), forwarded.begin(), forwarded.end());
+    argv.push_back("--threads=" + std::to_string(stage.threads));
+    argv.push_back("--expect-policy=" + config_hash(stage.policy.dump()));
+    argv.push_back("--out=" + stage.out.string());
+    const Command evaluate = evaluate_command();
+    Args args(evaluate.name, evaluate.flags);
+    args.parse(argv);
+    const ShardOptions options = read_shard_options(args, stage.trials);
+    std::filesystem::create_directories(stage.out);
+    std::unique_ptr<RunJournal> journal =
+        open_journal(args, stage.out, run_time, output_neutral_flags());
+    std::cerr << "pipeline: evaluations/" << stage.label << ": " << options.shards
+              << " shards through --executor " << options.executor << "\n";
+    run_shards(args, options, stage.out, *journal,
+               ShardCost{stage.trials, 1, stage.max_time_s, stage.threads});
+    return journal;
+  };
+  shards.clean = [](const std::filesystem::path& out) {
+    remove_shard_journals(out);
+    std::error_code ec;
+    std::filesystem::remove_all(out / RunJournal::kFolder, ec);
+  };
+  return shards;
+}
 
 int run_pipeline_command(const Args& args) {
   PipelineOptions o;
@@ -35,6 +92,10 @@ int run_pipeline_command(const Args& args) {
   pipeline_seeds(o);  // overlapping ranges are refused before the model is loaded
   o.uncertainty = args.declared("uncertainty") ? args.str("uncertainty") : "default";
   o.run_time = iso_now();
+  // Refused before any work: too many shards, an unknown executor.
+  if (read_shard_options(args, o.evaluation_trials).gathers()) {
+    o.shards = evaluation_shards(args, o.run_time);
+  }
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
   o.physics_dt_s = config.physics_dt_s;
@@ -70,14 +131,17 @@ Command pipeline_command() {
   c.summary =
       "run the papers' whole study unattended: record, capture, advise, demonstrate, train, "
       "evaluate";
-  c.usage = "--out DIR [--quick] [--seed S] [--threads N]";
+  c.usage = "--out DIR [--quick] [--seed S] [--threads N] [--shards N [--executor local|slurm]]";
   c.description =
       "Records both walk engines, captures their walk cycles, lets the synthetic teacher advise\n"
       "and correct the ZMP cycle, learns the correction policies, and evaluates every policy\n"
       "with the same seeds on the course. Every choice (advice, the smoothing window, the\n"
       "sensor-joint interval, the hand-tuned A and B) is made on the tuning seeds, every reported\n"
       "evaluation on the evaluation seeds (docs/deviations.md). Writes every artefact under DIR\n"
-      "and DIR/summary.json, with tuning_seeds and evaluation_seeds.";
+      "and DIR/summary.json, with tuning_seeds and evaluation_seeds.\n"
+      "With --shards N each evaluation's trials are cut into N ranges of seeds, run as\n"
+      "`gaitcoach evaluate --shard K/N` processes (--executor local) or one Slurm job array per\n"
+      "evaluation (--executor slurm), and gathered into the same files, byte for byte.";
   c.flags = {{"out", "DIR", "where everything goes", ""},
              {"quick", "", "a smoke run of a few minutes (fewer trials, a 2 m course)", ""},
              {"threads", "N", "trials run in parallel", std::to_string(default_threads())},
@@ -94,6 +158,7 @@ Command pipeline_command() {
               "first evaluation seed: every reported policy runs on S, S+1, ... (default seed + "
               "1000); refused when it overlaps the tuning, walk or demonstration seeds",
               ""}};
+  append(c.flags, pipeline_shard_flags());
   append(c.flags, model_flags());
   append(c.flags, sim_flags());
   c.run = run_pipeline_command;

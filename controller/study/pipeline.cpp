@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "controller/advice/advice_session.hpp"
@@ -87,6 +88,7 @@ struct Stage {
   PipelineSeeds seeds;
   nlohmann::ordered_json policies = nlohmann::ordered_json::array();
   nlohmann::ordered_json tuned = nlohmann::ordered_json::object();
+  std::map<std::string, PolicyOptions> tuned_options{};  // by tune label: the choice applied
 
   RunLayout layout{options.out};
 
@@ -122,6 +124,7 @@ struct Stage {
       set_parameter(chosen, policy, name, v);
       text += " " + name + "=" + format_number(v);
     }
+    tuned_options[label] = chosen;
     const DistanceSummary& s = result.rows[result.chosen].summary;
     std::ostringstream line;
     line << "tuning/" << label << ": chose" << text << " of " << result.rows.size()
@@ -177,12 +180,34 @@ struct Stage {
     return captured.cycle;
   }
 
+  // The flags of `gaitcoach evaluate` that run the same trials as the stage: the policy built
+  // from the same cycle and policy folders, with the tune choice of `tuned_label` (`--tuned`).
+  std::vector<std::string> evaluate_flags(const std::string& policy_name,
+                                          const std::string& cycle_dir,
+                                          const std::string& policy_dir,
+                                          const std::string& tuned_label,
+                                          const EvaluationSpec& spec) const {
+    char course[64];
+    std::snprintf(course, sizeof course, "%.17g", spec.course_m);
+    std::vector<std::string> flags{"--cycle=" + cycle_dir, "--policy=" + policy_name};
+    if (!policy_dir.empty()) flags.push_back("--policy-dir=" + policy_dir);
+    if (!tuned_label.empty()) flags.push_back("--tuned=" + layout.tuning(tuned_label).string());
+    flags.push_back("--trials=" + std::to_string(spec.trials));
+    flags.push_back("--seed=" + std::to_string(spec.seed));
+    flags.push_back(std::string("--course=") + course);
+    return flags;
+  }
+
   // Evaluates a policy built the way `gaitcoach evaluate` builds it (make_policy), so that the
-  // evaluation's record (cycle, policy, policy_dir) re-creates it exactly.
+  // evaluation's record (cycle, policy, policy_dir) re-creates it exactly; `tuned_label` names
+  // the tune choice it applies. With options.shards the trials run elsewhere and are gathered.
   Evaluation evaluate_policy(const std::string& policy_name, const CycleDirectory& cycle,
                              const std::string& label, const std::string& engine,
                              const std::string& cycle_dir, const std::string& trained_on,
-                             const std::string& policy_dir = "", const PolicyOptions& tuning = {}) {
+                             const std::string& policy_dir = "",
+                             const std::string& tuned_label = "") {
+    const PolicyOptions tuning =
+        tuned_label.empty() ? PolicyOptions{} : tuned_options.at(tuned_label);
     const std::unique_ptr<WalkPolicy> built = make_policy(
         policy_name, cycle,
         policy_dir.empty() ? std::nullopt : std::optional<std::filesystem::path>(policy_dir),
@@ -193,7 +218,21 @@ struct Stage {
     spec.trials = options.evaluation_trials;
     spec.seed = seeds.evaluation.first;  // the same seeds for every policy, and no choice's
     spec.threads = options.threads;
-    EvaluationRun run = evaluate(policy, factory, spec);
+    std::unique_ptr<RunJournal> gathered;
+    std::optional<JournalTrialStore> store;
+    if (options.shards) {
+      EvaluationStage stage;
+      stage.label = label;
+      stage.out = layout.evaluation(label);
+      stage.evaluate_flags = evaluate_flags(policy_name, cycle_dir, policy_dir, tuned_label, spec);
+      stage.policy = policy.describe();
+      stage.trials = spec.trials;
+      stage.max_time_s = spec.max_time_s;
+      stage.threads = spec.threads;
+      gathered = options.shards->gather(stage);
+      store.emplace(*gathered);
+    }
+    EvaluationRun run = evaluate(policy, factory, spec, {}, store ? &*store : nullptr);
     run.evaluation.engine = engine;
     run.evaluation.cycle = cycle_dir;
     run.evaluation.trained_on = trained_on;
@@ -211,7 +250,12 @@ struct Stage {
     output.info.config_hash = "pipeline";
     output.info.scenario = "pipeline";
     output.info.cell = label;
-    write_trial_set(run, output, history);
+    if (gathered) {
+      write_trial_set(run, output, history, *gathered);
+      options.shards->clean(output.dir);
+    } else {
+      write_trial_set(run, output, history);
+    }
 
     const DistanceSummary s = summarize(run.evaluation);
     nlohmann::ordered_json p;
@@ -408,20 +452,19 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
                         learned);
   // The AAMAS paper corrects every `correction interval` timesteps and does not give the value:
   // tune chooses it.
-  const PolicyOptions interval =
-      stage.tune_policy("zmp-sensor-joint-interval", "sensor-joint", advised, advised_dir, learned,
-                        {{"correction_interval", {1, 2, 3, 5, 8, 10}}});
+  stage.tune_policy("zmp-sensor-joint-interval", "sensor-joint", advised, advised_dir, learned,
+                    {{"correction_interval", {1, 2, 3, 5, 8, 10}}});
   stage.evaluate_policy("sensor-joint", advised, "zmp-sensor-joint-tuned", "zmp", advised_dir,
-                        "zmp", learned, interval);
+                        "zmp", learned, "zmp-sensor-joint-interval");
   // The AAMAS paper's hand-tuned A and B, tuned: one coordinate pass from the untuned A.
-  const PolicyOptions hand =
-      stage.tune_policy("zmp-hand-tuned", "hand-tuned", advised, advised_dir, "",
-                        {{"a_roll", {0.1, 0.0, 0.05, 0.2}},
-                         {"a_pitch", {0.1, 0.0, 0.05, 0.2}},
-                         {"b_roll_rad", {0.0, -0.01, 0.01}},
-                         {"b_pitch_rad", {0.0, -0.01, 0.01}}},
-                        TuneSearch::kCoordinate, 1);
-  stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "", "", hand);
+  stage.tune_policy("zmp-hand-tuned", "hand-tuned", advised, advised_dir, "",
+                    {{"a_roll", {0.1, 0.0, 0.05, 0.2}},
+                     {"a_pitch", {0.1, 0.0, 0.05, 0.2}},
+                     {"b_roll_rad", {0.0, -0.01, 0.01}},
+                     {"b_pitch_rad", {0.0, -0.01, 0.01}}},
+                    TuneSearch::kCoordinate, 1);
+  stage.evaluate_policy("hand-tuned", advised, "zmp-hand-tuned", "zmp", advised_dir, "", "",
+                        "zmp-hand-tuned");
 
   // Transfer: the policy learned on the ZMP engine's cycle corrects the sine engine's cycle (at
   // the same fraction of the period, gated on the sine cycle's own sensor model, or on its model
@@ -433,7 +476,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint", "sine", sine_dir, "zmp",
                         learned);
   stage.evaluate_policy("sensor-joint", sine, "sine-sensor-joint-tuned", "sine", sine_dir, "zmp",
-                        learned, interval);
+                        learned, "zmp-sensor-joint-interval");
 
   nlohmann::ordered_json summary;
   summary["course_cm"] = 100.0 * options.course_m;

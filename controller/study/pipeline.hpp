@@ -2,15 +2,39 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "controller/uses.hpp"
+#include "robot/io/run_journal.hpp"
 #include "robot/observation.hpp"
 
 namespace gaitcoach::controller {
+
+// One of the pipeline's evaluation stages as `gaitcoach evaluate` would run it: what running its
+// trials elsewhere (as shards, `pipeline --shards N --executor slurm`) needs.
+struct EvaluationStage {
+  std::string label;                        // e.g. "zmp-closed-loop"
+  std::filesystem::path out;                // its folder, OUT/evaluations/LABEL
+  std::vector<std::string> evaluate_flags;  // "--cycle=...", "--policy=...": the same trials
+  nlohmann::json policy;                    // the stage's policy, as it describes itself
+  int trials = 0;
+  double max_time_s = 0.0;
+  int threads = 1;
+};
+
+// Where a pipeline's evaluation trials run when not in its own process: `gather` runs a stage's
+// trials and returns the run journal that holds every one of them (the stage's output is then
+// written from it, exactly as it is without shards); `clean` removes that journal's and the
+// shards' bookkeeping from the stage's folder once its output is written.
+struct EvaluationShards {
+  std::function<std::unique_ptr<RunJournal>(const EvaluationStage&)> gather;
+  std::function<void(const std::filesystem::path&)> clean;
+};
 
 // The papers' study from nothing, unattended (docs/pipeline.md):
 //   1. record both engines' walks (zmp: the papers' W2, sine: W1),
@@ -48,6 +72,8 @@ struct PipelineOptions {
   // that `compare` can refuse to pair evaluations of other steps); nothing when not given.
   std::optional<double> physics_dt_s;
   std::optional<double> control_dt_s;
+  // Empty: every evaluation's trials run in this process.
+  std::optional<EvaluationShards> shards;
   void apply_quick();
 };
 

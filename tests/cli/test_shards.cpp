@@ -297,5 +297,16 @@ TEST_F(CliShards, AWalkRecordingAndASensitivitySweepInShardsWriteTheFilesOfOneRu
   EXPECT_EQ(History::open(db_).runs().size(), 4u) << "each sweep's two cells once";
 }
 
+// Shards of the pipeline's evaluations are refused before any work when they cannot be cut.
+TEST(CliShardsPipeline, ShardsItCannotCutAreRefusedBeforeAnyWork) {
+  const auto dir = testing::temp_dir("pipeline_bad_shards");
+  for (const std::string flags : {"--trials 3 --shards 4", "--executor pbs", "--shard 0/2"}) {
+    const auto r =
+        testing::run_gaitcoach("pipeline --quick " + flags + " --out " + (dir / "run").string());
+    EXPECT_EQ(r.status, 2) << flags << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "run")) << flags;
+  }
+}
+
 }  // namespace
 }  // namespace gaitcoach
