@@ -95,6 +95,43 @@ std::string ratio(const std::optional<double>& r) {
   return buf;
 }
 
+// "312.0 to 455.5": a median's interval, in cm.
+std::string median_range(const Interval& i) {
+  return cm(i.low) + " to " + cm(i.high);
+}
+
+// "14 to 31 %": a share's interval.
+std::string share_range(const Interval& i) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.0f to %.0f %%", 100.0 * i.low, 100.0 * i.high);
+  return buf;
+}
+
+// "+12.5 (-3.0 to +40.0)": the difference of the medians and its bootstrap interval.
+std::string difference(const BootstrapInterval& b) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%+.1f (%+.1f to %+.1f)", b.estimate_cm, b.low_cm, b.high_cm);
+  return buf;
+}
+
+// How the summary's intervals are made, and where a row's falls short of its level.
+std::string intervals_note(const ReportPage& page) {
+  std::string note =
+      "Intervals at 95 %: the median's between two order statistics (distribution-free, from "
+      "the binomial), the share finished Wilson's.";
+  std::vector<std::string> short_rows;
+  for (const auto& p : page.policies) {
+    if (p.median.coverage < p.median.level) short_rows.push_back(p.label);
+  }
+  if (!short_rows.empty()) {
+    std::string list;
+    for (const auto& l : short_rows) list += (list.empty() ? "" : ", ") + l;
+    note += " Too few trials for a 95 % interval of the median in " + list +
+            ": the interval shown is the whole range.";
+  }
+  return note;
+}
+
 // What the paired table's reader needs to weigh it: how lopsided n pairs must be before the
 // sign test calls them a difference at the 5 % level.
 std::string comparisons_note(const ReportPage& page) {
@@ -105,7 +142,9 @@ std::string comparisons_note(const ReportPage& page) {
       cm(page.comparisons.front().result.tie_cm) +
       " cm, one step of the walk; closer pairs are tied. p: the exact sign test over the untied "
       "pairs and the exact McNemar test over the trials only one of the two finished, both "
-      "two-sided.";
+      "two-sided. Median difference: the candidate's median less the baseline's, with a 95 % "
+      "percentile bootstrap interval over the pairs (" +
+      std::to_string(page.comparisons.front().median_difference.resamples) + " resamples).";
   std::vector<int> sizes;
   for (const auto& c : page.comparisons) {
     if (std::find(sizes.begin(), sizes.end(), c.result.pairs) == sizes.end()) {
@@ -176,39 +215,44 @@ std::string report_html(const ReportPage& page) {
 
   h << "<h2 id=\"summary\">Distance before falling: summary</h2>\n<table>\n<tr>"
     << "<th class=\"l\">policy</th><th class=\"l\">engine</th><th class=\"l\">trained on</th>"
-    << "<th>trials</th><th>median (cm)</th><th>q1 (cm)</th><th>q3 (cm)</th><th>min (cm)</th>"
-    << "<th>max (cm)</th><th>finished</th><th class=\"l\">the paper</th></tr>\n";
+    << "<th>trials</th><th>median (cm)</th><th>95 % interval (cm)</th><th>q1 (cm)</th>"
+    << "<th>q3 (cm)</th><th>min (cm)</th><th>max (cm)</th><th>finished</th>"
+    << "<th>95 % interval</th><th class=\"l\">the paper</th></tr>\n";
   for (const auto& p : page.policies) {
     const DistanceSummary& s = p.summary;
     h << "<tr><td class=\"l\">" << html_escape(p.label)
       << (p.label != p.policy ? " <span class=\"meta\">(" + html_escape(p.policy) + ")</span>" : "")
       << "</td><td class=\"l\">" << html_escape(p.engine.empty() ? "-" : p.engine)
       << "</td><td class=\"l\">" << html_escape(p.trained_on.empty() ? "-" : p.trained_on)
-      << "</td><td>" << s.trials << "</td><td>" << cm(s.median_cm) << "</td><td>" << cm(s.q1_cm)
-      << "</td><td>" << cm(s.q3_cm) << "</td><td>" << cm(s.min_cm) << "</td><td>" << cm(s.max_cm)
-      << "</td><td>" << s.finished << "/" << s.trials << "</td><td class=\"l\">"
+      << "</td><td>" << s.trials << "</td><td>" << cm(s.median_cm) << "</td><td>"
+      << median_range(p.median) << "</td><td>" << cm(s.q1_cm) << "</td><td>" << cm(s.q3_cm)
+      << "</td><td>" << cm(s.min_cm) << "</td><td>" << cm(s.max_cm) << "</td><td>" << s.finished
+      << "/" << s.trials << "</td><td>" << share_range(p.finished) << "</td><td class=\"l\">"
       << html_escape(p.paper.empty() ? "-" : p.paper) << "</td></tr>\n";
   }
   h << "</table>\n";
   if (page.course_cm > 0.0) {
     h << "<p class=\"meta\">Course: " << cm(page.course_cm)
       << " cm; a trial that reaches it counts as finished, with the course length as its "
-         "distance. Quartiles by linear interpolation (type 7). The papers' results are from "
-         "the real Nao on a 1130 cm field.</p>\n";
+         "distance. Quartiles by linear interpolation (type 7). "
+      << html_escape(intervals_note(page))
+      << " The papers' results are from the real Nao on a 1130 cm field.</p>\n";
   }
   if (!page.comparisons.empty()) {
     h << "<h3 id=\"paired\">Trial by trial on the same seeds</h3>\n<table>\n<tr>"
       << "<th class=\"l\">policy</th><th class=\"l\">against</th><th>pairs</th>"
-      << "<th>median (cm)</th><th>ratio</th><th>further</th><th>shorter</th><th>tied</th>"
+      << "<th>median (cm)</th><th>ratio</th><th>median difference (cm), 95 %</th>"
+      << "<th>further</th><th>shorter</th><th>tied</th>"
       << "<th>sign test p</th><th>finished</th><th>McNemar p</th></tr>\n";
     for (const auto& c : page.comparisons) {
       const PairedComparison& r = c.result;
       h << "<tr><td class=\"l\">" << html_escape(c.candidate) << "</td><td class=\"l\">"
         << html_escape(c.baseline) << "</td><td>" << r.pairs << "</td><td>"
         << cm(r.median_baseline_cm) << " &rarr; " << cm(r.median_candidate_cm) << "</td><td>"
-        << ratio(r.median_ratio) << "</td><td>" << r.further << "</td><td>" << r.shorter
-        << "</td><td>" << r.tied << "</td><td>" << html_escape(format_p(r.distance.p_two_sided))
-        << "</td><td>" << r.finished_baseline << " &rarr; " << r.finished_candidate << "</td><td>"
+        << ratio(r.median_ratio) << "</td><td>" << difference(c.median_difference) << "</td><td>"
+        << r.further << "</td><td>" << r.shorter << "</td><td>" << r.tied << "</td><td>"
+        << html_escape(format_p(r.distance.p_two_sided)) << "</td><td>" << r.finished_baseline
+        << " &rarr; " << r.finished_candidate << "</td><td>"
         << html_escape(format_p(r.finishing.p_two_sided)) << "</td></tr>\n";
     }
     h << "</table>\n<p class=\"meta\">" << html_escape(comparisons_note(page)) << "</p>\n";
@@ -255,32 +299,35 @@ std::string report_markdown(const ReportPage& page) {
      << "Run `" << page.run_dir << "`. Drawn by gaitcoach " << page.version << " (commit "
      << page.commit << ").\n\n";
   md << "## Distance before falling\n\n"
-     << "| policy | engine | trained on | trials | median (cm) | q1 (cm) | q3 (cm) | min (cm) | "
-        "max (cm) | finished | the paper |\n"
-     << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
+     << "| policy | engine | trained on | trials | median (cm) | 95 % interval (cm) | q1 (cm) | "
+        "q3 (cm) | min (cm) | max (cm) | finished | 95 % interval | the paper |\n"
+     << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& p : page.policies) {
     const DistanceSummary& s = p.summary;
     md << "| " << md_escape(p.label)
        << (p.label != p.policy ? " (" + md_escape(p.policy) + ")" : "") << " | "
        << md_escape(p.engine.empty() ? "-" : p.engine) << " | "
        << md_escape(p.trained_on.empty() ? "-" : p.trained_on) << " | " << s.trials << " | "
-       << cm(s.median_cm) << " | " << cm(s.q1_cm) << " | " << cm(s.q3_cm) << " | " << cm(s.min_cm)
-       << " | " << cm(s.max_cm) << " | " << s.finished << "/" << s.trials << " | "
+       << cm(s.median_cm) << " | " << median_range(p.median) << " | " << cm(s.q1_cm) << " | "
+       << cm(s.q3_cm) << " | " << cm(s.min_cm) << " | " << cm(s.max_cm) << " | " << s.finished
+       << "/" << s.trials << " | " << share_range(p.finished) << " | "
        << md_escape(p.paper.empty() ? "-" : p.paper) << " |\n";
   }
   if (page.course_cm > 0.0) md << "\nCourse: " << cm(page.course_cm) << " cm.\n";
+  md << "\n" << intervals_note(page) << "\n";
   if (!page.comparisons.empty()) {
     md << "\n### Trial by trial on the same seeds\n\n"
-       << "| policy | against | pairs | median (cm) | ratio | further | shorter | tied "
-       << "| sign test p | finished | McNemar p |\n"
-       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       << "| policy | against | pairs | median (cm) | ratio | median difference (cm), 95 % "
+       << "| further | shorter | tied | sign test p | finished | McNemar p |\n"
+       << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& c : page.comparisons) {
       const PairedComparison& r = c.result;
       md << "| " << md_escape(c.candidate) << " | " << md_escape(c.baseline) << " | " << r.pairs
          << " | " << cm(r.median_baseline_cm) << " -> " << cm(r.median_candidate_cm) << " | "
-         << ratio(r.median_ratio) << " | " << r.further << " | " << r.shorter << " | " << r.tied
-         << " | " << format_p(r.distance.p_two_sided) << " | " << r.finished_baseline << " -> "
-         << r.finished_candidate << " | " << format_p(r.finishing.p_two_sided) << " |\n";
+         << ratio(r.median_ratio) << " | " << difference(c.median_difference) << " | " << r.further
+         << " | " << r.shorter << " | " << r.tied << " | " << format_p(r.distance.p_two_sided)
+         << " | " << r.finished_baseline << " -> " << r.finished_candidate << " | "
+         << format_p(r.finishing.p_two_sided) << " |\n";
     }
     md << "\n" << comparisons_note(page) << "\n";
   }

@@ -7,6 +7,7 @@
 
 #include "reports/paired.hpp"
 #include "reports/results.hpp"
+#include "reports/stats.hpp"
 #include "reports/uses.hpp"
 
 namespace gaitcoach::reports {
@@ -22,6 +23,8 @@ struct ReportPolicyRow {
   std::string trained_on;
   DistanceSummary summary;
   std::string paper;  // the paper's result for this policy; empty where the paper gives none
+  Interval median;    // 95 % distribution-free interval of the median distance (cm)
+  Interval finished;  // 95 % Wilson interval of the share of trials that finished
 };
 
 // One policy against the playback it changes, trial by trial on the same seeds
@@ -30,6 +33,8 @@ struct ReportComparison {
   std::string candidate;  // a policy row's label: "zmp-closed-loop"
   std::string baseline;   // "zmp-advised"
   PairedComparison result;
+  // The percentile bootstrap interval of the difference of the medians, candidate - baseline.
+  BootstrapInterval median_difference;
 };
 
 struct ReportLink {

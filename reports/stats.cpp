@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <utility>
 
 #include "reports/uses.hpp"
@@ -284,6 +285,84 @@ StabilityComparison compare_stability(const StabilitySample& baseline,
 StabilityComparison compare_stability(const Evaluation& baseline, const Evaluation& current,
                                       double alpha) {
   return compare_stability(stability_sample(baseline), stability_sample(current), alpha);
+}
+
+namespace {
+
+void check_level(double level, const char* what) {
+  if (!(level > 0.0 && level < 1.0)) {
+    throw InputError(std::string(what) + ": the level must be in (0, 1), got " +
+                     std::to_string(level));
+  }
+}
+
+// The standard normal quantile at p in (0, 1), by bisection on erfc: exact to double rounding
+// and used only to build an interval, so speed does not matter.
+double normal_quantile(double p) {
+  double lo = -40.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+Interval median_interval(std::vector<double> values, double level) {
+  check_level(level, "median interval");
+  if (values.empty()) throw InputError("median interval of an empty set of values");
+  for (double v : values) {
+    if (!std::isfinite(v))
+      throw InputError("median interval of a set that holds a non-finite value");
+  }
+  std::sort(values.begin(), values.end());
+  const int n = static_cast<int>(values.size());
+  // P(X = i) for X ~ Binomial(n, 1/2), in logs so that large n does not underflow.
+  const auto pmf = [n](int i) {
+    return std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                    n * std::log(2.0));
+  };
+  const double tail = (1.0 - level) / 2.0;
+  int k = 0;           // x(k), 1-based; 0 until P(X < k) <= tail holds for some k >= 1
+  double below = 0.0;  // P(X < k + 1) as k grows
+  for (int j = 1; j <= (n + 1) / 2; ++j) {
+    below += pmf(j - 1);  // now P(X < j)
+    if (below > tail) break;
+    k = j;
+  }
+  Interval r;
+  r.level = level;
+  if (k == 0) {  // too few values: the whole range, which holds the median with 1 - 2 / 2^n
+    r.low = values.front();
+    r.high = values.back();
+    r.coverage = 1.0 - 2.0 * pmf(0);
+    return r;
+  }
+  double outside = 0.0;
+  for (int i = 0; i < k; ++i) outside += pmf(i);
+  r.low = values[static_cast<std::size_t>(k - 1)];
+  r.high = values[static_cast<std::size_t>(n - k)];
+  r.coverage = 1.0 - 2.0 * outside;
+  return r;
+}
+
+Interval proportion_interval(int successes, int n, double level) {
+  check_level(level, "proportion interval");
+  if (n < 1 || successes < 0 || successes > n) {
+    throw InputError("proportion interval: " + std::to_string(successes) + " of " +
+                     std::to_string(n) + " is not a proportion");
+  }
+  const double z = normal_quantile(1.0 - (1.0 - level) / 2.0);
+  const double p = static_cast<double>(successes) / n;
+  const double z2n = z * z / n;
+  const double centre = (p + z2n / 2.0) / (1.0 + z2n);
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z2n / (4.0 * n)) / (1.0 + z2n);
+  Interval r;
+  r.level = r.coverage = level;
+  r.low = std::max(0.0, centre - half);
+  r.high = std::min(1.0, centre + half);
+  return r;
 }
 
 }  // namespace gaitcoach::reports

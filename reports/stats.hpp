@@ -105,4 +105,25 @@ StabilityComparison compare_stability(const StabilitySample& baseline,
 StabilityComparison compare_stability(const Evaluation& baseline, const Evaluation& current,
                                       double alpha = 0.01);
 
+// ---- Intervals of one policy's results ----
+
+struct Interval {
+  double low = 0.0;
+  double high = 0.0;
+  double level = 0.95;     // the level asked for
+  double coverage = 0.95;  // what the interval holds: at least `level` where the sample allows
+};
+
+// A distribution-free interval for the median: the order statistics x(k) and x(n+1-k), with k
+// the largest for which P(Binomial(n, 1/2) < k) <= (1 - level) / 2, so that the interval holds
+// the median with probability `coverage` >= level (n = 100, 95 %: x(40) to x(61)). Below six
+// values no k reaches 95 %: the interval is then the minimum to the maximum, with the coverage
+// that has. Throws InputError for no values, a non-finite one, or a level outside (0, 1).
+Interval median_interval(std::vector<double> values, double level = 0.95);
+
+// The Wilson score interval of a proportion of `successes` in `n` trials (5 of 10 at 95 %:
+// 0.237 to 0.763): unlike the normal approximation, it stays within [0, 1] and is not empty at 0
+// or n successes. Throws InputError unless 0 <= successes <= n, n >= 1, and 0 < level < 1.
+Interval proportion_interval(int successes, int n, double level = 0.95);
+
 }  // namespace gaitcoach::reports

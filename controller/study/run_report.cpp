@@ -716,6 +716,10 @@ std::optional<FallRecord> recorded_fall(const fs::path& run_dir,
   return std::nullopt;
 }
 
+// Resamples of the bootstrap interval of each comparison's median difference (seeded: the same
+// interval on every run).
+constexpr int kBootstrapResamples = 2000;
+
 // Each policy against the playback it changes: a corrective policy against the open-loop or
 // advised playback of the cycle it ran on, the advised walk against its engine's open-loop
 // cycle. A pair that cannot be compared is named in the page's notes.
@@ -744,9 +748,9 @@ void paired_comparisons(ReportPage& page, const std::vector<RunPolicy>& policies
       continue;
     }
     try {
+      const PairedComparison c = compare_paired(baseline->evaluation.trials, p.evaluation.trials);
       page.comparisons.push_back(
-          {p.label, baseline->label,
-           compare_paired(baseline->evaluation.trials, p.evaluation.trials)});
+          {p.label, baseline->label, c, bootstrap_median_difference(c, kBootstrapResamples)});
     } catch (const InputError& e) {
       page.notes.push_back("trial by trial: " + p.label + " against " + baseline->label +
                            " left out: " + e.what());
@@ -783,8 +787,18 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   page.commit = git_commit();
   page.course_cm = course_cm;
   for (const auto& p : policies) {
-    page.policies.push_back(
-        {p.label, p.name, p.engine, p.trained_on, summarize(p.evaluation), paper_result(p.name)});
+    ReportPolicyRow row;
+    row.label = p.label;
+    row.policy = p.name;
+    row.engine = p.engine;
+    row.trained_on = p.trained_on;
+    row.summary = summarize(p.evaluation);
+    row.paper = paper_result(p.name);
+    std::vector<double> distances;
+    for (const auto& t : p.evaluation.trials) distances.push_back(t.distance_cm);
+    row.median = median_interval(distances);
+    row.finished = proportion_interval(row.summary.finished, row.summary.trials);
+    page.policies.push_back(row);
   }
   paired_comparisons(page, policies);
   auto config = [&](const std::string& k, const std::string& v) {

@@ -30,6 +30,9 @@ ReportPolicyRow row(const std::string& label, const std::string& policy) {
   r.engine = "zmp";
   r.summary.trials = 3;
   r.summary.median_cm = 120.0;
+  r.summary.finished = 1;
+  r.median = median_interval({100.0, 120.0, 140.0});
+  r.finished = proportion_interval(1, 3);
   r.paper = paper_result(policy);
   return r;
 }
@@ -98,7 +101,17 @@ TEST(ReportPage, SummaryTableHasOurNumbersAndThePapersBeside) {
   const fs::path dir = testing::temp_dir("report-page-table");
   write_report_page(dir, page_with_figures(dir));
   const std::string md = testing::read_file(dir / "summary.md");
-  EXPECT_THAT(md, HasSubstr("| zmp-open-loop (open-loop) | zmp | - | 3 | 120.0 |"));
+  EXPECT_THAT(md,
+              HasSubstr("| zmp-open-loop (open-loop) | zmp | - | 3 | 120.0 | 100.0 to 140.0 |"));
+  // The share finished with its Wilson interval, and the reader told that three trials give no
+  // 95 % interval of the median.
+  const Interval share = proportion_interval(1, 3);
+  char finished[64];
+  std::snprintf(finished, sizeof finished, "| 1/3 | %.0f to %.0f %% |", 100.0 * share.low,
+                100.0 * share.high);
+  EXPECT_THAT(md, HasSubstr(finished));
+  EXPECT_THAT(md, HasSubstr("Too few trials for a 95 % interval of the median in zmp-open-loop, "
+                            "advised: the interval shown is the whole range."));
   EXPECT_THAT(md, HasSubstr("max 327 cm"));
   EXPECT_THAT(md, HasSubstr("course end once"));
   EXPECT_THAT(md, HasSubstr("abc123"));
@@ -129,13 +142,18 @@ TEST(ReportPage, PairedComparisonsAreTabledWithTheirTestsWhenGiven) {
     advised.push_back(b);
   }
   const PairedComparison c = compare_paired(open_loop, advised);
-  page.comparisons = {{"advised", "zmp-open-loop", c}};
+  const BootstrapInterval b = bootstrap_median_difference(c, 2000);
+  page.comparisons = {{"advised", "zmp-open-loop", c, b}};
   write_report_page(dir, page);
   const std::string md = testing::read_file(dir / "summary.md");
   EXPECT_THAT(
       md, HasSubstr("| advised | zmp-open-loop | 10 | " + std::string("54.5 -> 1130.0") + " | "));
-  EXPECT_THAT(md, HasSubstr("| 9 | 1 | 0 | " + format_p(c.distance.p_two_sided) + " | 0 -> 9 | " +
+  char difference[96];
+  std::snprintf(difference, sizeof difference, "| %+.1f (%+.1f to %+.1f) | 9 | 1 | 0 | ",
+                b.estimate_cm, b.low_cm, b.high_cm);
+  EXPECT_THAT(md, HasSubstr(difference + format_p(c.distance.p_two_sided) + " | 0 -> 9 | " +
                             format_p(c.finishing.p_two_sided) + " |"));
+  EXPECT_THAT(md, HasSubstr("bootstrap interval over the pairs (2000 resamples)"));
   // The reader is told how lopsided ten pairs must be: the smallest k with p < 0.05.
   int needed = 10;
   while (needed > 0 && sign_test(needed - 1, 10).p_two_sided < 0.05) --needed;

@@ -292,5 +292,72 @@ TEST(Verdict, BadInputIsAnInputError) {
   EXPECT_THROW(compare_stability(ok, ok, std::numeric_limits<double>::quiet_NaN()), InputError);
 }
 
+// The order statistics of the textbook tables (e.g. Conover, Practical Nonparametric Statistics,
+// table A3): n = 100 gives x(40) to x(61), n = 10 gives x(2) to x(9).
+TEST(MedianInterval, OrderStatisticsOfTheBinomialTables) {
+  std::vector<double> hundred;
+  for (int i = 100; i >= 1; --i) hundred.push_back(i);  // unsorted: the interval sorts
+  const reports::Interval h = reports::median_interval(hundred);
+  EXPECT_EQ(h.low, 40.0);
+  EXPECT_EQ(h.high, 61.0);
+  EXPECT_NEAR(h.coverage, 0.9648, 1e-4);
+  const reports::Interval t = reports::median_interval({5, 1, 9, 3, 7, 2, 8, 10, 4, 6});
+  EXPECT_EQ(t.low, 2.0);
+  EXPECT_EQ(t.high, 9.0);
+  EXPECT_NEAR(t.coverage, 1.0 - 2.0 * 11.0 / 1024.0, 1e-12);
+  // Five values cannot reach 95 %: the whole range, at the coverage it has.
+  const reports::Interval f = reports::median_interval({3, 1, 2, 5, 4});
+  EXPECT_EQ(f.low, 1.0);
+  EXPECT_EQ(f.high, 5.0);
+  EXPECT_NEAR(f.coverage, 1.0 - 2.0 / 32.0, 1e-12);
+  EXPECT_LT(f.coverage, f.level);
+}
+
+// Over many samples of a continuous distribution, the interval holds the true median about as
+// often as its coverage says (binomial spread of 4000 samples: about 0.003).
+TEST(MedianInterval, HoldsTheTrueMedianAsOftenAsItsCoverageSays) {
+  std::mt19937_64 rng(7);
+  for (int n : {12, 30, 100}) {
+    int held = 0;
+    double coverage = 0.0;
+    const int samples = 4000;
+    for (int i = 0; i < samples; ++i) {
+      const reports::Interval r = reports::median_interval(normal_sample(rng, n, 3.0, 2.0));
+      held += r.low <= 3.0 && 3.0 <= r.high ? 1 : 0;
+      coverage = r.coverage;
+    }
+    EXPECT_GE(coverage, 0.95) << n;
+    EXPECT_NEAR(static_cast<double>(held) / samples, coverage, 0.015) << n;
+  }
+}
+
+TEST(MedianInterval, BadInputIsAnInputError) {
+  EXPECT_THROW(reports::median_interval({}), InputError);
+  EXPECT_THROW(reports::median_interval({1.0, std::nan("")}), InputError);
+  EXPECT_THROW(reports::median_interval({1.0, 2.0}, 1.0), InputError);
+  EXPECT_THROW(reports::median_interval({1.0, 2.0}, 0.0), InputError);
+}
+
+// Wilson's interval against its closed form worked by hand: 5 of 10 at 95 % is 0.2366 to
+// 0.7634; none of 10 is 0 to 0.2775, all of 10 its mirror image.
+TEST(ProportionInterval, WilsonScoreInterval) {
+  const reports::Interval half = reports::proportion_interval(5, 10);
+  EXPECT_NEAR(half.low, 0.2366, 1e-4);
+  EXPECT_NEAR(half.high, 0.7634, 1e-4);
+  const reports::Interval none = reports::proportion_interval(0, 10);
+  EXPECT_EQ(none.low, 0.0);
+  EXPECT_NEAR(none.high, 0.2775, 1e-4);
+  const reports::Interval all = reports::proportion_interval(10, 10);
+  EXPECT_NEAR(all.low, 1.0 - none.high, 1e-12);
+  EXPECT_EQ(all.high, 1.0);
+  // More trials, a narrower interval about the same share.
+  const reports::Interval many = reports::proportion_interval(50, 100);
+  EXPECT_LT(many.high - many.low, half.high - half.low);
+  EXPECT_THROW(reports::proportion_interval(11, 10), InputError);
+  EXPECT_THROW(reports::proportion_interval(-1, 10), InputError);
+  EXPECT_THROW(reports::proportion_interval(0, 0), InputError);
+  EXPECT_THROW(reports::proportion_interval(1, 2, 1.5), InputError);
+}
+
 }  // namespace
 }  // namespace gaitcoach

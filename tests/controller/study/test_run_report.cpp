@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,8 @@
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/loop/trial_record.hpp"
 #include "reports/evaluation_io.hpp"
+#include "reports/paired.hpp"
+#include "reports/stats.hpp"
 #include "robot/error.hpp"
 #include "robot/io/csv_table.hpp"
 #include "tests/support/cycle_fixtures.hpp"
@@ -196,8 +199,15 @@ TEST(RunReport, TheDistanceFigureCsvIsTheEvaluation) {
   // label,policy,engine,trained_on,course_cm,trials,finished,whisker_low_cm,q1_cm,median_cm,...
   EXPECT_THAT(csv, HasSubstr("open-loop,open-loop,zmp,,200,4,1,50,72.5,100,140,200,\n"));
   const std::string md = testing::read_file(out / "summary.md");
-  EXPECT_THAT(md, HasSubstr("| zmp-open-loop (open-loop) | zmp | - | 4 | 100.0 | 72.5 | 140.0 | "
-                            "50.0 | 200.0 | 1/4 | AAMAS paper, 20 runs: max 327 cm |"));
+  // Four trials are too few for a 95 % interval of the median: it is the whole range, and the
+  // share finished has Wilson's interval.
+  const Interval share = proportion_interval(1, 4);
+  char finished[64];
+  std::snprintf(finished, sizeof finished, "| 1/4 | %.0f to %.0f %% |", 100.0 * share.low,
+                100.0 * share.high);
+  EXPECT_THAT(md, HasSubstr("| zmp-open-loop (open-loop) | zmp | - | 4 | 100.0 | 50.0 to 200.0 | "
+                            "72.5 | 140.0 | 50.0 | 200.0 " +
+                            std::string(finished) + " AAMAS paper, 20 runs: max 327 cm |"));
 }
 
 TEST(RunReport, TheTorsoPathCsvIsTheTrialRecordings) {
@@ -273,8 +283,15 @@ TEST(RunReport, EachPolicyIsComparedTrialByTrialWithThePlaybackItChanges) {
   const fs::path out = run.parent_path() / "report";
   const RunReport report = write_run_report(run, out);
   const std::string md = testing::read_file(out / "summary.md");
-  EXPECT_THAT(md, HasSubstr("| zmp-hand-tuned | zmp-open-loop | 3 | 120.0 -> 122.0 | 1.02 | 1 | "
-                            "1 | 1 | 1.000 | 1 -> 0 | 1.000 |"));
+  // The difference of the medians with its bootstrap interval over the three pairs.
+  const std::vector<TrialResult> open_loop = evaluation({50.0, 120.0, 200.0}).trials;
+  const std::vector<TrialResult> hand = evaluation({90.0, 122.0, 150.0}).trials;
+  const BootstrapInterval b = bootstrap_median_difference(compare_paired(open_loop, hand), 2000);
+  char difference[96];
+  std::snprintf(difference, sizeof difference, "| %+.1f (%+.1f to %+.1f) |", b.estimate_cm,
+                b.low_cm, b.high_cm);
+  EXPECT_THAT(md, HasSubstr("| zmp-hand-tuned | zmp-open-loop | 3 | 120.0 -> 122.0 | 1.02 " +
+                            std::string(difference) + " 1 | 1 | 1 | 1.000 | 1 -> 0 | 1.000 |"));
   // Three pairs, all on one side, give a two-sided p of 2/8: the page says so.
   EXPECT_THAT(md, HasSubstr("With 3 pairs the sign test cannot reach p < 0.05"));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| zmp-closed-loop | zmp-open-loop")));
