@@ -16,8 +16,10 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 
 #include "robot/error.hpp"
@@ -368,6 +370,10 @@ void SimRobot::Impl::apply_servo_torques() {
 
 void SimRobot::Impl::accumulate_fsr() {
   begin_step_contacts();
+  // Each foot's ankle frame, found at its first manifold of this step: a pads sole touches the
+  // floor in up to five manifolds (four pads and the sole box), and body_world walks the leg's
+  // chain of frames each time. The same numbers as computing it per manifold, once.
+  std::array<std::optional<Eigen::Isometry3d>, 2> world_to_ankle;
   const int manifolds = dispatcher->getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
@@ -379,15 +385,16 @@ void SimRobot::Impl::accumulate_fsr() {
     for (std::size_t f = 0; f < 2; ++f) {
       const int link = feet[f].body - 1;
       if (other != body->getLinkCollider(link)) continue;
-      const Eigen::Isometry3d ankle_world = body_world(feet[f].body) * feet[f].ankle_in_body;
-      const Eigen::Isometry3d world_to_ankle = ankle_world.inverse();
+      if (!world_to_ankle[f]) {
+        world_to_ankle[f] = (body_world(feet[f].body) * feet[f].ankle_in_body).inverse();
+      }
       for (int c = 0; c < manifold->getNumContacts(); ++c) {
         const btManifoldPoint& pt = manifold->getContactPoint(c);
         const double force_n = pt.getAppliedImpulse() / config.physics_dt_s;
         if (force_n <= 0) continue;
         const Eigen::Vector3d on_foot =
             eig(a_floor ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
-        add_contact(f, force_n, on_foot, world_to_ankle * on_foot);
+        add_contact(f, force_n, on_foot, *world_to_ankle[f] * on_foot);
       }
     }
   }
