@@ -57,10 +57,15 @@ SignTest sign_test(int higher, int n) {
 }
 
 PairedComparison compare_paired(const std::vector<TrialResult>& baseline,
-                                const std::vector<TrialResult>& candidate, double tie_cm) {
+                                const std::vector<TrialResult>& candidate, double tie_cm,
+                                double course_cm) {
   if (!(tie_cm >= 0.0) || !std::isfinite(tie_cm)) {
     throw InputError("paired comparison: the tie tolerance must be a finite number >= 0 cm, got " +
                      number_text(tie_cm));
+  }
+  if (!(course_cm > 0.0) || !std::isfinite(course_cm)) {
+    throw InputError("paired comparison: the course must be a finite length > 0 cm, got " +
+                     number_text(course_cm));
   }
   auto by_seed = [](const std::vector<TrialResult>& trials, const char* side) {
     std::map<std::uint64_t, const TrialResult*> m;
@@ -100,8 +105,8 @@ PairedComparison compare_paired(const std::vector<TrialResult>& baseline,
     } else {
       ++c.tied;
     }
-    const bool fa = !ta->fell;
-    const bool fb = !tb.fell;
+    const bool fa = finished_course(*ta, course_cm);
+    const bool fb = finished_course(tb, course_cm);
     c.finished_baseline += fa;
     c.finished_candidate += fb;
     c.finished_only_candidate += fb && !fa;

@@ -58,11 +58,14 @@ struct PairedComparison {
 };
 
 // Pairs the trials of `baseline` and `candidate` by seed (each side may pool several
-// evaluations). Throws InputError when a side repeats a seed (naming it), when tie_cm is
-// negative or not finite, or when no seed is on both sides.
+// evaluations) on a course of `course_cm`, which both must share (pairing_mismatch): a trial
+// finished when it covered the course without falling, not when it merely did not fall (a trial
+// still walking, or walking backwards, at its time limit). Throws InputError when a side repeats
+// a seed (naming it), when tie_cm is negative or not finite, when course_cm is not positive and
+// finite, or when no seed is on both sides.
 PairedComparison compare_paired(const std::vector<TrialResult>& baseline,
-                                const std::vector<TrialResult>& candidate,
-                                double tie_cm = kDefaultTieCm);
+                                const std::vector<TrialResult>& candidate, double tie_cm,
+                                double course_cm);
 
 // A percentile bootstrap interval of median(candidate) - median(baseline) over the pairs of
 // `c`: the pairs resampled with replacement (both sides of a pair together, so that the

@@ -46,13 +46,16 @@ double quantile(std::vector<double> values, double q) {
   return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
+bool finished_course(const TrialResult& trial, double course_cm) {
+  return !trial.fell && trial.distance_cm >= course_cm - 1e-6;
+}
+
 DistanceSummary summarize(const Evaluation& evaluation) {
   DistanceSummary s;
   std::vector<double> d;
   for (const auto& t : evaluation.trials) {
     d.push_back(t.distance_cm);
-    // A trial finishes when it covers the course; one stopped by a time limit has not.
-    if (!t.fell && t.distance_cm >= evaluation.course_cm - 1e-6) ++s.finished;
+    if (finished_course(t, evaluation.course_cm)) ++s.finished;
   }
   s.trials = static_cast<int>(d.size());
   if (d.empty()) return s;

@@ -53,6 +53,9 @@ struct DistanceSummary {
   double max_cm = 0.0;
 };
 DistanceSummary summarize(const Evaluation& evaluation);
+// Whether a trial finished a course of `course_cm`: it covered it without falling (a trial
+// stopped by its time limit, still walking, has not).
+bool finished_course(const TrialResult& trial, double course_cm);
 double quantile(std::vector<double> values, double q);  // throws on empty or NaN input
 
 }  // namespace gaitcoach::reports

@@ -205,7 +205,7 @@ StabilitySample stability_sample(const Evaluation& evaluation) {
   StabilitySample s;
   for (const auto& t : evaluation.trials) {
     s.distances_cm.push_back(t.distance_cm);
-    s.finished.push_back(!t.fell);
+    s.finished.push_back(finished_course(t, evaluation.course_cm));
   }
   return s;
 }

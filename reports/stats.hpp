@@ -74,7 +74,7 @@ struct StabilitySample {
   std::vector<double> distances_cm;
   std::vector<bool> finished;  // one flag per distance
 };
-StabilitySample stability_sample(const Evaluation& evaluation);  // finished = !fell
+StabilitySample stability_sample(const Evaluation& evaluation);  // finished_course
 
 enum class Change { kNone, kWorse, kBetter };
 std::string to_string(Change change);  // "~", "worse", "better"

@@ -21,6 +21,7 @@ struct Side {
   std::vector<nlohmann::json> documents;
   std::vector<std::string> names;
   std::string description;  // "sine open-loop (2 evaluations, 40 trials)"
+  double course_cm = 0.0;   // of its first evaluation
 };
 
 Side read_side(const std::vector<std::string>& dirs, const std::string& flag) {
@@ -34,6 +35,7 @@ Side read_side(const std::vector<std::string>& dirs, const std::string& flag) {
       throw InputError(evaluation_json_path(d).string() + ": the evaluation has no trials");
     }
     side.trials.insert(side.trials.end(), e.trials.begin(), e.trials.end());
+    if (side.course_cm == 0.0) side.course_cm = e.course_cm;
     std::string label = (e.engine.empty() ? "" : e.engine + " ") + e.policy;
     if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
     side.documents.push_back(std::move(doc));
@@ -93,7 +95,9 @@ int run_compare(const Args& args) {
   if (const auto why = pairing_mismatch(documents, names)) {
     throw InputError("gaitcoach compare: cannot pair trials by seed: " + *why);
   }
-  const PairedComparison c = compare_paired(baseline.trials, candidate.trials, tie_cm);
+  // On the course both sides share (pairing_mismatch checked it).
+  const PairedComparison c =
+      compare_paired(baseline.trials, candidate.trials, tie_cm, baseline.course_cm);
   std::optional<BootstrapInterval> interval;
   if (args.has("bootstrap")) {
     interval =

@@ -354,7 +354,7 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
               {"baseline", "current"});
           if (!mismatch) {
             try {
-              r.paired = compare_paired(b.trials, r.current->trials);
+              r.paired = compare_paired(b.trials, r.current->trials, kDefaultTieCm, b.course_cm);
             } catch (const InputError&) {
               // No seed in common: nothing to pair.
             }

@@ -748,7 +748,8 @@ void paired_comparisons(ReportPage& page, const std::vector<RunPolicy>& policies
       continue;
     }
     try {
-      const PairedComparison c = compare_paired(baseline->evaluation.trials, p.evaluation.trials);
+      const PairedComparison c = compare_paired(baseline->evaluation.trials, p.evaluation.trials,
+                                                kDefaultTieCm, p.evaluation.course_cm);
       page.comparisons.push_back(
           {p.label, baseline->label, c, bootstrap_median_difference(c, kBootstrapResamples)});
     } catch (const InputError& e) {

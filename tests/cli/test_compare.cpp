@@ -52,7 +52,7 @@ TEST(CliCompare, PoolsEvaluationsPairsThemBySeedAndWritesTheTestsAsJson) {
   a.insert(a.end(), ol2.trials.begin(), ol2.trials.end());
   std::vector<TrialResult> b = cl1.trials;
   b.insert(b.end(), cl2.trials.begin(), cl2.trials.end());
-  const PairedComparison c = compare_paired(a, b);
+  const PairedComparison c = compare_paired(a, b, kDefaultTieCm, ol1.course_cm);
   EXPECT_EQ(c.pairs, 6);
   EXPECT_THAT(r.out, HasSubstr("sine open-loop (2 evaluations, 6 trials)"));
   EXPECT_THAT(r.out, HasSubstr("paired by seed: 6 trials\n"));

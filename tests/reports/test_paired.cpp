@@ -18,6 +18,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
+constexpr double kCourseCm = 1130.0;
+
 TrialResult trial(std::uint64_t seed, double distance_cm, bool fell = true) {
   TrialResult t;
   t.seed = seed;
@@ -29,7 +31,7 @@ TrialResult trial(std::uint64_t seed, double distance_cm, bool fell = true) {
 std::string error_of(const std::vector<TrialResult>& a, const std::vector<TrialResult>& b,
                      double tie_cm = kDefaultTieCm) {
   try {
-    compare_paired(a, b, tie_cm);
+    compare_paired(a, b, tie_cm, kCourseCm);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -75,13 +77,30 @@ TEST(SignTest, LargeSamplesStayProbabilities) {
   EXPECT_NEAR(lopsided.p_lower, 1.0, 1e-12);
 }
 
+// Finishing is covering the course without falling: a trial stopped by its time limit, still
+// walking (here backwards, as MuJoCo's playback of one cycle does on a few seeds), has not.
+TEST(ComparePaired, ATrialStillWalkingAtItsTimeLimitHasNotFinished) {
+  const std::vector<TrialResult> baseline{trial(1, 1130, false), trial(2, 1130, false),
+                                          trial(3, 400, false)};
+  const std::vector<TrialResult> candidate{trial(1, 1130, false), trial(2, -2080, false),
+                                           trial(3, 1130, false)};
+  const PairedComparison c = compare_paired(baseline, candidate, 5.0, kCourseCm);
+  EXPECT_EQ(c.finished_baseline, 2);
+  EXPECT_EQ(c.finished_candidate, 2);
+  EXPECT_EQ(c.finished_only_baseline, 1);   // seed 2
+  EXPECT_EQ(c.finished_only_candidate, 1);  // seed 3
+  for (double course : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    EXPECT_THROW(compare_paired(baseline, candidate, 5.0, course), InputError) << course;
+  }
+}
+
 TEST(ComparePaired, PairsTrialsBySeedWhateverTheirOrderAndCountsEachOutcome) {
   const std::vector<TrialResult> baseline{trial(1, 100), trial(2, 200), trial(3, 300),
                                           trial(4, 1130, false), trial(9, 50)};
   // Seed order shuffled; seed 7 has no baseline.
   const std::vector<TrialResult> candidate{trial(4, 1130, false), trial(3, 250),
                                            trial(1, 1130, false), trial(2, 203), trial(7, 10)};
-  const PairedComparison c = compare_paired(baseline, candidate, 5.0);
+  const PairedComparison c = compare_paired(baseline, candidate, 5.0, kCourseCm);
   EXPECT_EQ(c.pairs, 4);
   EXPECT_EQ(c.unmatched_baseline, 1);
   EXPECT_EQ(c.unmatched_candidate, 1);
@@ -107,7 +126,7 @@ TEST(ComparePaired, APolicyThatNeverActsTiesEverywhere) {
   std::uniform_real_distribution<double> d(30.0, 1130.0);
   std::vector<TrialResult> a;
   for (std::uint64_t s = 100; s < 130; ++s) a.push_back(trial(s, d(rng)));
-  const PairedComparison c = compare_paired(a, a, 0.0);
+  const PairedComparison c = compare_paired(a, a, 0.0, kCourseCm);
   EXPECT_EQ(c.pairs, 30);
   EXPECT_EQ(c.tied, 30);
   EXPECT_EQ(c.distance.p_two_sided, 1.0);
@@ -118,10 +137,10 @@ TEST(ComparePaired, APolicyThatNeverActsTiesEverywhere) {
 TEST(ComparePaired, TheTieToleranceDecidesWhatCountsAsADifference) {
   const std::vector<TrialResult> a{trial(1, 100), trial(2, 100), trial(3, 100)};
   const std::vector<TrialResult> b{trial(1, 101), trial(2, 104.9), trial(3, 90)};
-  const PairedComparison strict = compare_paired(a, b, 0.0);
+  const PairedComparison strict = compare_paired(a, b, 0.0, kCourseCm);
   EXPECT_EQ(strict.further, 2);
   EXPECT_EQ(strict.shorter, 1);
-  const PairedComparison step = compare_paired(a, b, 5.0);
+  const PairedComparison step = compare_paired(a, b, 5.0, kCourseCm);
   EXPECT_EQ(step.further, 0);
   EXPECT_EQ(step.shorter, 1);
   EXPECT_EQ(step.tied, 2);
@@ -145,7 +164,7 @@ TEST(Bootstrap, TheMedianDifferenceIntervalHoldsTheEstimateAndIsReproducible) {
     a.push_back(trial(s, x));
     b.push_back(trial(s, x + 50.0));  // every pair 50 cm further
   }
-  const PairedComparison c = compare_paired(a, b);
+  const PairedComparison c = compare_paired(a, b, kDefaultTieCm, kCourseCm);
   const BootstrapInterval i = bootstrap_median_difference(c, 1000);
   EXPECT_NEAR(i.estimate_cm, 50.0, 1e-9);
   // A shift of every pair shifts every resample's medians alike.
@@ -153,7 +172,7 @@ TEST(Bootstrap, TheMedianDifferenceIntervalHoldsTheEstimateAndIsReproducible) {
   EXPECT_NEAR(i.high_cm, 50.0, 1e-9);
   std::vector<TrialResult> noisy = b;
   for (auto& t : noisy) t.distance_cm += d(rng) - 500.0;
-  const PairedComparison n = compare_paired(a, noisy);
+  const PairedComparison n = compare_paired(a, noisy, kDefaultTieCm, kCourseCm);
   const BootstrapInterval j = bootstrap_median_difference(n, 1000);
   EXPECT_LE(j.low_cm, j.estimate_cm);
   EXPECT_GE(j.high_cm, j.estimate_cm);

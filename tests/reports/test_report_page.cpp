@@ -141,7 +141,7 @@ TEST(ReportPage, PairedComparisonsAreTabledWithTheirTestsWhenGiven) {
     open_loop.push_back(a);
     advised.push_back(b);
   }
-  const PairedComparison c = compare_paired(open_loop, advised);
+  const PairedComparison c = compare_paired(open_loop, advised, kDefaultTieCm, 1130.0);
   const BootstrapInterval b = bootstrap_median_difference(c, 2000);
   page.comparisons = {{"advised", "zmp-open-loop", c, b}};
   write_report_page(dir, page);

@@ -286,7 +286,8 @@ TEST(RunReport, EachPolicyIsComparedTrialByTrialWithThePlaybackItChanges) {
   // The difference of the medians with its bootstrap interval over the three pairs.
   const std::vector<TrialResult> open_loop = evaluation({50.0, 120.0, 200.0}).trials;
   const std::vector<TrialResult> hand = evaluation({90.0, 122.0, 150.0}).trials;
-  const BootstrapInterval b = bootstrap_median_difference(compare_paired(open_loop, hand), 2000);
+  const BootstrapInterval b =
+      bootstrap_median_difference(compare_paired(open_loop, hand, kDefaultTieCm, kCourseCm), 2000);
   char difference[96];
   std::snprintf(difference, sizeof difference, "| %+.1f (%+.1f to %+.1f) |", b.estimate_cm,
                 b.low_cm, b.high_cm);
