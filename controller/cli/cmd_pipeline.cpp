@@ -36,12 +36,11 @@ EvaluationShards evaluation_shards(const Args& pipeline_args, const std::string&
   for (const auto& f : model_flags()) passed_on.insert(f.name);
   for (const auto& f : sim_flags()) passed_on.insert(f.name);
   for (const auto& f : pipeline_shard_flags()) passed_on.insert(f.name);
-  std::vector<std::string> forwarded;
-  for (const auto& a : pipeline_args.given({})) {
-    const std::string name =
-        a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
-    if (a.rfind("--", 0) == 0 && passed_on.count(name) > 0) forwarded.push_back(a);
+  std::vector<std::string> leave_out;
+  for (const auto& f : pipeline_command().flags) {
+    if (passed_on.count(f.name) == 0) leave_out.push_back(f.name);
   }
+  const std::vector<std::string> forwarded = pipeline_args.given(leave_out);
   EvaluationShards shards;
   shards.gather = [forwarded, run_time](const EvaluationStage& stage) {
     std::vector<std::string> argv = stage.evaluate_flags;
