@@ -37,6 +37,11 @@ Side read_side(const std::vector<std::string>& dirs, const std::string& flag) {
     side.trials.insert(side.trials.end(), e.trials.begin(), e.trials.end());
     if (side.course_cm == 0.0) side.course_cm = e.course_cm;
     std::string label = (e.engine.empty() ? "" : e.engine + " ") + e.policy;
+    // The physics engine, named when it is not Bullet (files written before the engines were
+    // named ran on Bullet): two engines' trials pair by seed, and the lines say which is which.
+    if (doc.contains("physics") && doc["physics"].is_string() && doc["physics"] != "bullet") {
+      label += " on " + doc["physics"].get<std::string>();
+    }
     if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
     side.documents.push_back(std::move(doc));
     side.names.push_back(d);

@@ -145,7 +145,8 @@ int run_evaluate(const Args& args) {
                   {"timed_out", timed_out},
                   {"policy_options", policy->describe()},
                   {"control_dt_s", config.control_dt_s},
-                  {"physics_dt_s", config.physics_dt_s}};
+                  {"physics_dt_s", config.physics_dt_s},
+                  {"physics", physics_name(config.physics)}};
   output.extra["evaluation_seeds"] = {evaluation_seeds.first, evaluation_seeds.second};
   if (tuned) {
     output.extra["tuning_seeds"] = {tuned->tuning_seeds.first, tuned->tuning_seeds.second};
@@ -170,6 +171,8 @@ int run_evaluate(const Args& args) {
                                 {"physics_dt_s", config.physics_dt_s},
                                 {"control_dt_s", config.control_dt_s}};
   add_to_config(cfg, tuning);
+  // Only when not Bullet, so that the hash of every Bullet run stays what it was before MuJoCo.
+  if (config.physics != Physics::kBullet) cfg["physics"] = physics_name(config.physics);
   // Only when given, so that the hash of an unperturbed run stays what it was before --perturb.
   if (spec.perturbation) cfg["perturb"] = to_json(*spec.perturbation);
   output.info.run_time = iso_now();

@@ -66,8 +66,10 @@ Command film_command() {
       "the cycle directory, the policy and the course), and draws the robot's collision shapes\n"
       "from the side and from the front with the floor grid, the time and the distance: one\n"
       "frame every N control cycles up to the fall into the filmstrip, and with --video a\n"
-      "Motion-JPEG AVI at 25 frames per simulated second. Use the simulation flags the\n"
-      "evaluation was made with (--no-noise, --urdf, ...) to film the same trial.";
+      "Motion-JPEG AVI at 25 frames per simulated second. The physics engine and the time\n"
+      "steps are those evaluation.json records (one that names no engine ran on Bullet); use\n"
+      "the other simulation flags the evaluation was made with (--no-noise, --urdf, ...) to\n"
+      "film the same trial.";
   c.flags = {{"trial", "EVAL_DIR", "an evaluation directory (evaluation.json)", ""},
              {"index", "I", "which trial, from 0", "0"},
              {"out", "FILE.png", "the filmstrip", ""},

@@ -99,6 +99,7 @@ int run_pipeline_command(const Args& args) {
   const SimConfig config = sim_config(args);
   o.physics_dt_s = config.physics_dt_s;
   o.control_dt_s = config.control_dt_s;
+  o.physics = physics_name(config.physics);
   const auto summary = run_pipeline(o, sim_factory(model, config), [](const std::string& line) {
     std::cerr << "pipeline: " << line << "\n";
   });

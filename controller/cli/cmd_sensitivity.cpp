@@ -213,12 +213,13 @@ int run_sensitivity_command(const Args& args) {
   }
   configuration["model"] = model_key;
   configuration["sensor_noise_switched_on"] = config.noise.enabled;
+  configuration["physics"] = physics_name(config.physics);
   configuration["physics_dt_s"] = config.physics_dt_s;
   configuration["control_dt_s"] = config.control_dt_s;
 
   const std::string subtitle = playback->name() + " playback of " + cycle_dir.filename().string() +
                                ", " + std::to_string(spec.trials) + " trials per point, base " +
-                               base_spec;
+                               base_spec + ", " + physics_name(config.physics);
   // Everything encoded before anything is written.
   const std::string csv = sensitivity_csv(result);
   const std::string json = sensitivity_json(result, configuration).dump(2) + "\n";
@@ -255,6 +256,7 @@ int run_sensitivity_command(const Args& args) {
                                         {"model", model_key},
                                         {"physics_dt_s", config.physics_dt_s},
                                         {"control_dt_s", config.control_dt_s}};
+    if (config.physics != Physics::kBullet) canonical["physics"] = physics_name(config.physics);
     info.config_hash = config_hash(canonical.dump());
     info.cell =
         "sensitivity:" + cell.label + "/" + playback->name() + "@" + cycle_dir.filename().string();

@@ -113,6 +113,7 @@ int run_tune_command(const Args& args) {
   nlohmann::ordered_json extra;
   extra["cycle"] = cycle_dir.string();
   extra["uncertainty"] = args.declared("uncertainty") ? args.str("uncertainty") : "default";
+  extra["physics"] = physics_name(config.physics);
   extra["physics_dt_s"] = config.physics_dt_s;
   extra["control_dt_s"] = config.control_dt_s;
   extra["gaitcoach"] = version();

@@ -77,7 +77,8 @@ int run_walk(const Args& args) {
               << " trials kept by the killed run, " << trials - store.kept_count() << " run now\n";
   }
 
-  nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s}};
+  nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s},
+                          {"physics", physics_name(config.physics)}};
   const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra, *journal);
   remove_shard_journals(out_dir);
   int completed = 0;

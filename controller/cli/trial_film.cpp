@@ -159,6 +159,16 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
     if (extra.contains("physics_dt_s") && extra["physics_dt_s"].is_number()) {
       config.physics_dt_s = extra["physics_dt_s"];
     }
+    // The engine that ran the trial; an evaluation written before the engines were named ran
+    // on Bullet, the only engine there was.
+    config.physics = Physics::kBullet;
+    if (extra.contains("physics")) {
+      if (!extra["physics"].is_string()) {
+        throw InputError(json_path.string() + ": \"physics\" must be an engine's name");
+      }
+      config.physics =
+          parse_physics(extra["physics"].get<std::string>(), json_path.string() + ": \"physics\"");
+    }
   }
   if (!evaluation.uncertainty.empty())
     config.uncertainty = load_uncertainty(evaluation.uncertainty);

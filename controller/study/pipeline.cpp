@@ -148,7 +148,8 @@ struct Stage {
       seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
     const auto outcomes = run_walk_trials(factory, spec, seeds, options.threads);
     const auto walk_dir = layout.walks(engine);
-    const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes);
+    const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes,
+                                              {{"physics", options.physics}});
     log("walks/" + engine + ": " + std::to_string(summary["completed"].get<int>()) + "/" +
         std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) +
         " m");
@@ -246,6 +247,7 @@ struct Stage {
     if (!policy_dir.empty()) output.extra["policy_dir"] = policy_dir;
     if (options.control_dt_s) output.extra["control_dt_s"] = *options.control_dt_s;
     if (options.physics_dt_s) output.extra["physics_dt_s"] = *options.physics_dt_s;
+    output.extra["physics"] = options.physics;
     output.info.run_time = options.run_time;
     output.info.config_hash = "pipeline";
     output.info.scenario = "pipeline";
@@ -483,6 +485,7 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   summary["seed"] = options.seed;
   summary["quick"] = options.quick;
   summary["uncertainty"] = options.uncertainty;
+  summary["physics"] = options.physics;
   summary["walk_seeds"] = {seeds.walks.first, seeds.walks.second};
   summary["tuning_seeds"] = {seeds.tuning.first, seeds.tuning.second};
   summary["evaluation_seeds"] = {seeds.evaluation.first, seeds.evaluation.second};

@@ -72,6 +72,9 @@ struct PipelineOptions {
   // that `compare` can refuse to pair evaluations of other steps); nothing when not given.
   std::optional<double> physics_dt_s;
   std::optional<double> control_dt_s;
+  // The physics engine's name ("bullet", "mujoco"), recorded in summary.json and in every
+  // evaluation.json, so that a report or `film` re-simulates a trial on the engine that ran it.
+  std::string physics = "bullet";
   // Empty: every evaluation's trials run in this process.
   std::optional<EvaluationShards> shards;
   void apply_quick();

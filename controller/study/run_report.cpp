@@ -811,6 +811,8 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   config("quick run",
          summary.value("quick", false) ? "yes (a smoke run: few trials, short course)" : "no");
   config("uncertainty", text_of(summary, "uncertainty", policies.front().evaluation.uncertainty));
+  // A run made before the engines were named ran on Bullet.
+  config("physics engine", text_of(summary, "physics", "bullet"));
   std::string trials;
   for (const auto& p : policies) {
     trials += (trials.empty() ? "" : ", ") + p.label + " " +

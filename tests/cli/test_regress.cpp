@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/regress/regress.hpp"
+#include "reports/history.hpp"
 #include "robot/io/csv_table.hpp"
 #include "robot/joints.hpp"
 #include "tests/support/test_support.hpp"
@@ -272,6 +274,42 @@ TEST_F(Regress, EachCellRunsOnTheEngineItNames) {
         << physics;
   }
   EXPECT_NE(j["cells"][0]["current"]["median_cm"], j["cells"][1]["current"]["median_cm"]);
+}
+
+// Every evaluation names the engine that ran it: `film` re-simulates a trial on that engine (a
+// MuJoCo trial filmed on Bullet would walk another distance), `compare` names a pairing's
+// engines, and the results history keeps the two engines' runs apart.
+TEST_F(Regress, AnEvaluationNamesItsEngineAndIsFilmedAndComparedOnIt) {
+  const fs::path dir = root() / "named-engines";
+  fs::create_directories(dir);
+  for (const char* physics : {"bullet", "mujoco"}) {
+    const fs::path out = dir / physics;
+    const auto e = testing::run_gaitcoach(
+        "evaluate --cycle " + q(root() / "damaged") + " --trials 2 --course 1.0 --seed 3 " +
+        "--threads 2 --physics " + physics + " --db " + q(dir / "history.db") + " --out " + q(out));
+    ASSERT_EQ(e.status, 0) << e.err;
+    const auto j = json_of(out / "evaluation.json");
+    EXPECT_EQ(j["physics"], physics);
+    // Filmed with the default flags, which are Bullet's: the recorded engine is the one used.
+    const auto f =
+        testing::run_gaitcoach("film --trial " + q(out) + " --index 1 --every 50 --out " +
+                               q(dir / (std::string(physics) + ".png")));
+    ASSERT_EQ(f.status, 0) << f.err;
+    EXPECT_THAT(f.err, Not(HasSubstr("differs from the recorded one"))) << physics;
+    char recorded[64];
+    std::snprintf(recorded, sizeof recorded, "%.1f cm in",
+                  j["trials"][1]["distance_cm"].get<double>());
+    EXPECT_THAT(f.out, HasSubstr(recorded)) << physics;
+  }
+  const auto c = testing::run_gaitcoach("compare --baseline " + q(dir / "bullet") +
+                                        " --candidate " + q(dir / "mujoco"));
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_THAT(c.out, HasSubstr("open-loop (1 evaluation, 2 trials)"));
+  EXPECT_THAT(c.out, HasSubstr("open-loop on mujoco (1 evaluation, 2 trials)"));
+  EXPECT_THAT(c.out, Not(HasSubstr("on bullet")));
+  const auto runs = History::open(dir / "history.db").runs();
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_NE(runs[0].info.config_hash, runs[1].info.config_hash);
 }
 
 TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
