@@ -75,21 +75,44 @@ if(GAITCOACH_FUZZ)
   add_link_options(${_fuzz_flags})
 endif()
 
-# ODR check: everything compiled for link-time optimisation, and every link fails on a One
-# Definition Rule violation GCC finds across translation units (-Wodr, as an error): two rooms
-# defining one name differently in one binary is undefined behaviour no test sees. Its own build
-# directory (`make odr-check`, run by `make test`); unoptimised, as it only has to link.
-option(GAITCOACH_ODR_CHECK "Link everything with -flto -Werror=odr to find ODR violations" OFF)
-if(GAITCOACH_ODR_CHECK)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    message(FATAL_ERROR "GAITCOACH_ODR_CHECK=ON needs GCC (-Wodr is GCC's), not "
-                        "${CMAKE_CXX_COMPILER_ID}")
+# ODR check (`make odr-check`, run by `make test`): a type or function that two translation units
+# define differently is undefined behaviour no test sees; GCC finds it when it merges the units'
+# intermediate language (-Wodr). So with GCC every object also carries that language
+# (-ffat-lto-objects: the machine code is the one a compile without -flto makes, the language is
+# extra), every program is linked from the machine code alone (-fno-lto), and the target
+# `odr_check` merges the language of every library and of the binary's main in an incremental LTO
+# link (-r -flinker-output=rel): the whole-program type merging of an LTO link, with -Wodr and
+# -Wlto-type-mismatch as errors, and no code generated. The check reuses the build's own objects
+# instead of compiling everything a second time. The sanitizer and fuzz builds leave it out.
+option(GAITCOACH_ODR_OBJECTS "Carry GCC's intermediate language in every object, for odr_check"
+       ON)
+if(GAITCOACH_ODR_OBJECTS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  message(STATUS "gaitcoach: the ODR check needs GCC (-Wodr is GCC's); off for "
+                 "${CMAKE_CXX_COMPILER_ID}")
+  set(GAITCOACH_ODR_OBJECTS OFF)
+endif()
+if(GAITCOACH_SANITIZE OR GAITCOACH_FUZZ)
+  set(GAITCOACH_ODR_OBJECTS OFF)
+endif()
+# A static library's index is written from the machine code's symbols (ar given the object format,
+# so that it does not read the intermediate language through the LTO plugin): an index with the
+# language's own symbols, inline functions the machine code has no copy of, would make the linker
+# take a member a second time from a library listed twice.
+if(GAITCOACH_ODR_OBJECTS)
+  execute_process(COMMAND ${CMAKE_LINKER} --print-output-format
+                  OUTPUT_VARIABLE _object_format OUTPUT_STRIP_TRAILING_WHITESPACE
+                  RESULT_VARIABLE _format_status ERROR_QUIET)
+  if(NOT _format_status EQUAL 0 OR _object_format STREQUAL "")
+    message(STATUS "gaitcoach: '${CMAKE_LINKER} --print-output-format' failed: the ODR check is off")
+    set(GAITCOACH_ODR_OBJECTS OFF)
   endif()
-  # Static libraries of LTO objects need GCC's archiver plugin.
-  set(CMAKE_AR ${CMAKE_CXX_COMPILER_AR})
-  set(CMAKE_RANLIB ${CMAKE_CXX_COMPILER_RANLIB})
-  add_compile_options(-flto -fno-fat-lto-objects -Wodr)
-  add_link_options(-flto=2 -Wodr -Werror=odr -Werror=lto-type-mismatch)
+endif()
+if(GAITCOACH_ODR_OBJECTS)
+  add_compile_options(-flto -ffat-lto-objects)
+  add_link_options(-fno-lto)
+  set(CMAKE_CXX_ARCHIVE_CREATE "<CMAKE_AR> --target=${_object_format} qc <TARGET> <LINK_FLAGS> <OBJECTS>")
+  set(CMAKE_CXX_ARCHIVE_APPEND "<CMAKE_AR> --target=${_object_format} q <TARGET> <LINK_FLAGS> <OBJECTS>")
+  set(CMAKE_CXX_ARCHIVE_FINISH "<CMAKE_AR> --target=${_object_format} s <TARGET>")
 endif()
 
 # The commit of the binary, for reports and the results history: found at every build (not only
@@ -111,3 +134,37 @@ add_subdirectory(teacher_bot)
 add_subdirectory(reports)
 add_subdirectory(controller)
 add_subdirectory(tests)
+
+if(GAITCOACH_ODR_OBJECTS)
+  set(_odr_libraries gaitcoach_io gaitcoach_robot gaitcoach_sim gaitcoach_teacher_bot
+                     gaitcoach_reports gaitcoach_controller gaitcoach_cli)
+  set(_odr_archives)
+  foreach(_lib IN LISTS _odr_libraries)
+    get_target_property(_type ${_lib} TYPE)
+    if(_type STREQUAL "STATIC_LIBRARY")
+      list(APPEND _odr_archives $<TARGET_FILE:${_lib}>)
+    endif()
+  endforeach()
+  set(_odr_merged ${PROJECT_BINARY_DIR}/odr_check.o)
+  set(_odr_stamp ${PROJECT_BINARY_DIR}/odr_check.stamp)
+  # Every member of every library (--whole-archive), not only those the binary pulls in.
+  add_custom_command(OUTPUT ${_odr_stamp}
+    COMMAND ${CMAKE_CXX_COMPILER} -flto -r -flinker-output=rel -nostdlib -Wodr -Werror=odr
+            -Wlto-type-mismatch -Werror=lto-type-mismatch -o ${_odr_merged}
+            -Wl,--whole-archive ${_odr_archives} -Wl,--no-whole-archive
+            $<TARGET_OBJECTS:gaitcoach>
+    COMMAND ${CMAKE_COMMAND} -E remove ${_odr_merged}
+    COMMAND ${CMAKE_COMMAND} -E touch ${_odr_stamp}
+    DEPENDS gaitcoach ${_odr_libraries}
+    COMMENT "gaitcoach: the One Definition Rule across every library and the binary"
+    COMMAND_EXPAND_LISTS
+    VERBATIM)
+  add_custom_target(odr_check DEPENDS ${_odr_stamp})
+else()
+  add_custom_target(odr_check
+    COMMAND ${CMAKE_COMMAND} -E echo "odr_check: this build's objects carry no GCC intermediate "
+            "language (GAITCOACH_ODR_OBJECTS is off: a compiler other than GCC, a sanitizer or "
+            "fuzz build, or -DGAITCOACH_ODR_OBJECTS=OFF); configure a GCC build with it on"
+    COMMAND ${CMAKE_COMMAND} -E false
+    VERBATIM)
+endif()

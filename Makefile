@@ -5,7 +5,6 @@ RUN_DIR ?= runs/pipeline
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 20
 SANITIZE_DIR ?= build-sanitize
-ODR_DIR ?= build-odr
 # ctest's timeout for one test under the sanitizers (ctest's own default is 1500 s too; stated so
 # that a slow instrumented end-to-end test is given the time, not taken for a hang).
 SANITIZE_TIMEOUT ?= 1500
@@ -38,15 +37,12 @@ test: build odr-check
 test-long: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L long
 
-# The One Definition Rule check (docs/architecture.md): the binary and the test programs linked
-# with -flto and -Werror=odr, unoptimised, in their own build directory; a type or function that
-# two translation units define differently fails the link. By default only the binary, which
-# links every room's library; ODR_TARGETS="gaitcoach test_controller test_cli ..." adds the test
-# programs (each one more whole-program link, and their own compilation).
-ODR_TARGETS ?= gaitcoach
-odr-check: deps
-	cmake -S . -B $(ODR_DIR) $(call GENERATOR,$(ODR_DIR)) -DCMAKE_BUILD_TYPE=None -DGAITCOACH_ODR_CHECK=ON
-	cmake --build $(ODR_DIR) -j $(JOBS) --target $(ODR_TARGETS)
+# The One Definition Rule check (docs/architecture.md): the build's own objects carry GCC's
+# intermediate language, and the target odr_check merges that of every library and of the binary
+# with -Werror=odr, generating no code; a type or function that two translation units define
+# differently fails it, naming both.
+odr-check: build
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target odr_check
 
 # Everything built with AddressSanitizer (and LeakSanitizer) and UndefinedBehaviorSanitizer in its
 # own build directory, then every test. Any report aborts the process, so the test fails. The
@@ -90,4 +86,4 @@ format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(ODR_DIR) $(FUZZ_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(FUZZ_DIR)

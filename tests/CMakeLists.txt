@@ -20,9 +20,17 @@ foreach(room robot sim teacher_bot reports controller cli)
   file(GLOB_RECURSE _tests_${room} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
   list(REMOVE_ITEM _tests_${room} ${_slow_tests} ${_long_tests})
 endforeach()
+# The tests' helpers (tests/support/), compiled once for every test program.
+add_library(gaitcoach_test_support OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
+target_include_directories(gaitcoach_test_support PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(gaitcoach_test_support PRIVATE GTest::gtest gaitcoach_warnings)
+target_compile_definitions(gaitcoach_test_support PRIVATE
+  GAITCOACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAITCOACH_BINARY="$<TARGET_FILE:gaitcoach>"
+  GAITCOACH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 foreach(room robot sim controller cli teacher_bot reports end_to_end long)
   if(_tests_${room})
-    add_executable(test_${room} ${_tests_${room}} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
+    add_executable(test_${room} ${_tests_${room}} $<TARGET_OBJECTS:gaitcoach_test_support>)
     target_include_directories(test_${room} PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(test_${room} PRIVATE ${_libs_${room}} GTest::gtest GTest::gtest_main
                                                GTest::gmock gaitcoach_warnings)
@@ -57,7 +65,7 @@ endforeach()
 # (`ctest -LE slurm` leaves them out).
 set(_slurm_state ${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster)
 add_executable(test_slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.cpp
-                          ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
+                          $<TARGET_OBJECTS:gaitcoach_test_support>)
 target_include_directories(test_slurm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(test_slurm PRIVATE gaitcoach_cli GTest::gtest GTest::gtest_main GTest::gmock
                                          gaitcoach_warnings)
@@ -109,6 +117,9 @@ set(_fuzz_libs_scenario_fuzz gaitcoach_controller)
 set(_fuzz_libs_baseline_fuzz gaitcoach_controller)
 set(GAITCOACH_FUZZ_TARGETS lola_decoder_fuzz urdf_fuzz uncertainty_fuzz cycle_dir_fuzz
     demo_dir_fuzz policy_dir_fuzz scenario_fuzz baseline_fuzz)
+# The replay drivers' main, compiled once for all of them.
+add_library(gaitcoach_fuzz_replay_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cc)
+target_link_libraries(gaitcoach_fuzz_replay_main PRIVATE gaitcoach_warnings)
 foreach(_t IN LISTS GAITCOACH_FUZZ_TARGETS)
   set(_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${_t}.cc)
   set(_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_t})
@@ -120,7 +131,7 @@ foreach(_t IN LISTS GAITCOACH_FUZZ_TARGETS)
     target_link_libraries(${_t} PRIVATE ${_fuzz_libs_${_t}} gaitcoach_warnings)
     set_target_properties(${_t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   endif()
-  add_executable(${_t}_replay ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cc)
+  add_executable(${_t}_replay ${_src} $<TARGET_OBJECTS:gaitcoach_fuzz_replay_main>)
   target_include_directories(${_t}_replay PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${_t}_replay PRIVATE ${_fuzz_libs_${_t}} gaitcoach_warnings)
   set_target_properties(${_t}_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY
