@@ -241,13 +241,19 @@ TEST(Scenario, TheDefaultNightlyMatrixLoadsBesideThePipelinesOutputs) {
   }
   const Scenario s = load_scenario(file);
   // Both engines open loop, advised, closed-loop as written and limited, sensor-joint every
-  // timestep and every fifth, and the latter on the sine cycle (the transfer).
-  ASSERT_EQ(s.cells.size(), 8u);
+  // timestep and every fifth, and the latter on the sine cycle (the transfer); then the ZMP cycle
+  // open loop and Algorithm 1 again on MuJoCo.
+  ASSERT_EQ(s.cells.size(), 10u);
   EXPECT_EQ(s.cells[6].name, "zmp-sensor-joint-interval-5");
   EXPECT_EQ(s.cells[6].options.correction_interval, 5);
-  EXPECT_EQ(s.cells.back().name, "sine-sensor-joint-interval-5");
-  EXPECT_EQ(s.cells.back().options.correction_interval, 5);
+  EXPECT_EQ(s.cells[7].name, "sine-sensor-joint-interval-5");
+  EXPECT_EQ(s.cells[7].options.correction_interval, 5);
   EXPECT_FALSE(s.cells.front().options.correction_interval.has_value());
+  for (std::size_t i = 0; i < s.cells.size(); ++i) {
+    EXPECT_EQ(s.cells[i].physics, i < 8 ? "bullet" : "mujoco") << s.cells[i].name;
+  }
+  EXPECT_EQ(s.cells[8].cycle, s.cells[0].cycle);
+  EXPECT_EQ(s.cells[9].policy, s.cells[3].policy);
   for (const auto& c : s.cells) {
     EXPECT_EQ(c.trials, 30) << c.name;
     EXPECT_DOUBLE_EQ(c.course_m, 11.3) << c.name;
