@@ -169,7 +169,9 @@ Articulation build_articulation(const RobotModel& model, const JointArray<double
           com_w.linear() * body.principal_inertia_kgm2.asDiagonal() * com_w.linear().transpose();
       const Eigen::Vector3d r = com_w.translation() - origin_w;
       const Eigen::Vector3d perp = r - r.dot(axis_w) * axis_w;
-      total += axis_w.dot(i_w * axis_w) + body.mass_kg * perp.squaredNorm();
+      const double about_axis = axis_w.dot(i_w * axis_w) + body.mass_kg * perp.squaredNorm();
+      if (d == b) art.bodies[b].link_inertia_kgm2 = about_axis;
+      total += about_axis;
     }
     art.bodies[b].effective_inertia_kgm2 = total;
   }

@@ -26,6 +26,7 @@ struct SimBody {
   Eigen::Isometry3d parent_to_joint = Eigen::Isometry3d::Identity();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double effective_inertia_kgm2 = 0.0;  // subtree inertia about the axis at q = 0, with armature
+  double link_inertia_kgm2 = 0.0;       // this body alone about its joint's axis, with armature
   std::vector<CollisionShape> shapes;   // in the body frame
   std::vector<std::pair<std::string, Eigen::Isometry3d>> links;  // merged links, in body frame
 };

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <chrono>
 #include <memory>
 #include <random>
 #include <vector>
@@ -71,6 +72,8 @@ struct EngineNeutralNao {
   Eigen::Isometry3d torso_in_body = Eigen::Isometry3d::Identity();
   double time_s = 0.0;
   long steps = 0;
+  // Wall time spent inside the engine's own step (stepSimulation, mj_step), for the benchmarks.
+  std::chrono::nanoseconds engine_step_time{0};
   bool started = false;
   double total_mass = 0.0;
 

@@ -145,8 +145,9 @@ MujocoRobot::Impl::Impl(const RobotModel& model, const SimConfig& cfg) : EngineN
     const Joint j = info.joint;
     const int b = art.body_of_joint[j];
     if (b < 0) continue;
-    const double inertia = art.bodies[static_cast<std::size_t>(b)].effective_inertia_kgm2;
-    servo[j] = servo_params(j, config.servo, inertia, servo_error.kp_factor[j], armature[j]);
+    const SimBody& moved = art.bodies[static_cast<std::size_t>(b)];
+    servo[j] = servo_params(j, config.servo, moved.effective_inertia_kgm2, moved.link_inertia_kgm2,
+                            servo_error.kp_factor[j], armature[j]);
   }
   const auto torso = art.locate("torso");
   torso_body = torso.first;
@@ -441,7 +442,9 @@ void MujocoRobot::Impl::step_cycle() {
       const Eigen::Vector3d force_n = pushes->force_at(time_s + s * config.physics_dt_s);
       for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * base + k] = force_n[k];
     }
+    const auto t0 = std::chrono::steady_clock::now();
     physics_step();
+    engine_step_time += std::chrono::steady_clock::now() - t0;
     if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0) {
       throw std::runtime_error("mujoco: more than " + std::to_string(kMaxContacts) +
                                " contacts or " + std::to_string(kMaxConstraintRows) +
@@ -558,6 +561,10 @@ Eigen::Vector3d MujocoRobot::com_world_m() const {
 
 long MujocoRobot::physics_steps() const {
   return impl_->steps;
+}
+
+double MujocoRobot::engine_step_seconds() const {
+  return std::chrono::duration<double>(impl_->engine_step_time).count();
 }
 
 std::uint64_t MujocoRobot::state_hash() const {

@@ -35,6 +35,7 @@ class MujocoRobot : public SimulatedRobot {
   std::array<Eigen::Isometry3d, 2> sole_poses_world() const override;
   Eigen::Vector3d com_world_m() const override;
   long physics_steps() const override;
+  double engine_step_seconds() const override;
   double servo_torque_nm(Joint joint) const override;
   std::uint64_t state_hash() const override;
 

@@ -24,8 +24,8 @@ JointArray<double> servo_armature(const ServoConfig& sc) {
   return armature;
 }
 
-ServoParams servo_params(Joint j, const ServoConfig& sc, double inertia, double kp_factor,
-                         double armature_kgm2) {
+ServoParams servo_params(Joint j, const ServoConfig& sc, double inertia, double link_inertia,
+                         double kp_factor, double armature_kgm2) {
   const JointInfo& info = joint_table()[static_cast<std::size_t>(j)];
   ServoParams p;
   if (is_leg_joint(j)) {
@@ -42,6 +42,7 @@ ServoParams servo_params(Joint j, const ServoConfig& sc, double inertia, double 
   p.motor_inertia_kgm2 = std::max(armature_kgm2, 1e-5);
   p.kd = 2.0 * sc.damping_ratio * std::sqrt(p.kp * inertia);
   p.friction_nm_per_radps = 0.01;
+  if (sc.damping == ServoDamping::kImplicit) p.damping_inertia_kgm2 = link_inertia;
   return p;
 }
 
@@ -54,7 +55,11 @@ double servo_torque(const ServoParams& p, double target_rad, double stiffness_in
   // joint itself (offset by the calibration error), on the far side of the gear play.
   const double measured = q + encoder_offset_rad;
   const double stiffness = std::clamp(stiffness_in, 0.0, 1.0);
-  const double pd = p.kp * (target_rad - measured) - p.kd * qd;
+  // Backward Euler on the joint's own link: the damping at the speed the link would end the
+  // step with under the damping alone.
+  const double kd =
+      p.damping_inertia_kgm2 > 0 ? p.kd / (1.0 + dt * p.kd / p.damping_inertia_kgm2) : p.kd;
+  const double pd = p.kp * (target_rad - measured) - kd * qd;
   // The motor's torque-speed line: less torque the faster it already turns that way.
   const double speed = b > 0 && d.side == 0 ? d.motor_radps : qd;
   double cap = stiffness * p.stall_torque_nm;

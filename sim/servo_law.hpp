@@ -24,6 +24,9 @@ struct ServoParams {
   double no_load_speed_radps = 0.0;
   double friction_nm_per_radps = 0.0;  // gear train viscous loss, present at any stiffness
   double motor_inertia_kgm2 = 0.0;     // the rotor's inertia through the gears (the armature)
+  // ServoDamping::kImplicit: the joint's own link about its axis, on which the damping is taken
+  // at the step's end speed; 0 for kExplicit.
+  double damping_inertia_kgm2 = 0.0;
 };
 
 // HipYawPitch, HipRoll and AnkleRoll: the joints geared 201.3 : 1.
@@ -33,9 +36,10 @@ bool is_roll_group(Joint j);
 JointArray<double> servo_armature(const ServoConfig& config);
 
 // One joint's servo parameters: `effective_inertia_kgm2` is the subtree's inertia about the
-// axis (armature included), from which kd follows; `kp_factor` is the trial's servo error.
+// axis (armature included), from which kd follows; `link_inertia_kgm2` the joint's own link
+// alone (armature included), for ServoDamping::kImplicit; `kp_factor` is the trial's servo error.
 ServoParams servo_params(Joint j, const ServoConfig& config, double effective_inertia_kgm2,
-                         double kp_factor, double armature_kgm2);
+                         double link_inertia_kgm2, double kp_factor, double armature_kgm2);
 
 // The joint torque for one physics step of `dt_s`. `driven` is false for RHipYawPitch, which
 // its partner's motor drives through the coupling: it feels only the gear loss. `drive` is the

@@ -30,6 +30,18 @@ SoleContact parse_sole_contact(const std::string& name, const std::string& where
                    "' (expected pads, multipoint, box-floor, corners or legacy)");
 }
 
+const char* servo_damping_name(ServoDamping damping) {
+  return damping == ServoDamping::kImplicit ? "implicit" : "explicit";
+}
+
+ServoDamping parse_servo_damping(const std::string& name, const std::string& where) {
+  for (ServoDamping d : {ServoDamping::kExplicit, ServoDamping::kImplicit}) {
+    if (name == servo_damping_name(d)) return d;
+  }
+  throw InputError(where + ": unknown servo damping '" + name +
+                   "' (expected explicit or implicit)");
+}
+
 const char* physics_name(Physics physics) {
   return physics == Physics::kMujoco ? "mujoco" : "bullet";
 }

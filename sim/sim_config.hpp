@@ -62,6 +62,18 @@ const char* sole_contact_name(SoleContact contact);
 // Throws InputError naming `where` for an unknown name.
 SoleContact parse_sole_contact(const std::string& name, const std::string& where);
 
+// How the servo's damping term meets the physics step (docs/simulation.md, "Stability at 1, 2
+// and 5 ms physics steps").
+enum class ServoDamping {
+  // -kd·q̇ at the step's starting speed, as a digital PD loop at the physics rate computes it.
+  // A light link between two servos on parallel axes (the thigh) rings past a 1 ms step.
+  kExplicit,
+  // -kd·q̇ at the step's end speed of the joint's own link (backward Euler on that link alone):
+  // kd / (1 + dt·kd / I_link). The same law as dt -> 0, and never more than I_link / dt, so
+  // the thigh stays stable at 2 ms; at 1 ms it damps the fast joints less than kExplicit.
+  kImplicit,
+};
+
 // Position servos as on the Nao: a PD loop at the physics rate with the torque capped by the
 // motor's torque-speed line, scaled by stiffness 0..1 as on NAOqi and LoLA.
 struct ServoConfig {
@@ -77,7 +89,13 @@ struct ServoConfig {
   // Torque cap = torque_scale x stall torque at the joint (NAO6 datasheet through the gears).
   double torque_scale = 0.5;
   int latency_cycles = 1;  // a command takes effect one control cycle after it is written
+  ServoDamping damping = ServoDamping::kExplicit;
 };
+
+// The names of ServoDamping on the command line and in JSON.
+const char* servo_damping_name(ServoDamping damping);
+// Throws InputError naming `where` for an unknown name.
+ServoDamping parse_servo_damping(const std::string& name, const std::string& where);
 
 // Sensor noise (white noise per sample, a bias drawn once per trial), seeded: source 2 of the
 // uncertainty model, switched and scaled by UncertaintyConfig::sensor_noise.

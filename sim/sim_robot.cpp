@@ -292,8 +292,9 @@ void SimRobot::Impl::build(const RobotModel& model) {
     world->addMultiBodyConstraint(limit.get());
     constraints.push_back(std::move(limit));
 
-    const double inertia = art.bodies[static_cast<std::size_t>(b)].effective_inertia_kgm2;
-    servo[j] = servo_params(j, sc, inertia, servo_error.kp_factor[j], armature[j]);
+    const SimBody& moved = art.bodies[static_cast<std::size_t>(b)];
+    servo[j] = servo_params(j, sc, moved.effective_inertia_kgm2, moved.link_inertia_kgm2,
+                            servo_error.kp_factor[j], armature[j]);
   }
   if (art.mimic_follower_body > 0 && art.mimic_leader_body > 0) {
     auto gear = std::make_unique<CoupledHipConstraint>(
@@ -411,7 +412,9 @@ void SimRobot::Impl::step_cycle() {
       const Eigen::Vector3d force_n = pushes->force_at(time_s + s * config.physics_dt_s);
       if (force_n.squaredNorm() > 0) body->addBaseForce(bt(force_n));
     }
+    const auto t0 = std::chrono::steady_clock::now();
     world->stepSimulation(config.physics_dt_s, 0, config.physics_dt_s);
+    engine_step_time += std::chrono::steady_clock::now() - t0;
     accumulate_fsr();
     ++steps;
   }
@@ -539,6 +542,10 @@ Eigen::Vector3d SimRobot::com_world_m() const {
 
 long SimRobot::physics_steps() const {
   return impl_->steps;
+}
+
+double SimRobot::engine_step_seconds() const {
+  return std::chrono::duration<double>(impl_->engine_step_time).count();
 }
 
 double SimRobot::servo_torque_nm(Joint joint) const {

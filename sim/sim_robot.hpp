@@ -44,6 +44,7 @@ class SimRobot : public SimulatedRobot {
   // The whole robot's centre of mass in the world.
   Eigen::Vector3d com_world_m() const override;
   long physics_steps() const override;
+  double engine_step_seconds() const override;
   double servo_torque_nm(Joint joint) const override;
   // A hash of the full simulation state, for determinism checks.
   std::uint64_t state_hash() const override;

@@ -54,6 +54,9 @@ class SimulatedRobot : public ObservedRobot {
   // The whole robot's centre of mass in the world.
   virtual Eigen::Vector3d com_world_m() const = 0;
   virtual long physics_steps() const = 0;
+  // Wall seconds spent inside the physics engine's own step (Bullet's stepSimulation, MuJoCo's
+  // mj_step) since construction: the engine's share of a trial, which the benchmarks report.
+  virtual double engine_step_seconds() const = 0;
   // The torque the servo law (sim/servo_law.hpp) gave `joint` at the last physics step.
   virtual double servo_torque_nm(Joint joint) const = 0;
   // A hash of the full simulation state, for determinism checks.

@@ -146,7 +146,9 @@ int run_evaluate(const Args& args) {
                   {"policy_options", policy->describe()},
                   {"control_dt_s", config.control_dt_s},
                   {"physics_dt_s", config.physics_dt_s},
-                  {"physics", physics_name(config.physics)}};
+                  {"physics", physics_name(config.physics)},
+                  {"servo_damping", servo_damping_name(config.servo.damping)},
+                  {"solver_iterations", config.solver_iterations}};
   output.extra["evaluation_seeds"] = {evaluation_seeds.first, evaluation_seeds.second};
   if (tuned) {
     output.extra["tuning_seeds"] = {tuned->tuning_seeds.first, tuned->tuning_seeds.second};
@@ -173,6 +175,13 @@ int run_evaluate(const Args& args) {
   add_to_config(cfg, tuning);
   // Only when not Bullet, so that the hash of every Bullet run stays what it was before MuJoCo.
   if (config.physics != Physics::kBullet) cfg["physics"] = physics_name(config.physics);
+  // Likewise only when not the defaults.
+  if (config.servo.damping != ServoDamping::kExplicit) {
+    cfg["servo_damping"] = servo_damping_name(config.servo.damping);
+  }
+  if (config.solver_iterations != SimConfig{}.solver_iterations) {
+    cfg["solver_iterations"] = config.solver_iterations;
+  }
   // Only when given, so that the hash of an unperturbed run stays what it was before --perturb.
   if (spec.perturbation) cfg["perturb"] = to_json(*spec.perturbation);
   output.info.run_time = iso_now();

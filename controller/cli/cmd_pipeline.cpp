@@ -100,6 +100,8 @@ int run_pipeline_command(const Args& args) {
   o.physics_dt_s = config.physics_dt_s;
   o.control_dt_s = config.control_dt_s;
   o.physics = physics_name(config.physics);
+  o.servo_damping = servo_damping_name(config.servo.damping);
+  o.solver_iterations = config.solver_iterations;
   const auto summary = run_pipeline(o, sim_factory(model, config), [](const std::string& line) {
     std::cerr << "pipeline: " << line << "\n";
   });

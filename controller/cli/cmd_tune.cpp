@@ -115,6 +115,8 @@ int run_tune_command(const Args& args) {
   extra["uncertainty"] = args.declared("uncertainty") ? args.str("uncertainty") : "default";
   extra["physics"] = physics_name(config.physics);
   extra["physics_dt_s"] = config.physics_dt_s;
+  extra["servo_damping"] = servo_damping_name(config.servo.damping);
+  extra["solver_iterations"] = config.solver_iterations;
   extra["control_dt_s"] = config.control_dt_s;
   extra["gaitcoach"] = version();
   extra["commit"] = git_commit();

@@ -78,7 +78,9 @@ int run_walk(const Args& args) {
   }
 
   nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s},
-                          {"physics", physics_name(config.physics)}};
+                          {"physics", physics_name(config.physics)},
+                          {"servo_damping", servo_damping_name(config.servo.damping)},
+                          {"solver_iterations", config.solver_iterations}};
   const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra, *journal);
   remove_shard_journals(out_dir);
   int completed = 0;

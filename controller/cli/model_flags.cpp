@@ -49,6 +49,15 @@ std::vector<FlagSpec> sim_flags() {
        "(Bullet's default box on plane), legacy (the contact before the soles were mended: two "
        "diagonal corners held by spurious rolling friction) (docs/simulation.md)",
        "pads"},
+      {"solver-iterations", "N",
+       "Bullet's constraint solver iterations per physics step (MuJoCo keeps its own solver "
+       "settings)",
+       "10"},
+      {"servo-damping", "MODE",
+       "explicit (the servo's damping at the step's starting speed, as a PD loop at the "
+       "physics rate) or implicit (at the link's end speed: the robot stands still at 2 ms "
+       "steps too) (docs/simulation.md)",
+       "explicit"},
       {"physics", "ENGINE",
        "the physics engine: bullet, or mujoco (MuJoCo 2.2; docs/simulation.md says where the "
        "two differ)",
@@ -70,6 +79,8 @@ SimConfig sim_config(const Args& args) {
   c.noise.enabled = !args.has("no-noise");
   c.sole.contact = parse_sole_contact(args.str("sole"), "--sole");
   c.physics = parse_physics(args.str("physics"), "--physics");
+  c.servo.damping = parse_servo_damping(args.str("servo-damping"), "--servo-damping");
+  c.solver_iterations = static_cast<int>(args.integer("solver-iterations", 1, 1000));
   return c;
 }
 

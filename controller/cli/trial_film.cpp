@@ -169,6 +169,18 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
       config.physics =
           parse_physics(extra["physics"].get<std::string>(), json_path.string() + ": \"physics\"");
     }
+    if (extra.contains("solver_iterations") && extra["solver_iterations"].is_number_integer()) {
+      config.solver_iterations = extra["solver_iterations"];
+    }
+    // The servo law's damping; a trial recorded before it could be chosen had the explicit one.
+    config.servo.damping = ServoDamping::kExplicit;
+    if (extra.contains("servo_damping")) {
+      if (!extra["servo_damping"].is_string()) {
+        throw InputError(json_path.string() + ": \"servo_damping\" must be explicit or implicit");
+      }
+      config.servo.damping = parse_servo_damping(extra["servo_damping"].get<std::string>(),
+                                                 json_path.string() + ": \"servo_damping\"");
+    }
   }
   if (!evaluation.uncertainty.empty())
     config.uncertainty = load_uncertainty(evaluation.uncertainty);

@@ -148,8 +148,9 @@ struct Stage {
       seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
     const auto outcomes = run_walk_trials(factory, spec, seeds, options.threads);
     const auto walk_dir = layout.walks(engine);
-    const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes,
-                                              {{"physics", options.physics}});
+    const auto summary = write_walk_recording(
+        walk_dir, spec, options.seed, outcomes,
+        {{"physics", options.physics}, {"servo_damping", options.servo_damping}});
     log("walks/" + engine + ": " + std::to_string(summary["completed"].get<int>()) + "/" +
         std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) +
         " m");
@@ -248,6 +249,8 @@ struct Stage {
     if (options.control_dt_s) output.extra["control_dt_s"] = *options.control_dt_s;
     if (options.physics_dt_s) output.extra["physics_dt_s"] = *options.physics_dt_s;
     output.extra["physics"] = options.physics;
+    output.extra["servo_damping"] = options.servo_damping;
+    output.extra["solver_iterations"] = options.solver_iterations;
     output.info.run_time = options.run_time;
     output.info.config_hash = "pipeline";
     output.info.scenario = "pipeline";
@@ -486,6 +489,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   summary["quick"] = options.quick;
   summary["uncertainty"] = options.uncertainty;
   summary["physics"] = options.physics;
+  summary["servo_damping"] = options.servo_damping;
+  summary["solver_iterations"] = options.solver_iterations;
   summary["walk_seeds"] = {seeds.walks.first, seeds.walks.second};
   summary["tuning_seeds"] = {seeds.tuning.first, seeds.tuning.second};
   summary["evaluation_seeds"] = {seeds.evaluation.first, seeds.evaluation.second};

@@ -75,6 +75,8 @@ struct PipelineOptions {
   // The physics engine's name ("bullet", "mujoco"), recorded in summary.json and in every
   // evaluation.json, so that a report or `film` re-simulates a trial on the engine that ran it.
   std::string physics = "bullet";
+  std::string servo_damping = "explicit";  // the servo law's damping (sim::ServoDamping), likewise
+  int solver_iterations = 10;              // Bullet's solver iterations, likewise
   // Empty: every evaluation's trials run in this process.
   std::optional<EvaluationShards> shards;
   void apply_quick();

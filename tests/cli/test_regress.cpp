@@ -312,6 +312,36 @@ TEST_F(Regress, AnEvaluationNamesItsEngineAndIsFilmedAndComparedOnIt) {
   EXPECT_NE(runs[0].info.config_hash, runs[1].info.config_hash);
 }
 
+// The servo damping and the solver's iterations are recorded like the steps: a film re-simulates
+// the trial with them, and the history keeps such a run apart from the defaults' run.
+TEST_F(Regress, AnEvaluationOfOtherSimulatorSettingsIsFilmedWithThem) {
+  const fs::path dir = root() / "settings";
+  fs::create_directories(dir);
+  const std::string common = "evaluate --cycle " + q(root() / "damaged") +
+                             " --trials 2 --course 1.0 --seed 3 --threads 2 --db " +
+                             q(dir / "history.db");
+  ASSERT_EQ(testing::run_gaitcoach(common + " --out " + q(dir / "default")).status, 0);
+  const fs::path out = dir / "implicit";
+  const auto e = testing::run_gaitcoach(
+      common + " --physics-dt 0.002 --servo-damping implicit --solver-iterations 5 --out " +
+      q(out));
+  ASSERT_EQ(e.status, 0) << e.err;
+  const auto j = json_of(out / "evaluation.json");
+  EXPECT_EQ(j["servo_damping"], "implicit");
+  EXPECT_EQ(j["solver_iterations"], 5);
+  const auto f = testing::run_gaitcoach("film --trial " + q(out) + " --index 1 --every 50 --out " +
+                                        q(dir / "implicit.png"));
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_THAT(f.err, Not(HasSubstr("differs from the recorded one")));
+  char recorded[64];
+  std::snprintf(recorded, sizeof recorded, "%.1f cm in",
+                j["trials"][1]["distance_cm"].get<double>());
+  EXPECT_THAT(f.out, HasSubstr(recorded));
+  const auto runs = History::open(dir / "history.db").runs();
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_NE(runs[0].info.config_hash, runs[1].info.config_hash);
+}
+
 TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
   const fs::path dir = root() / "broken";
   fs::create_directories(dir);

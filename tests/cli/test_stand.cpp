@@ -151,6 +151,23 @@ TEST(CliStand, BadPhysicsIsAOneLineError) {
                         {"--physics", "ode", "mujoco"});
 }
 
+TEST(CliStand, BadServoDampingOrSolverIterationsIsAOneLineError) {
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --servo-damping soft"),
+                        {"--servo-damping", "soft", "implicit"});
+  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --solver-iterations 0"),
+                        {"--solver-iterations"});
+}
+
+// The servo law's damping is named in the output, so a reading can be traced to the law.
+TEST(CliStand, NamesItsServoDamping) {
+  const auto r = testing::run_gaitcoach(
+      "stand --seconds 1 --json --physics-dt 0.002 --servo-damping implicit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["servo_damping"], "implicit");
+  EXPECT_EQ(j["fallen"], false);
+}
+
 TEST(CliStand, OfficialUrdfWithPrimitivesStands) {
   const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
   if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;

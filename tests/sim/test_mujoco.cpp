@@ -123,7 +123,7 @@ TEST(ServoLaw, SameErrorAndSpeedGiveTheSameTorqueInBothEngines) {
 
 // The torque-speed line and the stiffness scale: the law is one function of error and speed.
 TEST(ServoLaw, TorqueFallsWithSpeedAlongTheMotorsLine) {
-  const ServoParams p = servo_params(LKneePitch, ServoConfig{}, 0.05, 1.0, 1.5e-3);
+  const ServoParams p = servo_params(LKneePitch, ServoConfig{}, 0.05, 0.01, 1.0, 1.5e-3);
   DriveState drive;
   const double stall = servo_torque(p, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, drive, 0.001, true);
   EXPECT_NEAR(stall, p.stall_torque_nm, 1e-12);
@@ -132,6 +132,30 @@ TEST(ServoLaw, TorqueFallsWithSpeedAlongTheMotorsLine) {
   EXPECT_NEAR(moving, 0.5 * p.stall_torque_nm - p.friction_nm_per_radps * half_speed, 1e-12);
   const double soft = servo_torque(p, 1.0, 0.5, 0.0, 0.0, 0.0, 0.0, drive, 0.001, true);
   EXPECT_NEAR(soft, 0.5 * p.stall_torque_nm, 1e-12);
+}
+
+// The implicit damping is the explicit law for a short step and never more than the joint's
+// own link over the step, however long (a light link between two servos stays stable).
+TEST(ServoLaw, ImplicitDampingIsExplicitForShortStepsAndBoundedForLongOnes) {
+  ServoConfig implicit;
+  implicit.damping = ServoDamping::kImplicit;
+  const double link = 0.003;
+  const ServoParams e = servo_params(LHipPitch, ServoConfig{}, 0.05, link, 1.0, 1.5e-3);
+  const ServoParams i = servo_params(LHipPitch, implicit, 0.05, link, 1.0, 1.5e-3);
+  EXPECT_EQ(e.damping_inertia_kgm2, 0.0);
+  EXPECT_EQ(i.damping_inertia_kgm2, link);
+  const double speed = 0.2;  // slow enough to stay under the torque cap
+  const auto damping_nm = [&](const ServoParams& p, double dt) {
+    DriveState drive;
+    return servo_torque(p, 0.0, 1.0, 0.0, speed, 0.0, 0.0, drive, dt, true) +
+           p.friction_nm_per_radps * speed;
+  };
+  EXPECT_NEAR(damping_nm(i, 1e-9), damping_nm(e, 1e-9), 1e-5 * std::abs(damping_nm(e, 1e-9)));
+  EXPECT_NEAR(damping_nm(e, 0.005), -e.kd * speed, 1e-12);
+  for (double dt : {0.001, 0.002, 0.005, 0.01}) {
+    EXPECT_LT(std::abs(damping_nm(i, dt)), std::abs(damping_nm(e, dt))) << dt;
+    EXPECT_LT(std::abs(damping_nm(i, dt)), link / dt * speed) << dt;
+  }
 }
 
 // The default world (noise, patches, mass, pushes) on MuJoCo: a trial's result does not depend

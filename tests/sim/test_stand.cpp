@@ -297,19 +297,31 @@ INSTANTIATE_TEST_SUITE_P(DcmAndLola, ControlPeriod, ::testing::Values(0.010, 0.0
                                                      : std::string("Lola12ms");
                          });
 
-// Known issue (docs/simulation.md, "Stability"): at 2 ms the explicit damping of HipPitch and
-// KneePitch on the light thigh passes its stability limit; the robot does not fall in 10 s but
-// rocks onto its heels and creeps backwards 0.3 m. Enable when the servo damping is bounded.
-TEST(Stand, DISABLED_StandsStillWithTwoMillisecondPhysicsSteps) {
-  SimConfig config = quiet_config();
-  config.physics_dt_s = 0.002;
-  SimRobot robot(builtin_nao_model(), config);
-  const auto samples = hold(robot, standing_command(), 5.0);
-  EXPECT_FALSE(any_fall(samples));
-  const Eigen::Vector3d drift =
-      samples.back().truth.torso_position_m - samples.front().truth.torso_position_m;
-  EXPECT_LT(drift.head<2>().norm(), 0.005) << "drifted " << drift.transpose();
-  EXPECT_LT(std::abs(samples.back().truth.torso_pitch_rad), 0.05);
+// docs/simulation.md, "Stability at 1, 2 and 5 ms physics steps": at 2 ms the explicit damping
+// of HipPitch and KneePitch on the light thigh passes its stability limit, and the robot rocks
+// and creeps; the implicit damping holds it still, as 1 ms steps do.
+TEST(Stand, ImplicitDampingStandsStillAtTwoMillisecondStepsWhereExplicitCreeps) {
+  const auto drift_and_pitch = [](ServoDamping damping) {
+    SimConfig config = quiet_config();
+    config.physics_dt_s = 0.002;
+    config.servo.damping = damping;
+    SimRobot robot(builtin_nao_model(), config);
+    const auto samples = hold(robot, standing_command(), 5.0);
+    EXPECT_FALSE(any_fall(samples)) << servo_damping_name(damping);
+    EXPECT_NEAR(fsr_total_kg(samples.back().frame), robot.total_mass_kg(),
+                0.1 * robot.total_mass_kg())
+        << servo_damping_name(damping);
+    const Eigen::Vector3d drift =
+        samples.back().truth.torso_position_m - samples.front().truth.torso_position_m;
+    return std::make_pair(drift.head<2>().norm(), std::abs(samples.back().truth.torso_pitch_rad));
+  };
+  const auto [implicit_drift_m, implicit_pitch_rad] = drift_and_pitch(ServoDamping::kImplicit);
+  EXPECT_LT(implicit_drift_m, 0.005);
+  EXPECT_LT(implicit_pitch_rad, 0.05);
+  const auto [explicit_drift_m, explicit_pitch_rad] = drift_and_pitch(ServoDamping::kExplicit);
+  EXPECT_GT(explicit_drift_m, 0.02) << "if the explicit damping stands still at 2 ms now, "
+                                       "docs/simulation.md's stability section is out of date";
+  (void)explicit_pitch_rad;
 }
 
 TEST(Stand, ZeroStiffnessLetsTheRobotCollapse) {
