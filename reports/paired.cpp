@@ -162,7 +162,8 @@ BootstrapInterval bootstrap_median_difference(const PairedComparison& c, int res
 }
 
 std::optional<std::string> pairing_mismatch(const std::vector<nlohmann::json>& documents,
-                                            const std::vector<std::string>& names) {
+                                            const std::vector<std::string>& names,
+                                            bool across_steps) {
   if (documents.size() != names.size()) {
     throw InputError("pairing check: " + std::to_string(documents.size()) + " evaluations but " +
                      std::to_string(names.size()) + " names");
@@ -184,6 +185,7 @@ std::optional<std::string> pairing_mismatch(const std::vector<nlohmann::json>& d
              (ub.empty() ? "?" : ub) + "): the same seed is not the same world";
     }
     for (const char* key : {"physics_dt_s", "control_dt_s"}) {
+      if (across_steps) break;
       const auto a = number_field(first, key);
       const auto b = number_field(other, key);
       if (a && b && *a != *b) {

@@ -83,11 +83,14 @@ BootstrapInterval bootstrap_median_difference(const PairedComparison& c, int res
                                               double level = 0.95, std::uint64_t seed = 1);
 
 // Why evaluations cannot be paired by seed, or nullopt when they can: they must share the
-// course length, the uncertainty and, where their evaluation.json records them, the physics and
-// control steps. `documents` are the evaluation.json contents, `names` name each in the message
-// (its directory).
+// course length, the uncertainty and, where their evaluation.json records them and
+// `across_steps` is false, the physics and control steps. `documents` are the evaluation.json
+// contents, `names` name each in the message (its directory). `across_steps` pairs the same
+// worlds simulated with other steps (a seed draws the same world at any step): a comparison of
+// simulator settings, not of policies.
 std::optional<std::string> pairing_mismatch(const std::vector<nlohmann::json>& documents,
-                                            const std::vector<std::string>& names);
+                                            const std::vector<std::string>& names,
+                                            bool across_steps = false);
 
 // "0.024", "< 0.001": a p-value as the report and the command print it.
 std::string format_p(double p);

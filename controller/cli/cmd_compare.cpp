@@ -97,7 +97,7 @@ int run_compare(const Args& args) {
   documents.insert(documents.end(), candidate.documents.begin(), candidate.documents.end());
   std::vector<std::string> names = baseline.names;
   names.insert(names.end(), candidate.names.begin(), candidate.names.end());
-  if (const auto why = pairing_mismatch(documents, names)) {
+  if (const auto why = pairing_mismatch(documents, names, args.has("across-steps"))) {
     throw InputError("gaitcoach compare: cannot pair trials by seed: " + *why);
   }
   // On the course both sides share (pairing_mismatch checked it).
@@ -185,13 +185,18 @@ Command compare_command() {
       "paired trials, how many pairs the candidate walked further or shorter (closer than\n"
       "--tie-cm counts as tied), the exact sign test over the untied pairs, and the exact\n"
       "McNemar test on finishing the course. Each flag may repeat to pool evaluations of other\n"
-      "seeds. The evaluations must share course, uncertainty and simulation steps.";
+      "seeds. The evaluations must share course, uncertainty and simulation steps (with\n"
+      "--across-steps, only course and uncertainty).";
   c.flags = {
       {"baseline", "EVAL_DIR", "an evaluation of the policy compared against", "", true},
       {"candidate", "EVAL_DIR", "an evaluation of the policy being judged", "", true},
       {"tie-cm", "CM", "pairs closer than this are tied (one step of the walk)",
        fixed1(kDefaultTieCm)},
       {"json", "FILE", "also write the comparison as JSON", ""},
+      {"across-steps", "",
+       "pair evaluations made with other physics or control steps (a seed draws the same world "
+       "at any step): to compare simulator settings, e.g. --physics-dt 0.002 against 0.001",
+       ""},
       {"bootstrap", "N",
        "also a 95 % bootstrap interval of the difference of the medians, the pairs resampled N "
        "times (seeded: the same interval every run)",

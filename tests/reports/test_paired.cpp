@@ -204,6 +204,12 @@ TEST(PairingMismatch, NamesWhatDiffersBetweenWhichEvaluations) {
   nlohmann::json coarse = a;
   coarse["physics_dt_s"] = 0.001;
   EXPECT_THAT(pairing_mismatch({fine, coarse}, {"a", "b"}).value_or(""), HasSubstr("physics_dt_s"));
+  // Across steps: the same worlds at other steps pair; course and uncertainty still must match.
+  EXPECT_FALSE(pairing_mismatch({fine, coarse}, {"a", "b"}, true));
+  nlohmann::json coarse_perfect = coarse;
+  coarse_perfect["uncertainty"] = "none";
+  EXPECT_THAT(pairing_mismatch({fine, coarse_perfect}, {"a", "b"}, true).value_or(""),
+              HasSubstr("uncertainty"));
   EXPECT_THROW(pairing_mismatch({a}, {"a", "b"}), InputError);
 }
 
