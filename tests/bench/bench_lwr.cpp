@@ -29,7 +29,8 @@ std::vector<Demonstration> demonstrations(int points) {
   return d;
 }
 
-// One iteration = one query. Arg: demonstration points (the RoboCup paper kept 19 428).
+// One iteration = one query. Arg: demonstration points (the RoboCup paper kept 19 428), at 1x,
+// 10x and 100x of 2 000 for the growth table of docs/performance.md, and a pipeline run's 53 014.
 void BM_LwrQuery(benchmark::State& state) {
   const LwrPolicy policy(kT, demonstrations(static_cast<int>(state.range(0))));
   std::mt19937_64 rng(11);
@@ -42,7 +43,12 @@ void BM_LwrQuery(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(state.range(0));
 }
-BENCHMARK(BM_LwrQuery)->Arg(2000)->Arg(20000)->Arg(53014)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LwrQuery)
+    ->Arg(2000)
+    ->Arg(20000)
+    ->Arg(53014)
+    ->Arg(200000)
+    ->Unit(benchmark::kMicrosecond);
 
 // The same query answered by a local line (closed-loop-linear): a 3x3 weighted least-squares
 // fit over the same weights.
@@ -60,7 +66,7 @@ void BM_LwrLinearQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_LwrLinearQuery)->Arg(20000)->Unit(benchmark::kMicrosecond);
 
-// Fitting the policy (covariance, whitening, buckets) on the same points.
+// Fitting the policy (covariance, whitening, buckets) on the same points, at 1x, 10x and 100x.
 void BM_LwrFit(benchmark::State& state) {
   const auto d = demonstrations(static_cast<int>(state.range(0)));
   for (auto _ : state) {
@@ -68,7 +74,7 @@ void BM_LwrFit(benchmark::State& state) {
     benchmark::DoNotOptimize(policy);
   }
 }
-BENCHMARK(BM_LwrFit)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LwrFit)->Arg(2000)->Arg(20000)->Arg(200000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace gaitcoach

@@ -9,6 +9,7 @@
 
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/bench/engine_counters.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
@@ -53,8 +54,11 @@ void run_standing(benchmark::State& state, const RobotModel& model) {
   config.physics_dt_s = static_cast<double>(state.range(0)) * 1e-6;
   config.sole.contact = sole_contact(state.range(1));
   config.physics = physics_of(state.range(2));
+  // A step past 1 ms with the servo damping that holds it still (docs/simulation.md).
+  if (config.physics_dt_s > 0.0011) config.servo.damping = ServoDamping::kImplicit;
   state.SetLabel(std::string(physics_name(config.physics)) + " " +
-                 sole_contact_name(config.sole.contact));
+                 sole_contact_name(config.sole.contact) + " " +
+                 servo_damping_name(config.servo.damping));
   const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(model, config);
   SimulatedRobot& robot = *robot_ptr;
   const JointCommand command = standing_command();
@@ -65,10 +69,12 @@ void run_standing(benchmark::State& state, const RobotModel& model) {
   }
   const long steps_before = robot.physics_steps();
   const double time_before_s = robot.ground_truth().time_s;
+  const bench::EngineCounters engine(robot);
   for (auto _ : state) {
     benchmark::DoNotOptimize(robot.read());
     robot.write(command);
   }
+  engine.report(state);
   const GroundTruth truth = robot.ground_truth();
   if (truth.fallen) {
     state.SkipWithError("the robot fell: the numbers would not be standing speed");
@@ -83,8 +89,8 @@ void run_standing(benchmark::State& state, const RobotModel& model) {
 void BM_StandControlCycle(benchmark::State& state) {
   run_standing(state, builtin_nao_model());
 }
-// Physics step in microseconds: 1 ms (the default) and 2 ms; each sole contact at 1 ms on
-// Bullet; MuJoCo with the pads at both steps.
+// Physics step in microseconds: 1 ms (the default) and 2 ms (with the implicit servo damping);
+// each sole contact at 1 ms on Bullet; MuJoCo with the pads at both steps.
 BENCHMARK(BM_StandControlCycle)
     ->ArgNames({"physics_dt_us", "sole", "physics"})
     ->Args({1000, 0, 0})

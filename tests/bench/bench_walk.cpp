@@ -10,20 +10,27 @@
 #include "controller/walk/walk_engine.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/bench/engine_counters.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
 
-// The benchmark's arguments: sole 0 pads (the default sole contact), 4 legacy (the contact
-// before the soles were mended), as in bench_sim; physics 0 Bullet, 1 MuJoCo.
+// The benchmark's arguments: the physics step in microseconds (past 1 ms with the implicit servo
+// damping); sole 0 pads (the default sole
+// contact), 4 legacy (the contact before the soles were mended), as in bench_sim; physics 0
+// Bullet, 1 MuJoCo.
 void run_walking(benchmark::State& state, const std::string& engine_name) {
   SimConfig config;
   config.seed = 1;
-  config.sole.contact = state.range(0) == 0 ? SoleContact::kPads : SoleContact::kLegacy;
-  config.physics = state.range(1) == 1 ? Physics::kMujoco : Physics::kBullet;
+  config.physics_dt_s = static_cast<double>(state.range(0)) * 1e-6;
+  config.sole.contact = state.range(1) == 0 ? SoleContact::kPads : SoleContact::kLegacy;
+  config.physics = state.range(2) == 1 ? Physics::kMujoco : Physics::kBullet;
+  // A step past 1 ms with the servo damping that holds it still (docs/simulation.md).
+  if (config.physics_dt_s > 0.0011) config.servo.damping = ServoDamping::kImplicit;
   state.SetLabel(std::string(physics_name(config.physics)) + " " +
-                 sole_contact_name(config.sole.contact));
+                 sole_contact_name(config.sole.contact) + " " +
+                 servo_damping_name(config.servo.damping));
   const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(builtin_nao_model(), config);
   SimulatedRobot& robot = *robot_ptr;
   WalkEngineOptions options;
@@ -36,6 +43,7 @@ void run_walking(benchmark::State& state, const std::string& engine_name) {
   const double time_before_s = robot.ground_truth().time_s;
   std::chrono::nanoseconds in_engine{0};
   long cycles = 0;
+  const bench::EngineCounters physics(robot);
   for (auto _ : state) {
     const SensorFrame frame = robot.read();
     const auto t0 = std::chrono::steady_clock::now();
@@ -44,6 +52,7 @@ void run_walking(benchmark::State& state, const std::string& engine_name) {
     robot.write(command);
     ++cycles;
   }
+  physics.report(state);
   const GroundTruth truth = robot.ground_truth();
   if (truth.fallen) {
     state.SkipWithError("the robot fell: the numbers would not be walking speed");
@@ -62,16 +71,20 @@ void BM_WalkControlCycle_Sine(benchmark::State& state) {
   run_walking(state, "sine");
 }
 BENCHMARK(BM_WalkControlCycle_Zmp)
-    ->ArgNames({"sole", "physics"})
-    ->Args({0, 0})
-    ->Args({4, 0})
-    ->Args({0, 1})
+    ->ArgNames({"physics_dt_us", "sole", "physics"})
+    ->Args({1000, 0, 0})
+    ->Args({2000, 0, 0})
+    ->Args({1000, 4, 0})
+    ->Args({1000, 0, 1})
+    ->Args({2000, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WalkControlCycle_Sine)
-    ->ArgNames({"sole", "physics"})
-    ->Args({0, 0})
-    ->Args({4, 0})
-    ->Args({0, 1})
+    ->ArgNames({"physics_dt_us", "sole", "physics"})
+    ->Args({1000, 0, 0})
+    ->Args({2000, 0, 0})
+    ->Args({1000, 4, 0})
+    ->Args({1000, 0, 1})
+    ->Args({2000, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
