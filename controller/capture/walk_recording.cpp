@@ -131,4 +131,25 @@ nlohmann::ordered_json write_summary(const std::filesystem::path& dir, const Wal
 
 }  // namespace
 
+nlohmann::json recorded_simulator(const nlohmann::json& walk_summary) {
+  nlohmann::json out = nlohmann::json::object();
+  if (!walk_summary.is_object()) return out;
+  for (const char* key :
+       {"physics", "physics_dt_s", "control_dt_s", "servo_damping", "solver_iterations"}) {
+    if (walk_summary.contains(key)) out[key] = walk_summary[key];
+  }
+  return out;
+}
+
+std::string simulator_mismatch(const nlohmann::json& recorded, const nlohmann::json& playing) {
+  if (!recorded.is_object() || !playing.is_object()) return "";
+  std::string differs;
+  for (const auto& [key, value] : recorded.items()) {
+    if (!playing.contains(key) || playing[key] == value) continue;
+    differs += (differs.empty() ? "" : ", ") + key + " " + value.dump() + " (now " +
+               playing[key].dump() + ")";
+  }
+  return differs;
+}
+
 }  // namespace gaitcoach::controller

@@ -47,4 +47,14 @@ nlohmann::ordered_json write_walk_recording(const std::filesystem::path& dir,
                                             const std::vector<WalkTrialOutcome>& outcomes,
                                             const nlohmann::json& extra, RunJournal& journal);
 
+// The simulator settings a walk recording's summary.json names (engine, physics and control
+// steps, servo damping, solver iterations), for the cycle captured from it: a cycle plays back
+// the walk of the step it was recorded at (docs/performance.md, "The 2 ms step"). Empty for a
+// recording that names none.
+nlohmann::json recorded_simulator(const nlohmann::json& walk_summary);
+
+// A line saying how `recorded` (a cycle's recorded_simulator) differs from the settings a run
+// plays it with (the same keys), or "" when nothing it names differs.
+std::string simulator_mismatch(const nlohmann::json& recorded, const nlohmann::json& playing);
+
 }  // namespace gaitcoach::controller

@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "controller/capture/capture.hpp"
+#include "controller/capture/walk_recording.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/uses.hpp"
@@ -22,18 +23,20 @@ int run_capture(const Args& args) {
   options.smoothing_window = static_cast<int>(args.integer("smoothing", 0, 100000));
   std::vector<RecordedTrial> trials;
   std::vector<std::string> skipped;
-  nlohmann::json engine = nullptr, parameters = nullptr;
+  nlohmann::json engine = nullptr, parameters = nullptr, simulator = nullptr;
   for (const auto& dir : dirs) {
     nlohmann::json summary;
     auto loaded = load_completed_trials(dir, summary, skipped);
     if (engine.is_null() && summary.contains("engine")) engine = summary["engine"];
     if (parameters.is_null() && summary.contains("parameters")) parameters = summary["parameters"];
+    if (simulator.is_null()) simulator = recorded_simulator(summary);
     for (auto& t : loaded) trials.push_back(std::move(t));
   }
   for (const auto& s : skipped) std::cerr << "capture: left out " << s << "\n";
   CaptureResult result = capture_cycle(trials, options);
   result.cycle.info["engine"] = engine;
   result.cycle.info["parameters"] = parameters;
+  if (simulator.is_object() && !simulator.empty()) result.cycle.info["recorded_with"] = simulator;
   result.cycle.info["trials_used"] = trials.size();
   result.cycle.info["trials_left_out"] = skipped.size();
   const std::string out = args.str("out");

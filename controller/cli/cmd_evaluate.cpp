@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "controller/capture/walk_recording.hpp"
 #include "controller/cli/command.hpp"
 #include "controller/cli/model_flags.hpp"
 #include "controller/cli/policy_flags.hpp"
@@ -86,6 +87,21 @@ int run_evaluate(const Args& args) {
   const ShardOptions shards = read_shard_options(args, spec.trials);
   const RobotModel model = load_model(args);
   const SimConfig config = sim_config(args);
+  // A cycle plays back the walk of the simulator it was recorded on; played on another step or
+  // servo law it is another walk (docs/performance.md, "The 2 ms step"). Said, not refused: such
+  // a transfer is also an experiment. The engine is left out: playing one engine's cycle on the
+  // other is the second opinion's own design (docs/second-opinion.md).
+  if (cycle.info.contains("recorded_with")) {
+    const nlohmann::json playing = {{"physics_dt_s", config.physics_dt_s},
+                                    {"control_dt_s", config.control_dt_s},
+                                    {"servo_damping", servo_damping_name(config.servo.damping)},
+                                    {"solver_iterations", config.solver_iterations}};
+    const std::string differs = simulator_mismatch(cycle.info["recorded_with"], playing);
+    if (!differs.empty()) {
+      std::cerr << "evaluate: warning: the cycle was recorded with other simulator settings: "
+                << differs << "; its playback here is another walk than the one captured\n";
+    }
+  }
   const bool tty = isatty(STDERR_FILENO);
   const auto progress = [&](std::size_t d, std::size_t n) {
     if (tty)

@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,25 @@ namespace fs = std::filesystem;
 
 // The largest scale the uncertainty validator takes for a source (sim/uncertainty.cpp).
 constexpr double kMaxScale = 10.0;
+
+// The simulator settings that differ from the defaults, for the figure's subtitle: a curve made
+// at another step or servo law must say so where it is looked at.
+std::string sim_settings_suffix(const SimConfig& config) {
+  const SimConfig defaults;
+  std::string s;
+  if (config.physics_dt_s != defaults.physics_dt_s) {
+    char step[48];
+    std::snprintf(step, sizeof step, ", %g ms steps", 1000.0 * config.physics_dt_s);
+    s += step;
+  }
+  if (config.servo.damping != defaults.servo.damping) {
+    s += std::string(", ") + servo_damping_name(config.servo.damping) + " servo damping";
+  }
+  if (config.solver_iterations != defaults.solver_iterations) {
+    s += ", " + std::to_string(config.solver_iterations) + " solver iterations";
+  }
+  return s;
+}
 
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
@@ -221,7 +241,8 @@ int run_sensitivity_command(const Args& args) {
 
   const std::string subtitle = playback->name() + " playback of " + cycle_dir.filename().string() +
                                ", " + std::to_string(spec.trials) + " trials per point, base " +
-                               base_spec + ", " + physics_name(config.physics);
+                               base_spec + ", " + physics_name(config.physics) +
+                               sim_settings_suffix(config);
   // Everything encoded before anything is written.
   const std::string csv = sensitivity_csv(result);
   const std::string json = sensitivity_json(result, configuration).dump(2) + "\n";

@@ -148,9 +148,11 @@ struct Stage {
       seeds.push_back(options.seed + static_cast<std::uint64_t>(i));
     const auto outcomes = run_walk_trials(factory, spec, seeds, options.threads);
     const auto walk_dir = layout.walks(engine);
-    const auto summary = write_walk_recording(
-        walk_dir, spec, options.seed, outcomes,
-        {{"physics", options.physics}, {"servo_damping", options.servo_damping}});
+    nlohmann::json simulator = {{"physics", options.physics},
+                                {"servo_damping", options.servo_damping},
+                                {"solver_iterations", options.solver_iterations}};
+    if (options.physics_dt_s) simulator["physics_dt_s"] = *options.physics_dt_s;
+    const auto summary = write_walk_recording(walk_dir, spec, options.seed, outcomes, simulator);
     log("walks/" + engine + ": " + std::to_string(summary["completed"].get<int>()) + "/" +
         std::to_string(outcomes.size()) + " trials walked " + std::to_string(spec.distance_m) +
         " m");
@@ -174,6 +176,7 @@ struct Stage {
     }
     captured.cycle.info["engine"] = engine;
     captured.cycle.info["parameters"] = loaded_summary["parameters"];
+    captured.cycle.info["recorded_with"] = recorded_simulator(loaded_summary);
     captured.cycle.info["trials_used"] = trials.size();
     captured.cycle.info["trials_left_out"] = skipped.size();
     save_cycle_directory(layout.cycle(engine), captured.cycle);
@@ -489,6 +492,8 @@ nlohmann::ordered_json run_pipeline(const PipelineOptions& options, const RobotF
   summary["quick"] = options.quick;
   summary["uncertainty"] = options.uncertainty;
   summary["physics"] = options.physics;
+  if (options.physics_dt_s) summary["physics_dt_s"] = *options.physics_dt_s;
+  if (options.control_dt_s) summary["control_dt_s"] = *options.control_dt_s;
   summary["servo_damping"] = options.servo_damping;
   summary["solver_iterations"] = options.solver_iterations;
   summary["walk_seeds"] = {seeds.walks.first, seeds.walks.second};

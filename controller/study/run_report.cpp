@@ -813,6 +813,17 @@ RunReport write_run_report(const fs::path& run_dir, const fs::path& out_dir,
   config("uncertainty", text_of(summary, "uncertainty", policies.front().evaluation.uncertainty));
   // A run made before the engines were named ran on Bullet.
   config("physics engine", text_of(summary, "physics", "bullet"));
+  // The simulator's settings; a run made before they were recorded used the defaults.
+  const auto number_or = [&](const char* key, double fallback) {
+    return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>()
+                                                             : fallback;
+  };
+  config("simulation",
+         "physics step " + fixed(1000.0 * number_or("physics_dt_s", 0.001), 1) +
+             " ms, control cycle " + fixed(1000.0 * number_or("control_dt_s", 0.02), 1) +
+             " ms, servo damping " + text_of(summary, "servo_damping", "explicit") + ", " +
+             std::to_string(static_cast<int>(number_or("solver_iterations", 10))) +
+             " solver iterations");
   std::string trials;
   for (const auto& p : policies) {
     trials += (trials.empty() ? "" : ", ") + p.label + " " +

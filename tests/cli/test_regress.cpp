@@ -313,19 +313,29 @@ TEST_F(Regress, AnEvaluationNamesItsEngineAndIsFilmedAndComparedOnIt) {
 }
 
 // The servo damping and the solver's iterations are recorded like the steps: a film re-simulates
-// the trial with them, and the history keeps such a run apart from the defaults' run.
+// the trial with them, and the history keeps such a run apart from the defaults' run. The cycle
+// knows the settings it was recorded with, and playing it with others is said.
 TEST_F(Regress, AnEvaluationOfOtherSimulatorSettingsIsFilmedWithThem) {
   const fs::path dir = root() / "settings";
   fs::create_directories(dir);
+  const auto cycle = json_of(root() / "damaged" / "cycle.json");
+  ASSERT_TRUE(cycle.contains("recorded_with")) << cycle.dump();
+  EXPECT_EQ(cycle["recorded_with"]["physics_dt_s"], 0.001);
+  EXPECT_EQ(cycle["recorded_with"]["servo_damping"], "explicit");
   const std::string common = "evaluate --cycle " + q(root() / "damaged") +
                              " --trials 2 --course 1.0 --seed 3 --threads 2 --db " +
                              q(dir / "history.db");
-  ASSERT_EQ(testing::run_gaitcoach(common + " --out " + q(dir / "default")).status, 0);
+  const auto d = testing::run_gaitcoach(common + " --out " + q(dir / "default"));
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_THAT(d.err, Not(HasSubstr("other simulator settings")));
   const fs::path out = dir / "implicit";
   const auto e = testing::run_gaitcoach(
       common + " --physics-dt 0.002 --servo-damping implicit --solver-iterations 5 --out " +
       q(out));
   ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_THAT(e.err, HasSubstr("recorded with other simulator settings: physics_dt_s 0.001 (now "
+                               "0.002), servo_damping \"explicit\" (now \"implicit\"), "
+                               "solver_iterations 10 (now 5)"));
   const auto j = json_of(out / "evaluation.json");
   EXPECT_EQ(j["servo_damping"], "implicit");
   EXPECT_EQ(j["solver_iterations"], 5);

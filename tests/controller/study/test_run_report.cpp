@@ -191,6 +191,26 @@ TEST(RunReport, ThePageShowsEveryFigureTheFolderHoldsAndNoOther) {
   EXPECT_TRUE(fs::is_regular_file(out / "summary.md"));
 }
 
+// The simulator's settings are on the page: the defaults for a run that records none, the run's
+// own when it records them.
+TEST(RunReport, ThePageNamesTheSimulatorsSettings) {
+  const fs::path run = make_run("run-report-settings");
+  const fs::path out = run.parent_path() / "report";
+  write_run_report(run, out);
+  EXPECT_THAT(testing::read_file(out / "index.html"),
+              HasSubstr("physics step 1.0 ms, control cycle 20.0 ms, servo damping explicit, 10 "
+                        "solver iterations"));
+  nlohmann::json summary = nlohmann::json::parse(testing::read_file(run / "summary.json"));
+  summary["physics_dt_s"] = 0.002;
+  summary["servo_damping"] = "implicit";
+  summary["solver_iterations"] = 5;
+  write_json(run / "summary.json", summary);
+  write_run_report(run, out);
+  EXPECT_THAT(testing::read_file(out / "index.html"),
+              HasSubstr("physics step 2.0 ms, control cycle 20.0 ms, servo damping implicit, 5 "
+                        "solver iterations"));
+}
+
 TEST(RunReport, TheDistanceFigureCsvIsTheEvaluation) {
   const fs::path run = make_run("run-report-csv", {50.0, 120.0, 200.0, 80.0});
   const fs::path out = run.parent_path() / "report";
