@@ -70,22 +70,18 @@ void BM_WalkControlCycle_Zmp(benchmark::State& state) {
 void BM_WalkControlCycle_Sine(benchmark::State& state) {
   run_walking(state, "sine");
 }
-BENCHMARK(BM_WalkControlCycle_Zmp)
-    ->ArgNames({"physics_dt_us", "sole", "physics"})
-    ->Args({1000, 0, 0})
-    ->Args({2000, 0, 0})
-    ->Args({1000, 4, 0})
-    ->Args({1000, 0, 1})
-    ->Args({2000, 0, 1})
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_WalkControlCycle_Sine)
-    ->ArgNames({"physics_dt_us", "sole", "physics"})
-    ->Args({1000, 0, 0})
-    ->Args({2000, 0, 0})
-    ->Args({1000, 4, 0})
-    ->Args({1000, 0, 1})
-    ->Args({2000, 0, 1})
-    ->Unit(benchmark::kMicrosecond);
+// Both engines' rows: Bullet at 1 and 2 ms, the legacy contact, MuJoCo at 1 and 2 ms.
+void walking_rows(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"physics_dt_us", "sole", "physics"})
+      ->Args({1000, 0, 0})
+      ->Args({2000, 0, 0})
+      ->Args({1000, 4, 0})
+      ->Args({1000, 0, 1})
+      ->Args({2000, 0, 1})
+      ->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_WalkControlCycle_Zmp)->Apply(walking_rows);
+BENCHMARK(BM_WalkControlCycle_Sine)->Apply(walking_rows);
 
 }  // namespace
 }  // namespace gaitcoach
