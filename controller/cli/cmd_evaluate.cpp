@@ -92,10 +92,8 @@ int run_evaluate(const Args& args) {
   // a transfer is also an experiment. The engine is left out: playing one engine's cycle on the
   // other is the second opinion's own design (docs/second-opinion.md).
   if (cycle.info.contains("recorded_with")) {
-    const nlohmann::json playing = {{"physics_dt_s", config.physics_dt_s},
-                                    {"control_dt_s", config.control_dt_s},
-                                    {"servo_damping", servo_damping_name(config.servo.damping)},
-                                    {"solver_iterations", config.solver_iterations}};
+    nlohmann::json playing = simulator_settings(config);
+    playing.erase("physics");
     const std::string differs = simulator_mismatch(cycle.info["recorded_with"], playing);
     if (!differs.empty()) {
       std::cerr << "evaluate: warning: the cycle was recorded with other simulator settings: "
@@ -157,14 +155,9 @@ int run_evaluate(const Args& args) {
   for (const auto& t : run.trials) timed_out += t.timed_out ? 1 : 0;
   TrialSetOutput output;
   output.dir = out;
-  output.extra = {{"gaitcoach", version()},
-                  {"timed_out", timed_out},
-                  {"policy_options", policy->describe()},
-                  {"control_dt_s", config.control_dt_s},
-                  {"physics_dt_s", config.physics_dt_s},
-                  {"physics", physics_name(config.physics)},
-                  {"servo_damping", servo_damping_name(config.servo.damping)},
-                  {"solver_iterations", config.solver_iterations}};
+  output.extra = {
+      {"gaitcoach", version()}, {"timed_out", timed_out}, {"policy_options", policy->describe()}};
+  output.extra.update(simulator_settings(config));
   output.extra["evaluation_seeds"] = {evaluation_seeds.first, evaluation_seeds.second};
   if (tuned) {
     output.extra["tuning_seeds"] = {tuned->tuning_seeds.first, tuned->tuning_seeds.second};
@@ -189,15 +182,7 @@ int run_evaluate(const Args& args) {
                                 {"physics_dt_s", config.physics_dt_s},
                                 {"control_dt_s", config.control_dt_s}};
   add_to_config(cfg, tuning);
-  // Only when not Bullet, so that the hash of every Bullet run stays what it was before MuJoCo.
-  if (config.physics != Physics::kBullet) cfg["physics"] = physics_name(config.physics);
-  // Likewise only when not the defaults.
-  if (config.servo.damping != ServoDamping::kExplicit) {
-    cfg["servo_damping"] = servo_damping_name(config.servo.damping);
-  }
-  if (config.solver_iterations != SimConfig{}.solver_iterations) {
-    cfg["solver_iterations"] = config.solver_iterations;
-  }
+  add_non_default_settings(cfg, config);
   // Only when given, so that the hash of an unperturbed run stays what it was before --perturb.
   if (spec.perturbation) cfg["perturb"] = to_json(*spec.perturbation);
   output.info.run_time = iso_now();

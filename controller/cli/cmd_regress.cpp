@@ -162,7 +162,7 @@ int run_regress_command(const Args& args) {
     add_to_config(canonical, cell.options);
     // Only when not the default, so that a Bullet cell's hash stays what it was before cells
     // could name their engine.
-    if (config.physics != Physics::kBullet) canonical["physics"] = physics_name(config.physics);
+    add_non_default_settings(canonical, config);
     return CellSetup{sim_factory(model, config), config_hash(canonical.dump())};
   };
 

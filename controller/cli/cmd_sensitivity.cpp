@@ -233,11 +233,8 @@ int run_sensitivity_command(const Args& args) {
   }
   configuration["model"] = model_key;
   configuration["sensor_noise_switched_on"] = config.noise.enabled;
-  configuration["physics"] = physics_name(config.physics);
-  configuration["physics_dt_s"] = config.physics_dt_s;
-  configuration["servo_damping"] = servo_damping_name(config.servo.damping);
-  configuration["solver_iterations"] = config.solver_iterations;
-  configuration["control_dt_s"] = config.control_dt_s;
+  const nlohmann::json settings = simulator_settings(config);
+  for (const auto& [key, value] : settings.items()) configuration[key] = value;
 
   const std::string subtitle = playback->name() + " playback of " + cycle_dir.filename().string() +
                                ", " + std::to_string(spec.trials) + " trials per point, base " +
@@ -279,13 +276,7 @@ int run_sensitivity_command(const Args& args) {
                                         {"model", model_key},
                                         {"physics_dt_s", config.physics_dt_s},
                                         {"control_dt_s", config.control_dt_s}};
-    if (config.physics != Physics::kBullet) canonical["physics"] = physics_name(config.physics);
-    if (config.servo.damping != ServoDamping::kExplicit) {
-      canonical["servo_damping"] = servo_damping_name(config.servo.damping);
-    }
-    if (config.solver_iterations != SimConfig{}.solver_iterations) {
-      canonical["solver_iterations"] = config.solver_iterations;
-    }
+    add_non_default_settings(canonical, config);
     info.config_hash = config_hash(canonical.dump());
     info.cell =
         "sensitivity:" + cell.label + "/" + playback->name() + "@" + cycle_dir.filename().string();

@@ -146,8 +146,8 @@ int run_stand(const Args& args) {
     j["contact_cop_m"] = {{"left", xy(cop_truth_sum[0])}, {"right", xy(cop_truth_sum[1])}};
     j["contact_points_min"] = min_points;
     j["sole"] = sole_contact_name(config.sole.contact);
-    j["physics"] = physics_name(config.physics);
-    j["servo_damping"] = servo_damping_name(config.servo.damping);
+    const nlohmann::json settings = simulator_settings(config);
+    for (const auto& [key, value] : settings.items()) j[key] = value;
     j["accelerometer"] = accel;
     j["joint_error_rms_rad"] = error_rms_rad;
     j["joint_error_worst"] = {{"joint", worst_joint}, {"mean_rad", worst_rad}};

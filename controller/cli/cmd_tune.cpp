@@ -113,11 +113,8 @@ int run_tune_command(const Args& args) {
   nlohmann::ordered_json extra;
   extra["cycle"] = cycle_dir.string();
   extra["uncertainty"] = args.declared("uncertainty") ? args.str("uncertainty") : "default";
-  extra["physics"] = physics_name(config.physics);
-  extra["physics_dt_s"] = config.physics_dt_s;
-  extra["servo_damping"] = servo_damping_name(config.servo.damping);
-  extra["solver_iterations"] = config.solver_iterations;
-  extra["control_dt_s"] = config.control_dt_s;
+  const nlohmann::json settings = simulator_settings(config);
+  for (const auto& [key, value] : settings.items()) extra[key] = value;
   extra["gaitcoach"] = version();
   extra["commit"] = git_commit();
   std::filesystem::create_directories(out);

@@ -77,10 +77,7 @@ int run_walk(const Args& args) {
               << " trials kept by the killed run, " << trials - store.kept_count() << " run now\n";
   }
 
-  nlohmann::json extra = {{"physics_dt_s", config.physics_dt_s},
-                          {"physics", physics_name(config.physics)},
-                          {"servo_damping", servo_damping_name(config.servo.damping)},
-                          {"solver_iterations", config.solver_iterations}};
+  const nlohmann::json extra = simulator_settings(config);
   const auto summary = write_walk_recording(out_dir, spec, seed, outcomes, extra, *journal);
   remove_shard_journals(out_dir);
   int completed = 0;

@@ -1,6 +1,7 @@
 #include "controller/cli/model_flags.hpp"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "controller/cli/uses.hpp"
 #include "robot/error.hpp"
@@ -82,6 +83,25 @@ SimConfig sim_config(const Args& args) {
   c.servo.damping = parse_servo_damping(args.str("servo-damping"), "--servo-damping");
   c.solver_iterations = static_cast<int>(args.integer("solver-iterations", 1, 1000));
   return c;
+}
+
+nlohmann::json simulator_settings(const SimConfig& config) {
+  return {{"physics", physics_name(config.physics)},
+          {"physics_dt_s", config.physics_dt_s},
+          {"control_dt_s", config.control_dt_s},
+          {"servo_damping", servo_damping_name(config.servo.damping)},
+          {"solver_iterations", config.solver_iterations}};
+}
+
+void add_non_default_settings(nlohmann::ordered_json& canonical, const SimConfig& config) {
+  const SimConfig defaults;
+  if (config.physics != defaults.physics) canonical["physics"] = physics_name(config.physics);
+  if (config.servo.damping != defaults.servo.damping) {
+    canonical["servo_damping"] = servo_damping_name(config.servo.damping);
+  }
+  if (config.solver_iterations != defaults.solver_iterations) {
+    canonical["solver_iterations"] = config.solver_iterations;
+  }
 }
 
 }  // namespace gaitcoach::cli

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "controller/cli/args.hpp"
@@ -16,6 +17,14 @@ RobotModel load_model(const Args& args);
 // --seed, --physics-dt, --control-dt, --no-noise, --uncertainty: the simulation's configuration.
 std::vector<FlagSpec> sim_flags();
 SimConfig sim_config(const Args& args);
+
+// The simulator's settings as every output records them beside its results: "physics",
+// "physics_dt_s", "control_dt_s", "servo_damping", "solver_iterations".
+nlohmann::json simulator_settings(const SimConfig& config);
+// Adds to a configuration hash's canonical JSON the settings that differ from their defaults
+// (the engine, the servo damping, the solver's iterations; the steps are in every hash
+// already), so that a run at the defaults keeps the hash it had before each could be chosen.
+void add_non_default_settings(nlohmann::ordered_json& canonical, const SimConfig& config);
 
 template <typename T>
 void append(std::vector<T>& to, const std::vector<T>& from) {
