@@ -89,11 +89,13 @@ int run_evaluate(const Args& args) {
   const SimConfig config = sim_config(args);
   // A cycle plays back the walk of the simulator it was recorded on; played on another step or
   // servo law it is another walk (docs/performance.md, "The 2 ms step"). Said, not refused: such
-  // a transfer is also an experiment. The engine is left out: playing one engine's cycle on the
-  // other is the second opinion's own design (docs/second-opinion.md).
+  // a transfer is also an experiment. The engine and the control cycle are left out: playing one
+  // engine's cycle on the other is the second opinion's own design (docs/second-opinion.md), and
+  // the cycle player maps a cycle onto any control period (docs/playback.md).
   if (cycle.info.contains("recorded_with")) {
     nlohmann::json playing = simulator_settings(config);
     playing.erase("physics");
+    playing.erase("control_dt_s");
     const std::string differs = simulator_mismatch(cycle.info["recorded_with"], playing);
     if (!differs.empty()) {
       std::cerr << "evaluate: warning: the cycle was recorded with other simulator settings: "
