@@ -93,6 +93,34 @@ nlohmann::json simulator_settings(const SimConfig& config) {
           {"solver_iterations", config.solver_iterations}};
 }
 
+void apply_recorded_settings(SimConfig& config, const nlohmann::json& recorded,
+                             const std::string& where) {
+  if (recorded.contains("control_dt_s") && recorded["control_dt_s"].is_number()) {
+    config.control_dt_s = recorded["control_dt_s"];
+  }
+  if (recorded.contains("physics_dt_s") && recorded["physics_dt_s"].is_number()) {
+    config.physics_dt_s = recorded["physics_dt_s"];
+  }
+  config.physics = Physics::kBullet;
+  if (recorded.contains("physics")) {
+    if (!recorded["physics"].is_string()) {
+      throw InputError(where + ": \"physics\" must be an engine's name");
+    }
+    config.physics = parse_physics(recorded["physics"].get<std::string>(), where + ": \"physics\"");
+  }
+  if (recorded.contains("solver_iterations") && recorded["solver_iterations"].is_number_integer()) {
+    config.solver_iterations = recorded["solver_iterations"];
+  }
+  config.servo.damping = ServoDamping::kExplicit;
+  if (recorded.contains("servo_damping")) {
+    if (!recorded["servo_damping"].is_string()) {
+      throw InputError(where + ": \"servo_damping\" must be explicit or implicit");
+    }
+    config.servo.damping = parse_servo_damping(recorded["servo_damping"].get<std::string>(),
+                                               where + ": \"servo_damping\"");
+  }
+}
+
 void add_non_default_settings(nlohmann::ordered_json& canonical, const SimConfig& config) {
   const SimConfig defaults;
   if (config.physics != defaults.physics) canonical["physics"] = physics_name(config.physics);

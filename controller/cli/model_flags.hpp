@@ -1,6 +1,7 @@
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 #include <vector>
 
 #include "controller/cli/args.hpp"
@@ -25,6 +26,12 @@ nlohmann::json simulator_settings(const SimConfig& config);
 // (the engine, the servo damping, the solver's iterations; the steps are in every hash
 // already), so that a run at the defaults keeps the hash it had before each could be chosen.
 void add_non_default_settings(nlohmann::ordered_json& canonical, const SimConfig& config);
+// The reader of simulator_settings: sets `config` to the settings an output recorded. A file
+// written before a setting was recorded ran at its default then (Bullet, the explicit damping);
+// steps and solver iterations it lacks are left as they are. Throws InputError naming `where`
+// for an engine or damping that is not a name it knows.
+void apply_recorded_settings(SimConfig& config, const nlohmann::json& recorded,
+                             const std::string& where);
 
 template <typename T>
 void append(std::vector<T>& to, const std::vector<T>& from) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "controller/cli/model_flags.hpp"
 #include "controller/cli/uses.hpp"
 #include "controller/cycle/walk_cycle.hpp"
 #include "controller/evaluation/evaluation.hpp"
@@ -152,36 +153,7 @@ TrialFilm film_trial(const fs::path& evaluation_dir, int index, const RobotModel
     extra = nlohmann::json::parse(in, nullptr, false);
   }
   SimConfig config = base_config;
-  if (extra.is_object()) {
-    if (extra.contains("control_dt_s") && extra["control_dt_s"].is_number()) {
-      config.control_dt_s = extra["control_dt_s"];
-    }
-    if (extra.contains("physics_dt_s") && extra["physics_dt_s"].is_number()) {
-      config.physics_dt_s = extra["physics_dt_s"];
-    }
-    // The engine that ran the trial; an evaluation written before the engines were named ran
-    // on Bullet, the only engine there was.
-    config.physics = Physics::kBullet;
-    if (extra.contains("physics")) {
-      if (!extra["physics"].is_string()) {
-        throw InputError(json_path.string() + ": \"physics\" must be an engine's name");
-      }
-      config.physics =
-          parse_physics(extra["physics"].get<std::string>(), json_path.string() + ": \"physics\"");
-    }
-    if (extra.contains("solver_iterations") && extra["solver_iterations"].is_number_integer()) {
-      config.solver_iterations = extra["solver_iterations"];
-    }
-    // The servo law's damping; a trial recorded before it could be chosen had the explicit one.
-    config.servo.damping = ServoDamping::kExplicit;
-    if (extra.contains("servo_damping")) {
-      if (!extra["servo_damping"].is_string()) {
-        throw InputError(json_path.string() + ": \"servo_damping\" must be explicit or implicit");
-      }
-      config.servo.damping = parse_servo_damping(extra["servo_damping"].get<std::string>(),
-                                                 json_path.string() + ": \"servo_damping\"");
-    }
-  }
+  if (extra.is_object()) apply_recorded_settings(config, extra, json_path.string());
   if (!evaluation.uncertainty.empty())
     config.uncertainty = load_uncertainty(evaluation.uncertainty);
 
