@@ -75,6 +75,29 @@ if(GAITCOACH_FUZZ)
   add_link_options(${_fuzz_flags})
 endif()
 
+# Unity builds: each target's files are compiled in batches of GAITCOACH_UNITY_BATCH, one
+# translation unit per batch. Most of a file's compile time here is not its own code but the
+# templates it shares with its neighbours (GoogleTest, nlohmann::json, Eigen, std::filesystem),
+# instantiated and optimised again in every unit; a batch does that once (docs/performance.md,
+# "The build"). A file touched recompiles its batch. A batch lets a file that forgets an include
+# compile on its neighbour's, so the sanitizer and fuzz builds (`make sanitize`, run by CI, and
+# `make fuzz`) compile every file on its own; -DGAITCOACH_UNITY=OFF does so in any build.
+option(GAITCOACH_UNITY "Compile each target's files in batches (a unity build)" ON)
+set(GAITCOACH_UNITY_BATCH 8 CACHE STRING "Files per unity batch")
+if(GAITCOACH_SANITIZE OR GAITCOACH_FUZZ)
+  set(GAITCOACH_UNITY OFF)
+endif()
+if(GAITCOACH_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${GAITCOACH_UNITY_BATCH})
+  # GCC's -Wsubobject-linkage is for headers: a class of a header that holds a type of some
+  # file's anonymous namespace. In a batch every source is an included file, so it would report
+  # each source's own private types; the builds without batches still check it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(gaitcoach_warnings INTERFACE -Wno-subobject-linkage)
+  endif()
+endif()
+
 # ODR check (`make odr-check`, run by `make test`): a type or function that two translation units
 # define differently is undefined behaviour no test sees; GCC finds it when it merges the units'
 # intermediate language (-Wodr). So with GCC every object also carries that language

@@ -14,7 +14,10 @@ target_link_libraries(gaitcoach_controller
   PRIVATE gaitcoach_warnings)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/study/build_info.cpp PROPERTIES
   COMPILE_DEFINITIONS "GAITCOACH_VERSION=\"${PROJECT_VERSION}\""
-  INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated)
+  INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated
+  # The commit's header changes at every commit: kept out of a unity batch, so that only this
+  # file is compiled again.
+  SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(gaitcoach_controller gaitcoach_git_commit)
 
 # The command line is the one place where the simulation is wired in.

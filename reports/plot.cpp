@@ -42,7 +42,7 @@ const std::array<Color, 8> kFallbackPalette{{
 // Sub-pixel drawing: OpenCV takes fixed-point coordinates with this many fractional bits.
 constexpr int kShift = 4;
 constexpr double kFixed = 16.0;
-cv::Point fixed(const cv::Point2d& p) {
+cv::Point subpixel(const cv::Point2d& p) {
   return {cvRound(p.x * kFixed), cvRound(p.y * kFixed)};
 }
 
@@ -178,13 +178,13 @@ void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const Colo
                    int thickness, bool dashed) {
   if (pts.empty()) return;
   if (pts.size() == 1) {
-    cv::circle(img, fixed(pts[0]), static_cast<int>(thickness * kFixed / 2), color, cv::FILLED,
+    cv::circle(img, subpixel(pts[0]), static_cast<int>(thickness * kFixed / 2), color, cv::FILLED,
                cv::LINE_AA, kShift);
     return;
   }
   if (!dashed) {
     std::vector<cv::Point> p;
-    for (const auto& q : pts) p.push_back(fixed(q));
+    for (const auto& q : pts) p.push_back(subpixel(q));
     cv::polylines(img, p, false, color, thickness, cv::LINE_AA, kShift);
     return;
   }
@@ -201,8 +201,8 @@ void draw_polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const Colo
       const bool drawing = phase < on;
       const double step = std::min(len - s, drawing ? on - phase : on + off - phase);
       if (drawing && step > 0.0) {
-        cv::line(img, fixed(a + d * (s / len)), fixed(a + d * ((s + step) / len)), color, thickness,
-                 cv::LINE_AA, kShift);
+        cv::line(img, subpixel(a + d * (s / len)), subpixel(a + d * ((s + step) / len)), color,
+                 thickness, cv::LINE_AA, kShift);
       }
       s += step;
       phase += step;
@@ -218,28 +218,28 @@ void draw_marker(cv::Mat& img, const cv::Point2d& c, Marker marker, int size, co
     case Marker::kNone:
       return;
     case Marker::kCircle:
-      cv::circle(img, fixed(c), cvRound(r * kFixed), color, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(img, subpixel(c), cvRound(r * kFixed), color, cv::FILLED, cv::LINE_AA, kShift);
       return;
     case Marker::kPlus:
-      cv::line(img, fixed(c + cv::Point2d(-r, 0)), fixed(c + cv::Point2d(r, 0)), color, thickness,
-               cv::LINE_AA, kShift);
-      cv::line(img, fixed(c + cv::Point2d(0, -r)), fixed(c + cv::Point2d(0, r)), color, thickness,
-               cv::LINE_AA, kShift);
+      cv::line(img, subpixel(c + cv::Point2d(-r, 0)), subpixel(c + cv::Point2d(r, 0)), color,
+               thickness, cv::LINE_AA, kShift);
+      cv::line(img, subpixel(c + cv::Point2d(0, -r)), subpixel(c + cv::Point2d(0, r)), color,
+               thickness, cv::LINE_AA, kShift);
       return;
     case Marker::kCross:
-      cv::line(img, fixed(c + cv::Point2d(-r, -r)), fixed(c + cv::Point2d(r, r)), color, thickness,
-               cv::LINE_AA, kShift);
-      cv::line(img, fixed(c + cv::Point2d(-r, r)), fixed(c + cv::Point2d(r, -r)), color, thickness,
-               cv::LINE_AA, kShift);
+      cv::line(img, subpixel(c + cv::Point2d(-r, -r)), subpixel(c + cv::Point2d(r, r)), color,
+               thickness, cv::LINE_AA, kShift);
+      cv::line(img, subpixel(c + cv::Point2d(-r, r)), subpixel(c + cv::Point2d(r, -r)), color,
+               thickness, cv::LINE_AA, kShift);
       return;
     case Marker::kSquare:
-      cv::rectangle(img, fixed(c + cv::Point2d(-r, -r)), fixed(c + cv::Point2d(r, r)), color,
+      cv::rectangle(img, subpixel(c + cv::Point2d(-r, -r)), subpixel(c + cv::Point2d(r, r)), color,
                     thickness, cv::LINE_AA, kShift);
       return;
     case Marker::kTriangle: {
-      const std::vector<cv::Point> p{fixed(c + cv::Point2d(0, -r * 1.15)),
-                                     fixed(c + cv::Point2d(r, r * 0.85)),
-                                     fixed(c + cv::Point2d(-r, r * 0.85))};
+      const std::vector<cv::Point> p{subpixel(c + cv::Point2d(0, -r * 1.15)),
+                                     subpixel(c + cv::Point2d(r, r * 0.85)),
+                                     subpixel(c + cv::Point2d(-r, r * 0.85))};
       cv::polylines(img, p, true, color, thickness, cv::LINE_AA, kShift);
       return;
     }
@@ -915,7 +915,7 @@ void Axes::draw_data(cv::Mat& canvas, const Layout& l) const {
     for (std::size_t i = s.x.size(); i-- > 0;) poly.push_back(at(s.x[i], s.lower[i]));
     translucent(roi, bounding(poly, 2), s.opacity, [&](cv::Mat& img, cv::Point2d o) {
       std::vector<cv::Point> p;
-      for (const auto& q : poly) p.push_back(fixed(q - o));
+      for (const auto& q : poly) p.push_back(subpixel(q - o));
       cv::fillPoly(img, std::vector<std::vector<cv::Point>>{p}, s.color, cv::LINE_AA, kShift);
     });
   }
@@ -949,7 +949,7 @@ void Axes::draw_data(cv::Mat& canvas, const Layout& l) const {
                                          across(st.q3, half_px), across(st.q1, half_px)};
       translucent(roi, bounding(box, 2), bs.fill_opacity, [&](cv::Mat& img, cv::Point2d o) {
         std::vector<cv::Point> p;
-        for (const auto& q : box) p.push_back(fixed(q - o));
+        for (const auto& q : box) p.push_back(subpixel(q - o));
         cv::fillConvexPoly(img, p, c, cv::LINE_AA, kShift);
       });
       draw_polyline(roi, {across(st.q3, 0), across(st.whisker_high, 0)}, c, bs.thickness_px, false);

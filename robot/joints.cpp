@@ -1,5 +1,6 @@
 #include "robot/joints.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace gaitcoach::robot {
@@ -55,6 +56,18 @@ const std::array<JointInfo, kJointCount>& joint_table() {
 
 const JointInfo& joint_info(Joint j) {
   return kTable.at(static_cast<std::size_t>(j));
+}
+
+double clamp_to_limits(Joint j, double position_rad) {
+  const JointInfo& info = joint_info(j);
+  return std::clamp(position_rad, info.lower_rad, info.upper_rad);
+}
+
+JointArray<double> clamp_to_limits(JointArray<double> q) {
+  for (const JointInfo& info : kTable) {
+    q[info.joint] = std::clamp(q[info.joint], info.lower_rad, info.upper_rad);
+  }
+  return q;
 }
 
 std::string_view joint_name(Joint j) {

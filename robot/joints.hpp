@@ -62,6 +62,10 @@ const JointInfo& joint_info(Joint j);
 std::string_view joint_name(Joint j);
 std::optional<Joint> joint_by_name(std::string_view name);
 
+// A position held within the joint's limits; every joint of `q` within its own.
+double clamp_to_limits(Joint j, double position_rad);
+JointArray<double> clamp_to_limits(JointArray<double> q);
+
 // LoLA slot k -> our joint, and back.
 Joint joint_from_lola(int lola_index);
 std::optional<int> lola_from_joint(Joint j);

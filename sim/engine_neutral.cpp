@@ -13,7 +13,6 @@
 namespace gaitcoach::sim {
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kFsrSaturationKg = 25.0 / kGravity;  // 0..25 N each
 
 }  // namespace

@@ -22,6 +22,9 @@ namespace gaitcoach::sim {
 
 class Floor;
 
+// Standard gravity, m/s^2: both engines' worlds and the accelerometer and foot sensors.
+inline constexpr double kGravity = 9.81;
+
 // What a simulated Nao is apart from its physics engine, held once for both engines' robots
 // (SimRobot on Bullet, MujocoRobot on MuJoCo), so that the two differ only in their physics: the
 // trial's draws of the uncertainty model, the command queue with its latency, the floor's load on

@@ -14,9 +14,6 @@
 namespace gaitcoach::sim {
 namespace {
 
-// Below the heightfield by more than any contact-breaking threshold (a few millimetres for
-// the robot's links), so that inside the area it never makes contact points.
-constexpr double kOuterFloorDropM = 0.01;
 // Half the side of the box floor: far beyond any course.
 constexpr double kBoxFloorHalfM = 100.0;
 

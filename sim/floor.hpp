@@ -17,6 +17,11 @@ class btDispatcher;
 
 namespace gaitcoach::sim {
 
+// How far below the heightfield's lowest point the flat floor outside the uneven area lies, on
+// both engines: more than any contact-breaking threshold (a few millimetres for the robot's
+// links), so that inside the area it never makes contact points.
+inline constexpr double kOuterFloorDropM = 0.01;
+
 // What the robot stands on: the carpet as an infinite plane, or (uneven floor on) a Bullet
 // heightfield over the floor area with a flat floor 1 cm below its lowest point outside it;
 // with patch friction on, each contact point's friction set by the patch it lies in.

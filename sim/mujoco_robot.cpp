@@ -31,9 +31,6 @@
 namespace gaitcoach::sim {
 namespace {
 
-constexpr double kGravity = 9.81;
-// As Floor's: the flat floor outside the uneven area lies this far below its lowest point.
-constexpr double kOuterFloorDropM = 0.01;
 const char* const kModelFile = "gaitcoach_nao.xml";
 constexpr int kMaxContacts = 200;
 constexpr int kMaxConstraintRows = 1000;

@@ -40,8 +40,6 @@
 namespace gaitcoach::sim {
 namespace {
 
-constexpr double kGravity = 9.81;
-
 btVector3 bt(const Eigen::Vector3d& v) {
   return btVector3(v.x(), v.y(), v.z());
 }

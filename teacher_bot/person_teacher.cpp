@@ -9,12 +9,12 @@
 namespace gaitcoach::teacher {
 namespace {
 
-struct NamedOption {
+struct PersonOption {
   const char* name;
   double PersonOptions::*field;
 };
 
-constexpr NamedOption kOptions[] = {
+constexpr PersonOption kPersonOptions[] = {
     {"filter_s", &PersonOptions::filter_s},
     {"max_rate_radps", &PersonOptions::max_rate_radps},
     {"range_rad", &PersonOptions::range_rad},
@@ -23,7 +23,7 @@ constexpr NamedOption kOptions[] = {
 };
 
 const PersonOptions& checked(const PersonOptions& o) {
-  for (const NamedOption& n : kOptions) {
+  for (const PersonOption& n : kPersonOptions) {
     const double v = o.*n.field;
     const bool zero_ok = n.field == &PersonOptions::filter_s;
     if (!std::isfinite(v) || v < 0 || (v == 0 && !zero_ok)) {
@@ -46,20 +46,21 @@ HandsTilt from_values(const std::array<double, 4>& v) {
 }  // namespace
 
 void set_person_option(PersonOptions& options, const std::string& name, double value) {
-  for (const NamedOption& n : kOptions) {
+  for (const PersonOption& n : kPersonOptions) {
     if (name == n.name) {
       options.*n.field = value;
       return;
     }
   }
   std::string known;
-  for (const NamedOption& n : kOptions) known += std::string(known.empty() ? "" : ", ") + n.name;
+  for (const PersonOption& n : kPersonOptions)
+    known += std::string(known.empty() ? "" : ", ") + n.name;
   throw InputError("person teacher: no option '" + name + "' (the options: " + known + ")");
 }
 
 std::vector<std::string> person_option_names() {
   std::vector<std::string> names;
-  for (const NamedOption& n : kOptions) names.emplace_back(n.name);
+  for (const PersonOption& n : kPersonOptions) names.emplace_back(n.name);
   return names;
 }
 

@@ -12,16 +12,16 @@
 namespace gaitcoach::controller {
 namespace {
 
-std::string describe(const Advice& a) {
-  return std::string(a.name()) + "(" + format_number(a.value) +
-         (a.unit().empty() ? "" : " " + std::string(a.unit())) + ")";
-}
-
 void require_cycle(const WalkCycle& cycle, const Advice& a) {
-  if (cycle.T() == 0) throw InputError(describe(a) + ": the walk cycle is empty");
+  if (cycle.T() == 0) throw InputError(a.text() + ": the walk cycle is empty");
 }
 
 }  // namespace
+
+std::string Advice::text() const {
+  return std::string(name()) + "(" + format_number(value) +
+         (unit().empty() ? "" : " " + std::string(unit())) + ")";
+}
 
 std::string_view Advice::name() const {
   switch (op) {
@@ -62,18 +62,18 @@ void check_advice(const Advice& a) {
   switch (a.op) {
     case AdviceOperator::kScaleSwing:
       if (!(v >= 0.0 && v <= 1.0)) {
-        throw InputError(describe(a) + ": the swing factor f must be in [0, 1]");
+        throw InputError(a.text() + ": the swing factor f must be in [0, 1]");
       }
       return;
     case AdviceOperator::kChangeFeetDistance:
       if (!(std::abs(v) <= kMaxFeetDistanceChange_mm)) {
-        throw InputError(describe(a) + ": d must be a finite number of millimetres within +-" +
+        throw InputError(a.text() + ": d must be a finite number of millimetres within +-" +
                          format_number(kMaxFeetDistanceChange_mm));
       }
       return;
     case AdviceOperator::kSetArms:
       if (!(std::abs(v) <= M_PI)) {
-        throw InputError(describe(a) + ": the arm angle must be finite and within +-pi rad");
+        throw InputError(a.text() + ": the arm angle must be finite and within +-pi rad");
       }
       return;
   }

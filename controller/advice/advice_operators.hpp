@@ -23,6 +23,8 @@ struct Advice {
 
   std::string_view name() const;  // "ScaleSwing", "ChangeFeetDistance", "SetArms"
   std::string_view unit() const;  // "", "mm", "rad"
+  // As the paper writes it: "ScaleSwing(0.8)", "ChangeFeetDistance(20 mm)".
+  std::string text() const;
 };
 
 // The paper's spelling, for advice written as the paper writes it: apply(wc, ScaleSwing(0.8)).

@@ -56,12 +56,6 @@ Advice to_advice(const teacher::AdviceChoice& choice) {
                           "the teacher's advice");
 }
 
-std::string describe(const Advice& a) {
-  std::ostringstream s;
-  s << a.name() << "(" << a.value << (a.unit().empty() ? "" : " ") << a.unit() << ")";
-  return s.str();
-}
-
 }  // namespace
 
 AdviseResult advise_cycle(const WalkCycle& cycle, const NaoKinematics& kinematics,
@@ -81,9 +75,9 @@ AdviseResult advise_cycle(const WalkCycle& cycle, const NaoKinematics& kinematic
     const bool kept = teacher.judge(execution.seen);
     if (log) {
       std::ostringstream line;
-      line << "advice round " << teacher.rounds() << ": " << describe(advice) << " ("
-           << choice->reason << "): median " << before << " m -> "
-           << execution.seen.median_distance_m() << " m, " << (kept ? "kept" : "dropped");
+      line << "advice round " << teacher.rounds() << ": " << advice.text() << " (" << choice->reason
+           << "): median " << before << " m -> " << execution.seen.median_distance_m() << " m, "
+           << (kept ? "kept" : "dropped");
       log(line.str());
     }
     if (kept) {

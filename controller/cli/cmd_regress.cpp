@@ -20,18 +20,13 @@
 #include "reports/detection_power.hpp"
 #include "reports/junit_xml.hpp"
 #include "robot/error.hpp"
+#include "robot/io/formatted.hpp"
 #include "sim/uncertainty.hpp"
 
 namespace gaitcoach::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
-}
 
 // A bad output path fails before the cells run, not after hours of simulation.
 void check_writable_parent(const fs::path& file, const char* flag) {
@@ -85,20 +80,20 @@ int run_power(const Scenario& scenario, const History& history, const BaselineSp
     const PowerCurve curve = detection_power(stability_sample(b->second.evaluation), options);
     std::string at = "none (even falling at the start is not flagged that often)";
     if (curve.at_target) {
-      at = "every fall " + format("%.0f", curve.at_target->drop_cm) + " cm earlier: median -" +
-           format("%.0f", curve.at_target->median_drop_cm) + " cm";
+      at = "every fall " + formatted("%.0f", curve.at_target->drop_cm) + " cm earlier: median -" +
+           formatted("%.0f", curve.at_target->median_drop_cm) + " cm";
       if (curve.at_target->median_drop_percent) {
-        at += " (-" + format("%.1f", *curve.at_target->median_drop_percent) + "%)";
+        at += " (-" + formatted("%.1f", *curve.at_target->median_drop_percent) + "%)";
       }
-      at += ", flagged " + format("%.3f", curve.at_target->detection_rate);
+      at += ", flagged " + formatted("%.3f", curve.at_target->detection_rate);
     }
     std::cout << cell.name << "  " << b->second.source << "  " << b->second.evaluation.trials.size()
-              << " -> " << cell.trials << "  " << format("%.1f", curve.reference_median_cm) << "  "
-              << format("%.4f", curve.false_alarm_rate) << "  " << at << "\n";
+              << " -> " << cell.trials << "  " << formatted("%.1f", curve.reference_median_cm)
+              << "  " << formatted("%.4f", curve.false_alarm_rate) << "  " << at << "\n";
     for (const auto& p : curve.points) {
-      std::cout << "    drop " << format("%6.0f", p.drop_cm) << " cm  median -"
-                << format("%6.1f", p.median_drop_cm) << " cm  flagged "
-                << format("%.3f", p.detection_rate) << "\n";
+      std::cout << "    drop " << formatted("%6.0f", p.drop_cm) << " cm  median -"
+                << formatted("%6.1f", p.median_drop_cm) << " cm  flagged "
+                << formatted("%.3f", p.detection_rate) << "\n";
     }
   }
   return 0;

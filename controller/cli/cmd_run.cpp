@@ -31,7 +31,7 @@ struct RunRobot {
   std::function<std::string()> link_report;
 };
 
-std::vector<std::string> sim_only_flags() {
+std::vector<std::string> sim_only_run_flags() {
   std::vector<std::string> names{"wire", "start"};
   for (const FlagSpec& f : model_flags()) names.push_back(f.name);
   for (const FlagSpec& f : sim_flags()) names.push_back(f.name);
@@ -59,7 +59,7 @@ RunRobot sim_robot(const Args& args) {
 }
 
 RunRobot lola_robot(const Args& args, const std::string& spec) {
-  for (const std::string& name : sim_only_flags()) {
+  for (const std::string& name : sim_only_run_flags()) {
     if (args.has(name)) {
       throw InputError("gaitcoach run: --" + name + " applies to --robot sim only, not " + spec);
     }

@@ -105,7 +105,7 @@ class StatusLine {
   std::chrono::steady_clock::time_point last_{};
 };
 
-std::vector<std::string> sim_only_flags() {
+std::vector<std::string> sim_only_session_flags() {
   std::vector<std::string> names{"pace", "view"};
   for (const FlagSpec& f : model_flags()) names.push_back(f.name);
   for (const FlagSpec& f : sim_flags()) names.push_back(f.name);
@@ -159,7 +159,7 @@ int run_person_demonstrate(const Args& args) {
     throw InputError("--robot expects sim, lola or lola:PATH, got '" + robot_spec + "'");
   }
   if (on_lola) {
-    for (const std::string& name : sim_only_flags()) {
+    for (const std::string& name : sim_only_session_flags()) {
       if (args.has(name)) {
         throw InputError("--" + name + " applies to --robot sim only, not " + robot_spec);
       }

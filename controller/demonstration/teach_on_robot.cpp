@@ -38,12 +38,12 @@ Observation seen_from(const SensorFrame& frame, double time_s) {
 }
 
 template <typename Point, typename AnyTeacher, typename Apply>
-class TeachingController : public CycleController {
+class RobotTeachingController : public CycleController {
  public:
-  TeachingController(const WalkCycle& cycle, double cycle_s, const RobotDemonstrateSpec& spec,
-                     AnyTeacher& teacher, const Apply& apply, const DemonstrationRun& run,
-                     double remaining_s, std::vector<Point>& out, RunState& state,
-                     const DemonstrateObserver& observe)
+  RobotTeachingController(const WalkCycle& cycle, double cycle_s, const RobotDemonstrateSpec& spec,
+                          AnyTeacher& teacher, const Apply& apply, const DemonstrationRun& run,
+                          double remaining_s, std::vector<Point>& out, RunState& state,
+                          const DemonstrateObserver& observe)
       : player_(cycle, cycle_s, spec.playback),
         smoother_(spec.smoothing_window),
         teacher_(teacher),
@@ -120,7 +120,7 @@ class TeachingPolicy : public WalkPolicy {
         observe_(observe) {}
   std::string name() const override { return "teaching (" + teacher_.name() + ")"; }
   std::unique_ptr<CycleController> start(double cycle_s) const override {
-    return std::make_unique<TeachingController<Point, AnyTeacher, Apply>>(
+    return std::make_unique<RobotTeachingController<Point, AnyTeacher, Apply>>(
         cycle_, cycle_s, spec_, teacher_, apply_, run_, remaining_s_, out_, state_, observe_);
   }
 

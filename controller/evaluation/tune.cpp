@@ -20,7 +20,7 @@ bool is_closed_loop(const std::string& policy) {
          policy == "closed-loop-linear";
 }
 
-std::string joined(const std::vector<std::string>& names) {
+std::string joined_or_none(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s.empty() ? "none" : s;
@@ -92,9 +92,10 @@ void set_parameter(PolicyOptions& o, const std::string& policy, const std::strin
                    double value) {
   const auto& allowed = tunable_parameters(policy);
   if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-    throw InputError(
-        "--param " + name + ": the policy " + policy + " has no such parameter (" +
-        (allowed.empty() ? std::string("it has none to tune") : "it has " + joined(allowed)) + ")");
+    throw InputError("--param " + name + ": the policy " + policy + " has no such parameter (" +
+                     (allowed.empty() ? std::string("it has none to tune")
+                                      : "it has " + joined_or_none(allowed)) +
+                     ")");
   }
   if (name == "K") {
     o.gate_K = at_least(name, value, 0.0, true);
@@ -123,7 +124,7 @@ TuneParameter parse_tune_parameter(const std::string& policy, const std::string&
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw InputError("--param '" + text + "': expected NAME=V1,V2,... (parameters of " + policy +
-                     ": " + joined(tunable_parameters(policy)) + ")");
+                     ": " + joined_or_none(tunable_parameters(policy)) + ")");
   }
   TuneParameter p;
   p.name = text.substr(0, eq);
@@ -186,7 +187,7 @@ TuneResult run_tune(const CycleDirectory& cycle, const RobotFactory& factory, co
                     const std::function<void(const std::string&)>& log) {
   if (spec.parameters.empty()) {
     throw InputError("tune: give at least one --param NAME=V1,V2,... (parameters of " +
-                     spec.policy + ": " + joined(tunable_parameters(spec.policy)) + ")");
+                     spec.policy + ": " + joined_or_none(tunable_parameters(spec.policy)) + ")");
   }
   if (spec.evaluation.trials < 1) throw InputError("tune: --trials must be at least 1");
   if (spec.search == TuneSearch::kCoordinate && spec.passes < 1) {

@@ -39,13 +39,6 @@ void fit_levels(SensorJointCoupling& c, const std::vector<std::vector<double>>& 
   }
 }
 
-JointArray<double> clamp_to_limits(JointArray<double> q) {
-  for (const auto& info : joint_table()) {
-    q[info.joint] = std::clamp(q[info.joint], info.lower_rad, info.upper_rad);
-  }
-  return q;
-}
-
 class SensorJointController : public CycleController {
  public:
   SensorJointController(const WalkCycle& cycle, const SensorJointModel& model,

@@ -9,6 +9,7 @@
 #include "controller/regress/regress_json.hpp"
 #include "controller/uses.hpp"
 #include "robot/error.hpp"
+#include "robot/io/formatted.hpp"
 
 namespace gaitcoach::controller {
 namespace {
@@ -38,12 +39,6 @@ std::string cell_where(const Scenario& scenario, const ScenarioCell& cell) {
 std::string engine_of(const CycleDirectory& cycle) {
   const auto it = cycle.info.find("engine");
   return it != cycle.info.end() && it->is_string() ? it->get<std::string>() : "";
-}
-
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
 }
 
 }  // namespace
@@ -381,11 +376,11 @@ RegressReport run_regress(const Scenario& scenario, History& history, const Regr
     if (log) {
       std::string line = cell.name + ": " + to_string(r.verdict);
       if (r.current) {
-        line += ", median " + format("%.1f", summarize(*r.current).median_cm) + " cm";
+        line += ", median " + formatted("%.1f", summarize(*r.current).median_cm) + " cm";
       }
       if (!r.error.empty()) line += " (" + r.error + ")";
       if (!r.missing_baseline.empty()) line += " (" + r.missing_baseline + ")";
-      line += ", " + format("%.1f", r.wall_time_s) + " s";
+      line += ", " + formatted("%.1f", r.wall_time_s) + " s";
       log(line);
     }
     report.cells.push_back(std::move(r));

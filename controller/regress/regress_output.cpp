@@ -7,22 +7,17 @@
 #include "controller/uses.hpp"
 #include "reports/trend_figure.hpp"
 #include "robot/io/atomic_write.hpp"
+#include "robot/io/formatted.hpp"
 
 namespace gaitcoach::controller {
 namespace {
 
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
-}
-
 std::string cm(double value) {
-  return format("%.1f", value);
+  return formatted("%.1f", value);
 }
 
 std::string p_value(double p) {
-  return format("%.2g", p);
+  return formatted("%.2g", p);
 }
 
 std::string finishes(const Evaluation& e) {
@@ -34,8 +29,8 @@ std::string finishes(const Evaluation& e) {
 std::string change(const CellReport& c) {
   if (!c.comparison || c.comparison->distance_change == Change::kNone) return "~";
   const MannWhitneyResult& d = c.comparison->distance;
-  std::string s = format("%+.1f cm", d.median_change);
-  if (d.median_change_percent) s += " (" + format("%+.1f%%", *d.median_change_percent) + ")";
+  std::string s = formatted("%+.1f cm", d.median_change);
+  if (d.median_change_percent) s += " (" + formatted("%+.1f%%", *d.median_change_percent) + ")";
   return s;
 }
 
@@ -98,7 +93,7 @@ std::string summary_line(const RegressReport& r) {
        std::to_string(r.count(CellVerdict::kImproved)) + " improved, " +
        std::to_string(r.count(CellVerdict::kMixed)) + " mixed, " +
        std::to_string(r.count(CellVerdict::kNoBaseline)) + " without baseline, " +
-       std::to_string(r.count(CellVerdict::kError)) + " errors (alpha " + format("%g", r.alpha) +
+       std::to_string(r.count(CellVerdict::kError)) + " errors (alpha " + formatted("%g", r.alpha) +
        "; baseline " + r.baseline + ")";
   return s;
 }
@@ -106,9 +101,9 @@ std::string summary_line(const RegressReport& r) {
 std::string comparison_numbers(const CellReport& c) {
   const StabilityComparison& k = *c.comparison;
   std::string s = "median " + cm(k.distance.median_a) + " -> " + cm(k.distance.median_b) + " cm (" +
-                  format("%+.1f cm", k.distance.median_change);
+                  formatted("%+.1f cm", k.distance.median_change);
   if (k.distance.median_change_percent) {
-    s += ", " + format("%+.1f%%", *k.distance.median_change_percent);
+    s += ", " + formatted("%+.1f%%", *k.distance.median_change_percent);
   }
   s += "), Mann-Whitney U p = " + p_value(k.distance.p_two_sided) + " (" +
        to_string(k.distance_change) + "); finished " + finishes(c.baseline->evaluation) + " -> " +
@@ -117,7 +112,7 @@ std::string comparison_numbers(const CellReport& c) {
   if (c.paired) {
     const PairedComparison& p = *c.paired;
     s += "; on the same seeds shorter in " + std::to_string(p.shorter) + ", further in " +
-         std::to_string(p.further) + ", within " + format("%g", p.tie_cm) + " cm in " +
+         std::to_string(p.further) + ", within " + formatted("%g", p.tie_cm) + " cm in " +
          std::to_string(p.tied) + " (sign test p = " + p_value(p.distance.p_two_sided) + ")";
   }
   return s;
@@ -174,7 +169,7 @@ std::string regress_markdown(const RegressReport& report,
                                    "marked baseline)"
                                  : "") +
         "\n";
-  md += "- alpha: " + format("%g", report.alpha) +
+  md += "- alpha: " + formatted("%g", report.alpha) +
         "; a change is shown only when its test is significant, otherwise `~`\n\n";
   md += "|";
   for (const auto& h : header()) md += " " + h + " |";
@@ -223,7 +218,7 @@ JUnitSuite regress_junit(const RegressReport& report) {
     k.time_s = c.wall_time_s;
     const std::string facts = "cycle " + c.cell.cycle.string() + ", policy " + c.cell.policy +
                               ", " + std::to_string(c.cell.trials) + " trials on " +
-                              format("%g", c.cell.course_m) + " m, seed " +
+                              formatted("%g", c.cell.course_m) + " m, seed " +
                               std::to_string(c.cell.seed) + ", uncertainty " + c.cell.uncertainty +
                               ", physics " + c.cell.physics +
                               (c.run_id ? ", history run " + std::to_string(c.run_id) : "");
@@ -232,7 +227,7 @@ JUnitSuite regress_junit(const RegressReport& report) {
       if (fails(c.verdict)) {
         k.failure = JUnitProblem{
             c.cell.name + " " + to_string(c.verdict) + ": " + numbers + "; alpha " +
-                format("%g", report.alpha),
+                formatted("%g", report.alpha),
             "regression", numbers + "\nbaseline: " + c.baseline->source + "\n" + facts + "\n"};
       } else {
         k.system_out = to_string(c.verdict) + ": " + numbers + "\nbaseline: " + c.baseline->source +

@@ -29,11 +29,6 @@ std::string number(double value, int decimals) {
   return buffer;
 }
 
-double clamp_to_limits(Joint j, double position_rad) {
-  const JointInfo& info = joint_info(j);
-  return std::clamp(position_rad, info.lower_rad, info.upper_rad);
-}
-
 // RHipYawPitch is one motor with LHipYawPitch; it never has a value of its own.
 void couple_hip_yaw_pitch(JointCommand& command) {
   command.position_rad[RHipYawPitch] = command.position_rad[LHipYawPitch];

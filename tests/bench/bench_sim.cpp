@@ -10,6 +10,7 @@
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
 #include "tests/bench/engine_counters.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
@@ -23,13 +24,6 @@ std::filesystem::path official_urdf() {
       env ? std::filesystem::path(env)
           : std::filesystem::path(__FILE__).parent_path() / "../../../shared";
   return shared / "reference/nao_description_v50.urdf";
-}
-
-JointCommand standing_command() {
-  JointCommand c;
-  c.position_rad = SimRobot::standing_posture();
-  c.stiffness.fill(1.0);
-  return c;
 }
 
 // One iteration = one 20 ms control cycle (read, then write) of a robot standing on carpet.
@@ -61,7 +55,7 @@ void run_standing(benchmark::State& state, const RobotModel& model) {
                  servo_damping_name(config.servo.damping));
   const std::unique_ptr<SimulatedRobot> robot_ptr = make_sim_robot(model, config);
   SimulatedRobot& robot = *robot_ptr;
-  const JointCommand command = standing_command();
+  const JointCommand command = testing::standing_command();
   // Let the robot settle on the carpet first: contact at rest is what trials mostly see.
   for (int k = 0; k < 25; ++k) {
     robot.read();
@@ -150,7 +144,7 @@ BENCHMARK(BM_LoadBuiltinUrdf)->Unit(benchmark::kMicrosecond);
 void BM_GroundTruth(benchmark::State& state) {
   SimRobot robot(builtin_nao_model(), SimConfig{});
   robot.read();
-  robot.write(standing_command());
+  robot.write(testing::standing_command());
   for (auto _ : state) benchmark::DoNotOptimize(robot.ground_truth());
 }
 BENCHMARK(BM_GroundTruth);

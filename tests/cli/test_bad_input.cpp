@@ -199,14 +199,6 @@ struct Mutation {
   std::function<bool(const InputFile&)> apply;
 };
 
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream s(text);
-  std::string line;
-  while (std::getline(s, line)) lines.push_back(line);
-  return lines;
-}
-
 std::vector<std::string> split_cells(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream s(line);
@@ -224,7 +216,7 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
 // The span of the number a NumberAt names.
 std::pair<std::size_t, std::size_t> number_span(const InputFile& f, const std::string& text) {
   if (f.format == Format::kCsv) {
-    const auto lines = split_lines(text);
+    const auto lines = testing::lines(text);
     const auto header = split_cells(lines.at(0));
     const auto col = static_cast<std::size_t>(
         std::find(header.begin(), header.end(), f.number.column) - header.begin());
@@ -266,7 +258,7 @@ bool drop_required(const InputFile& f) {
   std::string text = slurp(f.file);
   switch (f.format) {
     case Format::kCsv: {
-      auto lines = split_lines(text);
+      auto lines = testing::lines(text);
       const auto header = split_cells(lines.at(0));
       const auto col = static_cast<std::size_t>(
           std::find(header.begin(), header.end(), f.required) - header.begin());
@@ -287,7 +279,7 @@ bool drop_required(const InputFile& f) {
       break;
     }
     case Format::kYaml: {
-      auto lines = split_lines(text);
+      auto lines = testing::lines(text);
       std::erase_if(lines, [&](const std::string& l) {
         return l.find(" " + f.required + ":") != std::string::npos ||
                l.rfind(f.required + ":", 0) == 0;
@@ -313,7 +305,7 @@ bool drop_required(const InputFile& f) {
 
 bool add_column(const InputFile& f) {
   if (f.format != Format::kCsv) return false;
-  auto lines = split_lines(slurp(f.file));
+  auto lines = testing::lines(slurp(f.file));
   for (std::size_t i = 0; i < lines.size(); ++i) lines[i] += i == 0 ? ",extra_column" : ",1";
   spit(f.file, join(lines, "\n") + "\n");
   return true;

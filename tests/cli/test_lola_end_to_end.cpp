@@ -20,27 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path write_cycle(const fs::path& dir) {
-  CycleDirectory c;
-  c.cycle = testing::stepping_cycle();
-  c.sensors = testing::still_sensor_model(c.cycle.T());
-  c.info = {{"engine", "stepping (test)"}};
-  save_cycle_directory(dir, c);
-  return dir;
-}
-
-bool wait_for_socket(const fs::path& path) {
-  // A watchdog, not a timing: the server has a simulation to build before it listens.
-  for (int i = 0; i < 3000; ++i) {
-    if (fs::exists(path)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 TEST(LolaEndToEnd, RunOverTheSocketEqualsTheInProcessRunWithTheSameSeed) {
   const fs::path dir = testing::temp_dir("lola-e2e");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   const fs::path socket = dir / "sim.sock";
   const fs::path over_socket = dir / "A.csv";
   const fs::path in_process = dir / "B.csv";
@@ -50,7 +32,7 @@ TEST(LolaEndToEnd, RunOverTheSocketEqualsTheInProcessRunWithTheSameSeed) {
     server = testing::run_gaitcoach("sim-robot --lola-socket '" + socket.string() +
                                     "' --lockstep --seed 7");
   });
-  const bool listening = wait_for_socket(socket);
+  const bool listening = testing::wait_for_path(socket);
   testing::RunResult client;
   if (listening) {
     // A generous read timeout: in lockstep a loaded machine is slow, not a lost robot.

@@ -44,15 +44,6 @@ constexpr int kRampUpCycles = 84;       // 1 s at 12 ms
 constexpr int kWalkCycles = 20;         // after the ramp-up, before the fault
 constexpr double kCharge = 0.5;
 
-fs::path write_cycle(const fs::path& dir) {
-  CycleDirectory c;
-  c.cycle = testing::stepping_cycle();
-  c.sensors = testing::still_sensor_model(c.cycle.T());
-  c.info = {{"engine", "stepping (test)"}};
-  save_cycle_directory(dir, c);
-  return dir;
-}
-
 LolaSensorMessage upright_message() {
   SensorFrame f;
   f.joint_position_rad = testing::stepping_cycle().at(0);
@@ -173,7 +164,7 @@ class FaultyRobot {
 struct FaultRun {
   explicit FaultRun(const std::string& name)
       : dir(testing::temp_dir(name)), socket(dir / "robocup"), robot(socket) {
-    cycle = write_cycle(dir / "cycle");
+    cycle = testing::write_stepping_cycle(dir / "cycle");
     trajectory = dir / "trajectory.csv";
     client = std::thread([this] {
       result = testing::run_gaitcoach("run --robot 'lola:" + socket.string() + "' --cycle '" +
@@ -395,7 +386,7 @@ pid_t spawn_sim_robot(const fs::path& socket, const fs::path& log) {
 
 TEST(LolaFaults, TheRobotProcessKilledMidWalkStopsTheRunAtOnce) {
   const fs::path dir = testing::temp_dir("lola-fault-killed");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   const fs::path socket = dir / "sim.sock";
   const fs::path trajectory = dir / "trajectory.csv";
   const pid_t server = spawn_sim_robot(socket, dir / "sim-robot.log");

@@ -24,15 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path write_cycle(const fs::path& dir) {
-  CycleDirectory c;
-  c.cycle = testing::stepping_cycle();
-  c.sensors = testing::still_sensor_model(c.cycle.T());
-  c.info = {{"engine", "stepping (test)"}};
-  save_cycle_directory(dir, c);
-  return dir;
-}
-
 // Four seconds of a person: the neutral pose taken at 0.2 s, B held from 0.5 s with the Wiimote
 // rolling gently and the Nunchuk tilted forward, A at 2.5 s (a new run), Home at 4 s.
 fs::path write_hands(const fs::path& path) {
@@ -62,7 +53,7 @@ std::string demonstrate(const fs::path& cycle, const fs::path& hands, const fs::
 
 TEST(CliPersonDemonstrate, AReplayedSessionGivesTheSameDemonstrationDirectoryTwice) {
   const fs::path dir = testing::temp_dir("cli-person-replay");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   const fs::path hands = write_hands(dir / "hands.txt");
   const auto a = testing::run_gaitcoach(demonstrate(cycle, hands, dir / "A"));
   ASSERT_EQ(a.status, 0) << a.out << a.err;
@@ -104,7 +95,7 @@ TEST(CliPersonDemonstrate, AReplayedSessionGivesTheSameDemonstrationDirectoryTwi
 
 TEST(CliPersonDemonstrate, TheJointsInterfaceRecordsHipOffsets) {
   const fs::path dir = testing::temp_dir("cli-person-joints");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   const fs::path hands = write_hands(dir / "hands.txt");
   const auto r = testing::run_gaitcoach(demonstrate(cycle, hands, dir / "J", "--interface joints"));
   ASSERT_EQ(r.status, 0) << r.out << r.err;
@@ -120,7 +111,7 @@ TEST(CliPersonDemonstrate, TheJointsInterfaceRecordsHipOffsets) {
 
 TEST(CliPersonDemonstrate, ABadHandFileOrFlagIsOneLineAndWritesNothing) {
   const fs::path dir = testing::temp_dir("cli-person-bad");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   {
     std::ofstream out(dir / "bad.txt");
     out << kHandEventsHeader << "\n0 wiimote 0 0 1 -\n0.1 wiimote 0 zero 1 -\n";
@@ -152,7 +143,7 @@ TEST(CliPersonDemonstrate, ABadHandFileOrFlagIsOneLineAndWritesNothing) {
 TEST(CliPersonDemonstrate, WithoutAWiimoteBothCommandsSayWhatWasLookedFor) {
   if (!list_wiimotes().empty()) GTEST_SKIP() << "a Wiimote is connected";
   const fs::path dir = testing::temp_dir("cli-person-nodevice");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   auto r = testing::run_gaitcoach("demonstrate --cycle '" + cycle.string() +
                                   "' --teacher wiimote --out '" + (dir / "out").string() + "'");
   EXPECT_EQ(r.status, 2);
@@ -177,21 +168,12 @@ TEST(CliPersonDemonstrate, WithoutAWiimoteBothCommandsSayWhatWasLookedFor) {
 namespace gaitcoach {
 namespace {
 
-bool wait_for_socket(const fs::path& path) {
-  // A watchdog, not a timing: the server has a simulation to build before it listens.
-  for (int i = 0; i < 3000; ++i) {
-    if (fs::exists(path)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 // The real-robot path without a robot: a person (replayed) teaches over LoLA's socket, against
 // gaitcoach sim-robot in lockstep. A at 0.3 s starts a run (on the wall clock, as the robot
 // rests), A at 2.5 s of the session ends it, Home at 3 s ends the session.
 TEST(CliPersonDemonstrate, OverLolaEachRunGoesThroughTheSafetyLayer) {
   const fs::path dir = testing::temp_dir("cli-person-lola");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   const fs::path socket = dir / "sim.sock";
   {
     std::ofstream out(dir / "hands.txt");
@@ -213,7 +195,7 @@ TEST(CliPersonDemonstrate, OverLolaEachRunGoesThroughTheSafetyLayer) {
     server = testing::run_gaitcoach("sim-robot --lola-socket '" + socket.string() +
                                     "' --lockstep --seed 3");
   });
-  const bool listening = wait_for_socket(socket);
+  const bool listening = testing::wait_for_path(socket);
   testing::RunResult client;
   if (listening) {
     client = testing::run_gaitcoach("demonstrate --robot 'lola:" + socket.string() + "' --cycle '" +
@@ -260,7 +242,7 @@ namespace {
 // wall clock only slows the same session down.
 TEST(CliPersonDemonstrate, TheSyntheticTeachersRecordingIsTheSameAtWallClockTime) {
   const fs::path dir = testing::temp_dir("cli-person-bot-pace");
-  const fs::path cycle = write_cycle(dir / "cycle");
+  const fs::path cycle = testing::write_stepping_cycle(dir / "cycle");
   const std::string common = "demonstrate --cycle '" + cycle.string() +
                              "' --minutes 0.05 --sessions 1 --seed 3 --watch 0 --out '";
   const auto fast = testing::run_gaitcoach(common + (dir / "fast").string() + "'");

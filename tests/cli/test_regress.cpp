@@ -122,14 +122,6 @@ class Regress : public ::testing::Test {
 fs::path* Regress::root_ = nullptr;
 std::string* Regress::setup_error_ = nullptr;
 
-void expect_one_line_error(const testing::RunResult& r, const std::vector<std::string>& words) {
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_THAT(r.err, ::testing::StartsWith("error:"));
-  for (const auto& w : words) EXPECT_THAT(r.err, HasSubstr(w));
-}
-
 testing::XmlElement junit(const fs::path& file) {
   return testing::parse_xml(testing::read_file(file));
 }
@@ -358,38 +350,38 @@ TEST_F(Regress, BrokenInputFailsWithOneLineBeforeAnySimulation) {
   const std::string db = "--db " + q(dir / "history.db");
 
   std::ofstream(dir / "garbage.json") << "{ this is not json";
-  expect_one_line_error(regress("good", db + " --baseline " + q(dir / "garbage.json")),
-                        {"garbage.json", "not valid JSON"});
+  testing::expect_one_line_error(regress("good", db + " --baseline " + q(dir / "garbage.json")),
+                                 {"garbage.json", "not valid JSON"});
   std::ofstream(dir / "other.json") << R"({"policy": "open-loop"})";
-  expect_one_line_error(regress("good", db + " --baseline " + q(dir / "other.json")),
-                        {"other.json", "is not a regress.json"});
+  testing::expect_one_line_error(regress("good", db + " --baseline " + q(dir / "other.json")),
+                                 {"other.json", "is not a regress.json"});
   std::ofstream(dir / "truncated.json")
       << R"({"format": "gaitcoach-regress", "version": 1, "cells": [{"name": "zmp",
              "evaluation": {"policy": "open-loop", "course_cm": 100, "trials": [
                {"seed": 1, "fell": true, "time_s": 3, "fall_direction": "left"}]}}]})";
-  expect_one_line_error(regress("good", db + " --baseline " + q(dir / "truncated.json")),
-                        {"truncated.json", "cell 1 ('zmp')", "distance_cm"});
-  expect_one_line_error(regress("good", db + " --baseline 424242"),
-                        {"--baseline 424242", "has no run with that id"});
-  expect_one_line_error(regress("good", db + " --baseline no-such-file.json"),
-                        {"no-such-file.json", "neither latest, marked"});
+  testing::expect_one_line_error(regress("good", db + " --baseline " + q(dir / "truncated.json")),
+                                 {"truncated.json", "cell 1 ('zmp')", "distance_cm"});
+  testing::expect_one_line_error(regress("good", db + " --baseline 424242"),
+                                 {"--baseline 424242", "has no run with that id"});
+  testing::expect_one_line_error(regress("good", db + " --baseline no-such-file.json"),
+                                 {"no-such-file.json", "neither latest, marked"});
 
   std::ofstream(dir / "not-a-db.db") << "just text, long enough to be read as a header ......";
-  expect_one_line_error(regress("good", "--db " + q(dir / "not-a-db.db")),
-                        {"not-a-db.db", "is not a SQLite database"});
+  testing::expect_one_line_error(regress("good", "--db " + q(dir / "not-a-db.db")),
+                                 {"not-a-db.db", "is not a SQLite database"});
 
   std::ofstream(dir / "broken.yaml")
       << "cells:\n  - name: zmp\n    cycle: ../cycle\n    trials: [\n";
   const auto r = testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "broken.yaml"));
-  expect_one_line_error(r, {"broken.yaml", "not valid YAML or JSON", "line "});
+  testing::expect_one_line_error(r, {"broken.yaml", "not valid YAML or JSON", "line "});
   std::ofstream(dir / "typo.yaml") << "cells:\n  - name: zmp\n    cycle: ../cycle\n    seeds: 3\n";
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "typo.yaml")),
       {"typo.yaml", "line 4", "cell 'zmp'", "unknown field 'seeds'"});
   // A policy option the cell's policy does not have.
   std::ofstream(dir / "misfit.yaml")
       << "cells:\n  - name: zmp\n    cycle: ../cycle\n    gate_k: 2\n";
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("regress " + db + " --scenarios " + q(dir / "misfit.yaml")),
       {"misfit.yaml", "cell 'zmp'", "gate-k", "open-loop"});
 }

@@ -24,7 +24,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-int lines(const std::string& text) {
+int line_count(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
@@ -127,7 +127,7 @@ TEST_F(CliShards, ShardsRunByHandAreGatheredAndNotRunAgain) {
                                             " --shard 1/2 --max-seconds 2");
   EXPECT_EQ(mixed.status, 2);
   EXPECT_THAT(mixed.err, HasSubstr("--max-seconds"));
-  EXPECT_EQ(lines(mixed.err), 1) << mixed.err;
+  EXPECT_EQ(line_count(mixed.err), 1) << mixed.err;
 }
 
 TEST_F(CliShards, AShardThatDiesIsRunAgainAndTheResultIsTheSame) {
@@ -172,7 +172,7 @@ TEST_F(CliShards, BadShardFlagsGetOneLineExitTwoAndNoOutputFolder) {
         "--slurm-arg --partition=p", "--retries -1"}) {
     const auto r = run(out, extra);
     EXPECT_EQ(r.status, 2) << extra << ": " << r.err;
-    EXPECT_EQ(lines(r.err), 1) << extra << ": " << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << extra << ": " << r.err;
     EXPECT_THAT(r.err, StartsWith("error: ")) << extra;
     EXPECT_FALSE(fs::exists(out)) << extra;
   }
@@ -188,7 +188,7 @@ TEST_F(CliShards, SlurmWithoutSbatchOrWithAJobRefusedGetsOneLineAndLeavesNothing
     const auto r = run(out, "--shards 3 --executor slurm");
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_THAT(r.err, HasSubstr("sbatch is not on PATH"));
-    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
     EXPECT_FALSE(fs::exists(out));
   }
   // A cluster that refuses the job, as sbatch says it.
@@ -204,7 +204,7 @@ TEST_F(CliShards, SlurmWithoutSbatchOrWithAJobRefusedGetsOneLineAndLeavesNothing
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("sbatch refused the job"));
   EXPECT_THAT(r.err, HasSubstr("Invalid partition name specified"));
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 

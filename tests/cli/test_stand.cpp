@@ -40,15 +40,6 @@ const std::string kFootBox = "<geometry><box size=\"0.157 0.088 0.025\"/></geome
 
 // A failed run: a non-zero status that is not a signal, and exactly one line on stderr that
 // starts with "error:" and contains every one of `words`.
-void expect_one_line_error(const testing::RunResult& r, const std::vector<std::string>& words) {
-  EXPECT_NE(r.status, 0) << r.err;
-  EXPECT_LT(r.status, 128) << "killed by a signal: " << r.err;
-  EXPECT_THAT(r.err, StartsWith("error:"));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const auto& w : words) EXPECT_THAT(r.err, HasSubstr(w));
-  EXPECT_TRUE(r.out.empty()) << "a failed run printed: " << r.out;
-}
-
 TEST(CliStand, JsonIsOneObjectWithTheDocumentedFields) {
   // The model as written: no mass errors.
   const auto r = testing::run_gaitcoach("stand --seconds 1 --json --uncertainty none");
@@ -132,8 +123,8 @@ TEST(CliStand, ReportsEachJointsErrorAndTheServoCalibrationShowsInIt) {
 }
 
 TEST(CliStand, BadSoleIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --sole stilts"),
-                        {"--sole", "stilts", "pads"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --sole stilts"),
+                                 {"--sole", "stilts", "pads"});
 }
 
 // --physics mujoco: the same robot on the other engine stands on its whole soles too.
@@ -147,15 +138,15 @@ TEST(CliStand, EachFootStandsOnItsWholeSoleOnMujoco) {
 }
 
 TEST(CliStand, BadPhysicsIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --physics ode"),
-                        {"--physics", "ode", "mujoco"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --physics ode"),
+                                 {"--physics", "ode", "mujoco"});
 }
 
 TEST(CliStand, BadServoDampingOrSolverIterationsIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --servo-damping soft"),
-                        {"--servo-damping", "soft", "implicit"});
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --solver-iterations 0"),
-                        {"--solver-iterations"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --servo-damping soft"),
+                                 {"--servo-damping", "soft", "implicit"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --solver-iterations 0"),
+                                 {"--solver-iterations"});
 }
 
 // The servo law's damping is named in the output, so a reading can be traced to the law.
@@ -193,7 +184,7 @@ TEST(CliStand, OfficialUrdfWithoutMeshesNamesThePackage) {
   const fs::path official = testing::shared_dir() / "reference/nao_description_v50.urdf";
   if (!fs::exists(official)) GTEST_SKIP() << "no official URDF at " << official;
   const auto r = testing::run_gaitcoach("stand --seconds 1 --urdf '" + official.string() + "'");
-  expect_one_line_error(r, {official.string(), "unknown package 'nao_meshes'"});
+  testing::expect_one_line_error(r, {official.string(), "unknown package 'nao_meshes'"});
 }
 
 TEST(CliStand, HelpExplainsEveryFlag) {
@@ -206,73 +197,80 @@ TEST(CliStand, HelpExplainsEveryFlag) {
 }
 
 TEST(CliStand, UnknownFlagIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --no-such-flag"),
-                        {"--no-such-flag"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --no-such-flag"),
+                                 {"--no-such-flag"});
 }
 
 TEST(CliStand, BadSecondsIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds abc"), {"--seconds", "abc"});
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds -2"), {"--seconds"});
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds"), {"--seconds"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds abc"),
+                                 {"--seconds", "abc"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds -2"), {"--seconds"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds"), {"--seconds"});
 }
 
 TEST(CliStand, BadCollisionModeIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --collision spheres"),
-                        {"--collision", "spheres"});
+  testing::expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --collision spheres"),
+                                 {"--collision", "spheres"});
 }
 
 TEST(CliStand, MissingUrdfFileIsAOneLineError) {
   const fs::path path = testing::temp_dir("cli-missing-urdf") / "absent.urdf";
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
-                        {path.string()});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"), {path.string()});
 }
 
 TEST(CliStand, MalformedUrdfIsAOneLineError) {
   const std::string text = nao_urdf();
   const fs::path path = testing::temp_dir("cli-malformed") / "truncated.urdf";
   std::ofstream(path) << text.substr(0, text.size() / 3);
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
-                        {path.string(), "not a valid URDF"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+      {path.string(), "not a valid URDF"});
 }
 
 TEST(CliStand, MissingMeshIsAOneLineError) {
   const fs::path path =
       nao_urdf_with("cli-missing-mesh", kFootBox,
                     "<geometry><mesh filename=\"meshes/no_such_foot.stl\"/></geometry>");
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
-                        {path.string(), "'l_ankle'", "no_such_foot.stl"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+      {path.string(), "'l_ankle'", "no_such_foot.stl"});
 }
 
 TEST(CliStand, UnknownPackageIsAOneLineError) {
   const fs::path path =
       nao_urdf_with("cli-unknown-package", kFootBox,
                     "<geometry><mesh filename=\"package://no_such_pkg/foot.stl\"/></geometry>");
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
-                        {path.string(), "unknown package 'no_such_pkg'", "--package-path"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+      {path.string(), "unknown package 'no_such_pkg'", "--package-path"});
 }
 
 TEST(CliStand, BadPackagePathSpecIsAOneLineError) {
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --package-path nameonly"),
-                        {"--package-path", "nameonly"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --package-path nameonly"),
+      {"--package-path", "nameonly"});
 }
 
 TEST(CliStand, NegativeMassIsAOneLineError) {
   const fs::path path =
       nao_urdf_with("cli-negative-mass", "<mass value=\"0.38968\"/>", "<mass value=\"-0.38968\"/>");
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
-                        {path.string(), "'LThigh'", "mass"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+      {path.string(), "'LThigh'", "mass"});
 }
 
 TEST(CliStand, JointWithoutLimitsIsAOneLineError) {
   const fs::path path = nao_urdf_with(
       "cli-no-limits",
       "<limit lower=\"-0.0923279\" upper=\"2.11255\" effort=\"3.023\" velocity=\"6.40239\"/>", "");
-  expect_one_line_error(testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
-                        {path.string(), "LKneePitch", "limit"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("stand --seconds 1 --urdf '" + path.string() + "'"),
+      {path.string(), "LKneePitch", "limit"});
 }
 
 TEST(CliStand, BadPhysicsStepIsAOneLineError) {
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("stand --seconds 1 --physics-dt 0.003 --control-dt 0.02"),
       {"--control-dt"});
 }

@@ -18,7 +18,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-int lines(const std::string& text) {
+int line_count_of(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
@@ -36,7 +36,7 @@ TEST(CliTune, ABadParamGetsOneClearLineAndExitTwo) {
            {"--param a_roll=0 --param a_roll=1", "given twice"}}) {
     const auto r = testing::run_gaitcoach(head + param);
     EXPECT_EQ(r.status, 2) << param << ": " << r.err;
-    EXPECT_EQ(lines(r.err), 1) << param << ": " << r.err;
+    EXPECT_EQ(line_count_of(r.err), 1) << param << ": " << r.err;
     EXPECT_THAT(r.err, StartsWith("error: --param")) << param;
     EXPECT_THAT(r.err, HasSubstr(says)) << param;
   }
@@ -66,7 +66,7 @@ TEST(CliTune, TunesOnTheTuningSeedsAndEvaluateRefusesToReportThem) {
   // The tuning seed inside the evaluation's range: refused, nothing written.
   r = testing::run_gaitcoach(evaluate + "--seed 4000 --out '" + (base / "bad").string() + "'");
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(line_count_of(r.err), 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("evaluation seeds 4000-4001 overlap the tuning seeds 4001-4001"));
   EXPECT_FALSE(std::filesystem::exists(base / "bad"));
   // Beside it: evaluated with the choice, both ranges recorded.
@@ -91,7 +91,7 @@ TEST(CliPipeline, OverlappingSeedRangesAreRefusedBeforeAnythingRuns) {
   auto r = testing::run_gaitcoach("pipeline --quick --out '" + (base / "run").string() +
                                   "' --evaluation-seed 2001");
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(line_count_of(r.err), 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("evaluation seeds 2001-2003 overlap the tuning seeds"));
   r = testing::run_gaitcoach("pipeline --out '" + (base / "run").string() +
                              "' --tuning-seed 1005 --tuning-trials 3");

@@ -22,14 +22,6 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
-void expect_one_line_error(const testing::RunResult& r, const std::vector<std::string>& words) {
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_THAT(r.err, StartsWith("error:"));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const auto& w : words) EXPECT_THAT(r.err, HasSubstr(w));
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
-
 fs::path write(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
   return path;
@@ -90,38 +82,38 @@ TEST(CliUncertainty, AnEditedFixedSectionIsRefusedNotIgnored) {
   nlohmann::json j = nlohmann::json::parse(testing::run_gaitcoach("uncertainty show").out);
   j["carpet"]["friction"] = 0.9;
   const fs::path carpet = write(dir / "carpet.json", j.dump(2));
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("uncertainty show --uncertainty '" + carpet.string() + "'"),
       {carpet.string(), "carpet.friction", "0.9", "0.8"});
   j = nlohmann::json::parse(testing::run_gaitcoach("uncertainty show").out);
   j["sensor_noise_sigmas"]["gyro"] = 1.0;
   const fs::path unknown = write(dir / "unknown.json", j.dump(2));
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("uncertainty show --uncertainty '" + unknown.string() + "'"),
       {unknown.string(), "sensor_noise_sigmas.gyro"});
   // An error of the uncertainty parameters themselves names the user's file, not a copy.
   j = nlohmann::json::parse(testing::run_gaitcoach("uncertainty show").out);
   j["mass"]["scale"] = 11;
   const fs::path range = write(dir / "range.json", j.dump(2));
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("uncertainty show --uncertainty '" + range.string() + "'"),
       {range.string() + ": 'mass.scale'"});
 }
 
 TEST(CliUncertainty, BadSpecOrSubCommandIsOneLineExitTwo) {
   const fs::path dir = testing::temp_dir("cli-uncertainty-bad");
-  expect_one_line_error(testing::run_gaitcoach("uncertainty show --uncertainty nowhere.json"),
-                        {"nowhere.json"});
+  testing::expect_one_line_error(
+      testing::run_gaitcoach("uncertainty show --uncertainty nowhere.json"), {"nowhere.json"});
   const fs::path broken = write(dir / "broken.json", "{\"scale\": ");
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("uncertainty show --uncertainty '" + broken.string() + "'"),
       {broken.string(), "not valid JSON"});
   const fs::path key = write(dir / "key.json", R"({"wind": {"enabled": true}})");
-  expect_one_line_error(
+  testing::expect_one_line_error(
       testing::run_gaitcoach("uncertainty show --uncertainty '" + key.string() + "'"),
       {key.string(), "wind"});
-  expect_one_line_error(testing::run_gaitcoach("uncertainty"), {"show"});
-  expect_one_line_error(testing::run_gaitcoach("uncertainty list"), {"'list'", "show"});
+  testing::expect_one_line_error(testing::run_gaitcoach("uncertainty"), {"show"});
+  testing::expect_one_line_error(testing::run_gaitcoach("uncertainty list"), {"'list'", "show"});
 }
 
 TEST(UncertaintySources, AreTheSectionsOfTheUncertaintyJsonThatSwitch) {

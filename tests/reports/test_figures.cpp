@@ -78,15 +78,6 @@ std::vector<Evaluation> three_policies() {
           evaluation("closed-loop", {1130, 956, 700, 1130, 820, 640, 1130, 900, 760, 880})};
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
-
 TEST(DistanceFigure, CsvHoldsTheSummaryOfEveryEvaluation) {
   const auto evaluations = three_policies();
   const FigureData data = distance_figure(evaluations);
@@ -187,17 +178,18 @@ TEST(DistanceFigure, BadInputNamesFigureAndSeriesAndWritesNothing) {
   auto inf = three_policies();
   inf[0].trials[0].distance_cm = std::numeric_limits<double>::infinity();
 
-  const std::string empty = message_of([&] { write_distance_figure({}, png); });
+  const std::string empty = testing::input_error_of([&] { write_distance_figure({}, png); });
   EXPECT_NE(empty.find("Distance before falling"), std::string::npos) << empty;
   EXPECT_NE(empty.find("no evaluations"), std::string::npos) << empty;
-  const std::string none = message_of([&] { write_distance_figure(no_trials, png); });
+  const std::string none = testing::input_error_of([&] { write_distance_figure(no_trials, png); });
   EXPECT_NE(none.find("Distance before falling"), std::string::npos) << none;
   EXPECT_NE(none.find("hand-tuned"), std::string::npos) << none;
   EXPECT_NE(none.find("no trials"), std::string::npos) << none;
-  const std::string not_a_number = message_of([&] { write_distance_figure(nan, png); });
+  const std::string not_a_number =
+      testing::input_error_of([&] { write_distance_figure(nan, png); });
   EXPECT_NE(not_a_number.find("closed-loop"), std::string::npos) << not_a_number;
   EXPECT_NE(not_a_number.find("seed 104"), std::string::npos) << not_a_number;
-  const std::string infinite = message_of([&] { write_distance_figure(inf, png); });
+  const std::string infinite = testing::input_error_of([&] { write_distance_figure(inf, png); });
   EXPECT_NE(infinite.find("open-loop"), std::string::npos) << infinite;
   EXPECT_TRUE(files_in(dir).empty());
 }
@@ -260,7 +252,8 @@ TEST(SensorModelFigure, BadInputNamesFigureAndSensorAndWritesNothing) {
   const fs::path png = dir / "sensors.png";
   for (const auto& [sensors, name] : std::vector<std::pair<std::vector<SensorSeries>, std::string>>{
            {{ok, nan_sigma}, "AccY"}, {{short_mean}, "AngleX"}, {{ok, negative}, "AngleY"}}) {
-    const std::string m = message_of([&] { write_sensor_model_figure(t, sensors, png); });
+    const std::string m =
+        testing::input_error_of([&] { write_sensor_model_figure(t, sensors, png); });
     EXPECT_NE(m.find("Sensor model over the walk cycle"), std::string::npos) << m;
     EXPECT_NE(m.find(name), std::string::npos) << m;
   }
@@ -336,13 +329,16 @@ TEST(TimeSeriesFigure, BadInputNamesFigurePanelAndSeriesAndWritesNothing) {
   options.title = "Accelerometer";
   auto nan = stable_and_falling();
   nan[1].series[0].values[7] = std::numeric_limits<double>::quiet_NaN();
-  const std::string m = message_of([&] { write_time_series_figure(nan, png, options); });
+  const std::string m =
+      testing::input_error_of([&] { write_time_series_figure(nan, png, options); });
   EXPECT_NE(m.find("Accelerometer"), std::string::npos) << m;
   EXPECT_NE(m.find("losing balance"), std::string::npos) << m;
   EXPECT_NE(m.find("AccY"), std::string::npos) << m;
   auto mismatch = stable_and_falling();
   mismatch[0].series[0].values.pop_back();
-  EXPECT_NE(message_of([&] { write_time_series_figure(mismatch, png, options); }).find("AccX"),
+  EXPECT_NE(testing::input_error_of([&] {
+              write_time_series_figure(mismatch, png, options);
+            }).find("AccX"),
             std::string::npos);
   auto no_series = stable_and_falling();
   no_series[0].series.clear();
@@ -370,7 +366,8 @@ TEST(AtomicWrite, ReplacesTheFileWholeAndLeavesNoTemporary) {
   EXPECT_EQ(back.at<cv::Vec3b>(5, 5), cv::Vec3b(10, 20, 30));
   EXPECT_EQ(files_in(dir).size(), 2u);
   EXPECT_THROW(write_png_atomic(dir / "c.png", cv::Mat()), InputError);
-  const std::string m = message_of([&] { write_file_atomic(dir / "no" / "d.txt", "x"); });
+  const std::string m =
+      testing::input_error_of([&] { write_file_atomic(dir / "no" / "d.txt", "x"); });
   EXPECT_NE(m.find("d.txt"), std::string::npos) << m;
   EXPECT_EQ(files_in(dir).size(), 2u);
 }

@@ -20,7 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-Evaluation evaluation(std::uint64_t seed, int trials, int finished) {
+Evaluation seeded_evaluation(std::uint64_t seed, int trials, int finished) {
   Evaluation e;
   e.policy = "closed-loop";
   e.engine = "zmp";
@@ -75,7 +75,7 @@ void raw_exec(const std::filesystem::path& path, const std::string& sql) {
 
 TEST(History, EvaluationRoundTrips) {
   const auto file = testing::temp_dir("history-roundtrip") / "history.db";
-  Evaluation e = evaluation(std::numeric_limits<std::uint64_t>::max(), 4, 1);
+  Evaluation e = seeded_evaluation(std::numeric_limits<std::uint64_t>::max(), 4, 1);
   e.trials[2].fall_direction = FallDirection::kLeft;
   e.trials[2].distance_cm = 312.625;
   std::int64_t id = 0;
@@ -131,7 +131,7 @@ TEST(History, EmptyFileIsMigratedFromVersionZero) {
   std::ofstream(file).close();
   History h = History::open(file);
   EXPECT_EQ(h.schema_version(), History::kSchemaVersion);
-  EXPECT_GT(h.record(evaluation(1, 2, 1), info("c")), 0);
+  EXPECT_GT(h.record(seeded_evaluation(1, 2, 1), info("c")), 0);
 }
 
 TEST(History, VersionOneFileIsUpgradedKeepingItsRuns) {
@@ -160,7 +160,7 @@ PRAGMA user_version = 1;
   ASSERT_EQ(h.runs().size(), 1u);
   EXPECT_EQ(h.runs()[0].info.cell, "old");
   EXPECT_EQ(h.runs()[0].trials, 2);
-  EXPECT_EQ(h.record(evaluation(1, 2, 1), info("new")), 2);
+  EXPECT_EQ(h.record(seeded_evaluation(1, 2, 1), info("new")), 2);
   EXPECT_EQ(h.integrity_check(), "ok");
 }
 
@@ -169,12 +169,12 @@ TEST(History, RunRecordedAgainUnderItsKeyIsKeptOnce) {
   History h = History::open(file);
   RunInfo keyed = info("cell");
   keyed.run_key = "0f1e2d3c";
-  const std::int64_t first = h.record(evaluation(1, 3, 1), keyed);
-  EXPECT_EQ(h.record(evaluation(1, 3, 1), info("cell")), first + 1);  // no key: a run of its own
-  EXPECT_EQ(h.record(evaluation(1, 3, 1), keyed), first);
+  const std::int64_t first = h.record(seeded_evaluation(1, 3, 1), keyed);
+  EXPECT_EQ(h.record(seeded_evaluation(1, 3, 1), info("cell")), first + 1);  // no key: a run of its own
+  EXPECT_EQ(h.record(seeded_evaluation(1, 3, 1), keyed), first);
   EXPECT_EQ(h.runs().size(), 2u);
   keyed.run_key = "another";
-  EXPECT_EQ(h.record(evaluation(1, 3, 1), keyed), first + 2);
+  EXPECT_EQ(h.record(seeded_evaluation(1, 3, 1), keyed), first + 2);
   EXPECT_EQ(h.runs().size(), 3u);
 }
 
@@ -213,7 +213,7 @@ TEST(History, DamagedFileIsAClearError) {
   const auto file = testing::temp_dir("history-damaged") / "history.db";
   {
     History h = History::open(file);
-    for (int i = 0; i < 40; ++i) h.record(evaluation(i, 10, 3), info("c"));
+    for (int i = 0; i < 40; ++i) h.record(seeded_evaluation(i, 10, 3), info("c"));
   }  // closing the last connection folds the WAL back into the file
   const auto size = std::filesystem::file_size(file);
   ASSERT_GT(size, 4u * 4096u);
@@ -233,25 +233,25 @@ TEST(History, DamagedFileIsAClearError) {
 TEST(History, BadRecordsAreRefusedAndWriteNothing) {
   const auto file = testing::temp_dir("history-bad-record") / "history.db";
   History h = History::open(file);
-  Evaluation nan = evaluation(1, 3, 1);
+  Evaluation nan = seeded_evaluation(1, 3, 1);
   nan.trials[1].distance_cm = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { h.record(nan, info("c")); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("trial 1")));
-  EXPECT_THROW(h.record(evaluation(1, 3, 1), info("")), InputError);
-  EXPECT_THROW(h.record(evaluation(1, 3, 1), info("c", "yesterday")), InputError);
-  EXPECT_THROW(h.record(evaluation(1, 3, 1), info("c", "2024-13-01T00:00:00Z")), InputError);
+  EXPECT_THROW(h.record(seeded_evaluation(1, 3, 1), info("")), InputError);
+  EXPECT_THROW(h.record(seeded_evaluation(1, 3, 1), info("c", "yesterday")), InputError);
+  EXPECT_THROW(h.record(seeded_evaluation(1, 3, 1), info("c", "2024-13-01T00:00:00Z")), InputError);
   EXPECT_TRUE(h.runs().empty());
-  EXPECT_GT(h.record(evaluation(1, 3, 1), info("c", "2024-05-01T02:00:00.125+02:00")), 0);
-  EXPECT_GT(h.record(evaluation(1, 3, 1), info("c", "2024-05-01")), 0);
+  EXPECT_GT(h.record(seeded_evaluation(1, 3, 1), info("c", "2024-05-01T02:00:00.125+02:00")), 0);
+  EXPECT_GT(h.record(seeded_evaluation(1, 3, 1), info("c", "2024-05-01")), 0);
 }
 
 TEST(History, ListsLatestBaselineAndTrend) {
   const auto file = testing::temp_dir("history-queries") / "history.db";
   History h = History::open(file);
-  const auto a1 = h.record(evaluation(1, 4, 4), info("A", "2024-05-01T02:00:00Z"));
-  const auto b1 = h.record(evaluation(2, 4, 0), info("B", "2024-05-01T02:10:00Z"));
-  const auto a2 = h.record(evaluation(3, 4, 2), info("A", "2024-05-02T02:00:00Z"));
-  const auto a3 = h.record(evaluation(4, 5, 1), info("A", "2024-05-03T02:00:00Z", "manual"));
+  const auto a1 = h.record(seeded_evaluation(1, 4, 4), info("A", "2024-05-01T02:00:00Z"));
+  const auto b1 = h.record(seeded_evaluation(2, 4, 0), info("B", "2024-05-01T02:10:00Z"));
+  const auto a2 = h.record(seeded_evaluation(3, 4, 2), info("A", "2024-05-02T02:00:00Z"));
+  const auto a3 = h.record(seeded_evaluation(4, 5, 1), info("A", "2024-05-03T02:00:00Z", "manual"));
 
   EXPECT_EQ(h.runs().size(), 4u);
   const auto nightly_a = h.runs({.scenario = "nightly", .cell = "A"});
@@ -297,7 +297,7 @@ TEST(History, ListsLatestBaselineAndTrend) {
 void append(const std::filesystem::path& file, int writer, int count) {
   History h = History::open(file);
   for (int i = 0; i < count; ++i) {
-    h.record(evaluation(static_cast<std::uint64_t>(writer * 1000 + i), 5, 2),
+    h.record(seeded_evaluation(static_cast<std::uint64_t>(writer * 1000 + i), 5, 2),
              info("writer-" + std::to_string(writer)));
   }
 }

@@ -17,7 +17,7 @@ cv::Vec3b at(const cv::Mat& img, double row, double col) {
   return img.at<cv::Vec3b>(cvRound(row), cvRound(col));
 }
 
-bool near(const cv::Vec3b& p, const Color& c, int tolerance) {
+bool color_near(const cv::Vec3b& p, const Color& c, int tolerance) {
   for (int k = 0; k < 3; ++k) {
     if (std::abs(p[k] - static_cast<int>(c[k])) > tolerance) return false;
   }
@@ -33,7 +33,7 @@ Color blend(const Color& c, double opacity, const Color& under) {
 ::testing::AssertionResult is_color(const cv::Mat& img, double row, double col, const Color& c,
                                     int tolerance) {
   const cv::Vec3b p = at(img, row, col);
-  if (near(p, c, tolerance)) return ::testing::AssertionSuccess();
+  if (color_near(p, c, tolerance)) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure()
          << "pixel (row " << cvRound(row) << ", col " << cvRound(col) << ") is BGR(" << int(p[0])
          << "," << int(p[1]) << "," << int(p[2]) << "), expected BGR(" << c[0] << "," << c[1] << ","
@@ -85,9 +85,9 @@ TEST(PolicyColor, FixedPerPolicyAndDeterministicForOtherNames) {
   for (std::size_t i = 0; i < policies.size(); ++i) {
     EXPECT_TRUE(has_policy_color(policies[i]));
     for (std::size_t j = i + 1; j < policies.size(); ++j) {
-      EXPECT_FALSE(near(cv::Vec3b(policy_color(policies[i])[0], policy_color(policies[i])[1],
-                                  policy_color(policies[i])[2]),
-                        policy_color(policies[j]), 20))
+      EXPECT_FALSE(color_near(cv::Vec3b(policy_color(policies[i])[0], policy_color(policies[i])[1],
+                                        policy_color(policies[i])[2]),
+                              policy_color(policies[j]), 20))
           << policies[i] << " vs " << policies[j];
     }
   }
@@ -273,7 +273,7 @@ TEST(Series, RuleIsDashedAcrossThePlot) {
   const cv::Rect area = m.plot_area();
   int on = 0, off = 0;
   for (int c = area.x + 2; c < area.x + area.width / 2; ++c) {
-    (near(at(img, m.row(0.8), c), style.color, 40) ? on : off)++;
+    (color_near(at(img, m.row(0.8), c), style.color, 40) ? on : off)++;
   }
   EXPECT_GT(on, off);  // mostly dashes
   EXPECT_GT(off, 10);  // with gaps
@@ -306,8 +306,8 @@ TEST(Legend, DrawnForTwoSeriesNotForOne) {
   int closed = 0, open = 0;
   for (int r = legend.y; r < legend.y + legend.height; ++r) {
     for (int c = legend.x; c < legend.x + legend.width; ++c) {
-      closed += near(img2.at<cv::Vec3b>(r, c), policy_color("closed-loop"), 10);
-      open += near(img2.at<cv::Vec3b>(r, c), policy_color("open-loop"), 10);
+      closed += color_near(img2.at<cv::Vec3b>(r, c), policy_color("closed-loop"), 10);
+      open += color_near(img2.at<cv::Vec3b>(r, c), policy_color("open-loop"), 10);
     }
   }
   EXPECT_GT(closed, 20);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
@@ -33,15 +34,6 @@ std::vector<std::vector<std::string>> rows_of(const std::string& csv) {
 
 std::string header_of(const std::string& csv) {
   return csv.substr(0, csv.find('\n'));
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 std::vector<TorsoPath> two_paths() {
@@ -112,7 +104,7 @@ TEST(AdviceRoundsFigure, CsvIsTheRoundsAndEachAdviceIsWrittenBesideItsPoint) {
 
 TEST(AdviceRoundsFigure, ANaNMedianIsAnError) {
   std::vector<AdviceRoundPoint> rounds{{0, "", 0.0, "", std::nan(""), true}};
-  EXPECT_THAT(message_of([&] { advice_rounds_figure(rounds, "rounds"); }),
+  EXPECT_THAT(testing::input_error_of([&] { advice_rounds_figure(rounds, "rounds"); }),
               HasSubstr("round 0: the median distance is not finite"));
 }
 
@@ -177,7 +169,7 @@ TEST(JointTrackingFigure, CsvHoldsCommandActualAndTheirDifference) {
   EXPECT_EQ(rows[7][1], "actual - command");
   EXPECT_NEAR(std::stod(rows[7][3]), -0.05, 1e-12);
   j.actual_rad[1] = std::nan("");
-  EXPECT_THAT(message_of([&] { joint_tracking_figure(j, "tracking"); }),
+  EXPECT_THAT(testing::input_error_of([&] { joint_tracking_figure(j, "tracking"); }),
               HasSubstr("series 'actual': value 1 is not a finite number"));
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "robot/error.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
@@ -18,16 +19,9 @@ std::vector<SensitivitySeries> two_sources() {
       {"pushes", {2, 0, 1}, {600, 1130, 1000}, {500, 1130, 900}, {700, 1130, 1130}}};
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
 TEST(SensitivityFigure, CsvHoldsTheTrueScalesInOrderPerSource) {
   const FigureData data = sensitivity_figure(two_sources());
-  const auto rows = lines(data.csv);
+  const auto rows = testing::lines(data.csv);
   ASSERT_EQ(rows.size(), 8u);
   EXPECT_EQ(rows[0], "source,scale,median_cm,q25_cm,q75_cm");
   EXPECT_EQ(rows[1], "servo,0,900,800,1000");

@@ -33,17 +33,10 @@ std::vector<TrendPoint> nights() {
   return p;
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
 TEST(TrendFigure, CsvHoldsEveryRunInOrderWithItsMarks) {
   const FigureData data =
       trend_figure(nights(), {{16, "marked baseline"}, {19, "compared with"}, {16, "again"}});
-  const auto rows = lines(data.csv);
+  const auto rows = testing::lines(data.csv);
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0], "run,run_id,run_time,git_commit,trials,median_cm,finish_rate,marks");
   EXPECT_EQ(rows[1], "1,10,2024-05-01T02:00:00Z,abc0,30,520,0.1,");
@@ -85,7 +78,7 @@ TEST(TrendFigure, OneRunAndFilesOnDisk) {
   ASSERT_FALSE(read.empty());
   EXPECT_EQ(read.cols, 1000);
   EXPECT_EQ(read.rows, 700);
-  EXPECT_EQ(lines(testing::read_file(files.csv)).size(), 2u);
+  EXPECT_EQ(testing::lines(testing::read_file(files.csv)).size(), 2u);
 }
 
 TEST(TrendFigure, BadInputNamesTheProblem) {

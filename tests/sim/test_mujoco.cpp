@@ -14,17 +14,11 @@
 #include "sim/servo_law.hpp"
 #include "sim/sim_robot.hpp"
 #include "sim/uncertainty.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
-
-JointCommand standing_command() {
-  JointCommand c;
-  c.position_rad = SimRobot::standing_posture();
-  c.stiffness.fill(1.0);
-  return c;
-}
 
 SimConfig mujoco_config() {
   SimConfig c;
@@ -58,7 +52,7 @@ TEST(Mujoco, AStandingNaoLoadsAllEightFsrsWithItsMass) {
   MujocoRobot robot(builtin_nao_model(), mujoco_config());
   EXPECT_NEAR(robot.total_mass_kg(), builtin_nao_model().total_mass_kg(), 1e-9);
   std::vector<SensorFrame> frames;
-  const auto truth = hold(robot, standing_command(), 3.0, &frames);
+  const auto truth = hold(robot, testing::standing_command(), 3.0, &frames);
   for (const auto& t : truth) ASSERT_FALSE(t.fallen) << "t = " << t.time_s;
   const double mass_kg = robot.total_mass_kg();
   for (std::size_t k = frames.size() / 2; k < frames.size(); ++k) {
@@ -80,7 +74,7 @@ TEST(Mujoco, AStandingNaoLoadsAllEightFsrsWithItsMass) {
 
 TEST(Mujoco, RHipYawPitchFollowsLHipYawPitch) {
   MujocoRobot robot(builtin_nao_model(), mujoco_config());
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   hold(robot, command, 0.5);
   command.position_rad[LHipYawPitch] = -0.3;
   command.position_rad[RHipYawPitch] = 0.4;  // ignored: one motor drives both
@@ -109,7 +103,7 @@ TEST(ServoLaw, SameErrorAndSpeedGiveTheSameTorqueInBothEngines) {
     for (Physics physics : {Physics::kBullet, Physics::kMujoco}) {
       config.physics = physics;
       const auto robot = make_sim_robot(builtin_nao_model(), config);
-      JointCommand command = standing_command();
+      JointCommand command = testing::standing_command();
       robot->read();
       command.position_rad[joint] += error;
       robot->write(command);
@@ -168,7 +162,7 @@ TEST(Mujoco, TrialsAreIdenticalOnOneAndTwoThreads) {
     SimConfig c = config;
     c.seed = seed;
     MujocoRobot robot(builtin_nao_model(), c);
-    hold(robot, standing_command(), 2.0);
+    hold(robot, testing::standing_command(), 2.0);
     return robot.state_hash();
   };
   const std::uint64_t a1 = run(1), b1 = run(2);
@@ -212,7 +206,7 @@ TEST(Mujoco, StandsOnTheUnevenFloorWithItsSolesOnIt) {
   config.uncertainty.floor.enabled = true;
   config.uncertainty.floor.amplitude_m = 0.005;
   MujocoRobot robot(builtin_nao_model(), config);
-  const auto truth = hold(robot, standing_command(), 2.0);
+  const auto truth = hold(robot, testing::standing_command(), 2.0);
   for (const auto& t : truth) ASSERT_FALSE(t.fallen) << "t = " << t.time_s;
   Floor floor(config.floor, config.sole, config.uncertainty, config.seed);
   for (const auto& sole : robot.sole_poses_world()) {

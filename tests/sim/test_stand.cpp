@@ -11,6 +11,7 @@
 #include "robot/joints.hpp"
 #include "robot/model.hpp"
 #include "sim/sim_robot.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
@@ -18,13 +19,6 @@ namespace gaitcoach {
 namespace {
 
 constexpr double kGravity_mps2 = 9.81;
-
-JointCommand standing_command() {
-  JointCommand c;
-  c.position_rad = SimRobot::standing_posture();
-  c.stiffness.fill(1.0);
-  return c;
-}
 
 SimConfig quiet_config() {
   SimConfig c;
@@ -39,7 +33,7 @@ struct Sample {
 };
 
 // Runs `seconds` of control cycles holding `command`; every cycle is one read() and one write().
-std::vector<Sample> hold(SimRobot& robot, const JointCommand& command, double seconds) {
+std::vector<Sample> stand_for(SimRobot& robot, const JointCommand& command, double seconds) {
   std::vector<Sample> out;
   const auto cycles = static_cast<long>(std::lround(seconds / robot.cycle_s()));
   for (long k = 0; k < cycles; ++k) {
@@ -73,7 +67,7 @@ class StandTenSeconds : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     robot_ = new SimRobot(builtin_nao_model(), quiet_config());
-    samples_ = new std::vector<Sample>(hold(*robot_, standing_command(), 10.0));
+    samples_ = new std::vector<Sample>(stand_for(*robot_, testing::standing_command(), 10.0));
   }
   static void TearDownTestSuite() {
     delete samples_;
@@ -158,8 +152,8 @@ TEST(Stand, SameSeedGivesTheSameStateAfterFiveSeconds) {
   config.seed = 7;
   SimRobot a(builtin_nao_model(), config);
   SimRobot b(builtin_nao_model(), config);
-  const auto ra = hold(a, standing_command(), 5.0);
-  const auto rb = hold(b, standing_command(), 5.0);
+  const auto ra = stand_for(a, testing::standing_command(), 5.0);
+  const auto rb = stand_for(b, testing::standing_command(), 5.0);
   EXPECT_EQ(a.state_hash(), b.state_hash());
   EXPECT_EQ(a.physics_steps(), b.physics_steps());
   ASSERT_EQ(ra.size(), rb.size());
@@ -174,8 +168,8 @@ TEST(Stand, DifferentSeedsGiveDifferentSensorNoise) {
   SimRobot a(builtin_nao_model(), config);
   config.seed = 2;
   SimRobot b(builtin_nao_model(), config);
-  const auto ra = hold(a, standing_command(), 0.2);
-  const auto rb = hold(b, standing_command(), 0.2);
+  const auto ra = stand_for(a, testing::standing_command(), 0.2);
+  const auto rb = stand_for(b, testing::standing_command(), 0.2);
   ASSERT_EQ(ra.size(), rb.size());
   int differing = 0;
   for (std::size_t k = 0; k < ra.size(); ++k) {
@@ -193,8 +187,8 @@ TEST(Stand, NoiseOffGivesTheSameReadingsWhateverTheSeed) {
   SimRobot a(builtin_nao_model(), config);
   config.seed = 99;
   SimRobot b(builtin_nao_model(), config);
-  const auto ra = hold(a, standing_command(), 0.2);
-  const auto rb = hold(b, standing_command(), 0.2);
+  const auto ra = stand_for(a, testing::standing_command(), 0.2);
+  const auto rb = stand_for(b, testing::standing_command(), 0.2);
   EXPECT_EQ(ra.back().frame.accelerometer_mps2, rb.back().frame.accelerometer_mps2);
   EXPECT_EQ(a.state_hash(), b.state_hash());
 }
@@ -206,7 +200,7 @@ TEST(Stand, OfficialUrdfWithPrimitivesStandsFiveSeconds) {
   options.collision = CollisionMode::kPrimitives;
   const RobotModel model = load_urdf_file(path, options);
   SimRobot robot(model, quiet_config());
-  const auto samples = hold(robot, standing_command(), 5.0);
+  const auto samples = stand_for(robot, testing::standing_command(), 5.0);
   EXPECT_FALSE(any_fall(samples));
   EXPECT_NEAR(robot.total_mass_kg(), 5.3054, 0.01);
   const double height_m = samples.back().truth.torso_position_m.z();
@@ -223,11 +217,11 @@ TEST(Stand, RHipYawPitchFollowsLHipYawPitch) {
   config.floor.friction = 0.05;
   config.floor.spinning_friction = 0.0;
   SimRobot robot(builtin_nao_model(), config);
-  JointCommand command = standing_command();
-  hold(robot, command, 0.5);
+  JointCommand command = testing::standing_command();
+  stand_for(robot, command, 0.5);
   command.position_rad[LHipYawPitch] = -0.3;
   command.position_rad[RHipYawPitch] = 0.4;  // ignored: one motor drives both
-  const auto samples = hold(robot, command, 1.5);
+  const auto samples = stand_for(robot, command, 1.5);
   for (const auto& s : samples) {
     const auto& q = s.truth.joint_position_rad;
     ASSERT_NEAR(q[RHipYawPitch], q[LHipYawPitch], 0.01) << "t = " << s.frame.time_s;
@@ -242,10 +236,10 @@ TEST(Stand, RHipYawPitchFollowsLHipYawPitch) {
 // stays coupled.
 TEST(Stand, HipYawPitchOnCarpetStaysCoupled) {
   SimRobot robot(builtin_nao_model(), quiet_config());
-  JointCommand command = standing_command();
-  hold(robot, command, 0.5);
+  JointCommand command = testing::standing_command();
+  stand_for(robot, command, 0.5);
   command.position_rad[LHipYawPitch] = -0.3;
-  const auto samples = hold(robot, command, 1.0);
+  const auto samples = stand_for(robot, command, 1.0);
   for (const auto& s : samples) {
     const auto& q = s.truth.joint_position_rad;
     ASSERT_NEAR(q[RHipYawPitch], q[LHipYawPitch], 0.01) << "t = " << s.frame.time_s;
@@ -255,12 +249,12 @@ TEST(Stand, HipYawPitchOnCarpetStaysCoupled) {
 
 TEST(Stand, JointCommandedBeyondItsLimitStaysWithinIt) {
   SimRobot robot(builtin_nao_model(), quiet_config());
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   const JointInfo& yaw = joint_info(HeadYaw);
   const JointInfo& roll = joint_info(LShoulderRoll);
   command.position_rad[HeadYaw] = yaw.upper_rad + 1.0;
   command.position_rad[LShoulderRoll] = roll.upper_rad + 1.0;
-  const auto samples = hold(robot, command, 1.5);
+  const auto samples = stand_for(robot, command, 1.5);
   for (const auto& s : samples) {
     const auto& q = s.truth.joint_position_rad;
     EXPECT_LE(q[HeadYaw], yaw.upper_rad + 0.01) << "t = " << s.frame.time_s;
@@ -278,7 +272,7 @@ TEST_P(ControlPeriod, StandsAndKeepsTime) {
   config.control_dt_s = GetParam();
   SimRobot robot(builtin_nao_model(), config);
   EXPECT_DOUBLE_EQ(robot.cycle_s(), GetParam());
-  const auto samples = hold(robot, standing_command(), 2.0);
+  const auto samples = stand_for(robot, testing::standing_command(), 2.0);
   EXPECT_FALSE(any_fall(samples));
   for (std::size_t k = 1; k < samples.size(); ++k) {
     EXPECT_NEAR(samples[k].frame.time_s - samples[k - 1].frame.time_s, GetParam(), 1e-9);
@@ -306,7 +300,7 @@ TEST(Stand, ImplicitDampingStandsStillAtTwoMillisecondStepsWhereExplicitCreeps) 
     config.physics_dt_s = 0.002;
     config.servo.damping = damping;
     SimRobot robot(builtin_nao_model(), config);
-    const auto samples = hold(robot, standing_command(), 5.0);
+    const auto samples = stand_for(robot, testing::standing_command(), 5.0);
     EXPECT_FALSE(any_fall(samples)) << servo_damping_name(damping);
     EXPECT_NEAR(fsr_total_kg(samples.back().frame), robot.total_mass_kg(),
                 0.1 * robot.total_mass_kg())
@@ -326,9 +320,9 @@ TEST(Stand, ImplicitDampingStandsStillAtTwoMillisecondStepsWhereExplicitCreeps) 
 
 TEST(Stand, ZeroStiffnessLetsTheRobotCollapse) {
   SimRobot robot(builtin_nao_model(), quiet_config());
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   command.stiffness.fill(0.0);
-  const auto samples = hold(robot, command, 3.0);
+  const auto samples = stand_for(robot, command, 3.0);
   EXPECT_TRUE(any_fall(samples));
 }
 

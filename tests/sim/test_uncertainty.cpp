@@ -22,24 +22,18 @@
 #include "sim/servo_error.hpp"
 #include "sim/sim_robot.hpp"
 #include "sim/uncertainty.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
 
-JointCommand standing_command() {
-  JointCommand c;
-  c.position_rad = SimRobot::standing_posture();
-  c.stiffness.fill(1.0);
-  return c;
-}
-
 // Stands, swaying the hips a little so that the trajectory is more than a rest pose.
 std::vector<GroundTruth> sway(SimRobot& robot, double seconds) {
   std::vector<GroundTruth> out;
   const auto cycles = static_cast<long>(std::lround(seconds / robot.cycle_s()));
-  JointCommand c = standing_command();
+  JointCommand c = testing::standing_command();
   for (long k = 0; k < cycles; ++k) {
     robot.read();
     const double roll = 0.04 * std::sin(2.0 * M_PI * 0.8 * k * robot.cycle_s());
@@ -266,7 +260,7 @@ TEST(UnevenFloor, RobotStandsFiveSecondsOnIt) {
   const UncertaintyConfig u = only([](UncertaintyConfig& c) { c.floor.enabled = true; });
   const SimConfig config = with(u, 6);
   SimRobot robot(builtin_nao_model(), config);
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   bool fell = false;
   for (int k = 0; k < 250; ++k) {
     robot.read();
@@ -310,7 +304,7 @@ TEST(PatchFriction, FactorsLieInTheirRangeAndCoverIt) {
 // on a slippery carpet they turn, so the friction coefficient shows in the trajectory.
 std::uint64_t twist(const SimConfig& config) {
   SimRobot robot(builtin_nao_model(), config);
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   for (int k = 0; k < 40; ++k) {
     robot.read();
     command.position_rad[LHipYawPitch] = -0.3 * std::min(1.0, k / 20.0);
@@ -373,7 +367,7 @@ TEST(Pushes, APushMovesTheTorso) {
   u.pushes.force_n = 15.0;
   SimRobot pushed(builtin_nao_model(), with(u, 3));
   SimRobot still(builtin_nao_model(), with(UncertaintyConfig::none(), 3));
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   double gap_m = 0.0;
   for (int k = 0; k < 75; ++k) {
     pushed.read();
@@ -394,7 +388,7 @@ TEST(ServoError, EncodersDisagreeWithTheTrueJointsByTheCalibrationError) {
   u.servo.offset_sigma_rad = 0.01;
   const SimConfig config = with(u, 4);
   SimRobot robot(builtin_nao_model(), config);
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   SensorFrame frame;
   for (int k = 0; k < 25; ++k) {
     frame = robot.read();
@@ -433,7 +427,7 @@ TEST(ServoError, GearPlayDoesNotMoveWhereALoadedJointStands) {
   const UncertaintyConfig play = play_only(0.02);
   SimRobot loose(builtin_nao_model(), with(play, 1));
   SimRobot tight(builtin_nao_model(), with(UncertaintyConfig::none(), 1));
-  JointCommand command = standing_command();
+  JointCommand command = testing::standing_command();
   for (int k = 0; k < 100; ++k) {
     loose.read();
     tight.read();
@@ -454,7 +448,7 @@ TEST(ServoError, GearPlayDoesNotMoveWhereALoadedJointStands) {
 TEST(ServoError, GearPlayDelaysAJointEachTimeItReverses) {
   auto tracking_error = [](const UncertaintyConfig& u) {
     SimRobot robot(builtin_nao_model(), with(u, 1));
-    JointCommand command = standing_command();
+    JointCommand command = testing::standing_command();
     double error = 0.0;
     for (int k = 0; k < 100; ++k) {
       command.position_rad[HeadYaw] = (k / 10) % 2 == 0 ? 0.2 : -0.2;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "controller/cycle/walk_cycle.hpp"
@@ -14,6 +15,19 @@
 // The walk cycles and sensor models tests and benchmarks build by hand, in one place.
 
 namespace gaitcoach::testing {
+
+// The highest stiffness of a command's joints.
+inline double max_stiffness(const JointCommand& c) {
+  return *std::max_element(c.stiffness.begin(), c.stiffness.end());
+}
+
+// The simulation's standing posture at full stiffness.
+inline JointCommand standing_command() {
+  JointCommand c;
+  c.position_rad = SimRobot::standing_posture();
+  c.stiffness.fill(1.0);
+  return c;
+}
 
 // A gentle stepping-in-place cycle around the simulation's standing posture: the hips sway from
 // side to side, each leg bends in turn (hip, knee and ankle pitch together, so the sole stays
@@ -153,6 +167,16 @@ inline std::filesystem::path save_tipping_matrix(const std::filesystem::path& ba
          "course_m: 0.5, seed: "
       << b_seed << "}\n";
   return base / "nightly.yaml";
+}
+
+// A stepping_cycle() with a still sensor model saved as a cycle directory in `dir`.
+inline std::filesystem::path write_stepping_cycle(const std::filesystem::path& dir) {
+  CycleDirectory c;
+  c.cycle = stepping_cycle();
+  c.sensors = still_sensor_model(c.cycle.T());
+  c.info = {{"engine", "stepping (test)"}};
+  save_cycle_directory(dir, c);
+  return dir;
 }
 
 }  // namespace gaitcoach::testing

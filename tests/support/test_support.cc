@@ -5,11 +5,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <thread>
+
+#include "robot/error.hpp"
 
 namespace gaitcoach::testing {
 
@@ -130,6 +135,40 @@ RunResult run_gaitcoach(const std::string& args, double timeout_s) {
   std::error_code ignored;
   std::filesystem::remove_all(dir, ignored);
   return r;
+}
+
+void expect_one_line_error(const RunResult& r, const std::vector<std::string>& words) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const auto& w : words) {
+    EXPECT_NE(r.err.find(w), std::string::npos) << "'" << w << "' not in: " << r.err;
+  }
+  EXPECT_TRUE(r.out.empty()) << "a failed run printed: " << r.out;
+}
+
+bool wait_for_path(const std::filesystem::path& path) {
+  for (int i = 0; i < 3000; ++i) {
+    if (std::filesystem::exists(path)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
 }
 
 }  // namespace gaitcoach::testing

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,6 +22,22 @@ struct RunResult {
   std::string err;
 };
 RunResult run_gaitcoach(const std::string& args, double timeout_s = 0.0);
+// Checks (with EXPECT_*) that a run failed as bad input does: exit status 2, nothing on stdout,
+// one line on stderr that begins "error:" and holds each of `words`.
+void expect_one_line_error(const RunResult& r, const std::vector<std::string>& words);
+
+// The control cycle at which tests step a teacher by hand, s (the papers' 50 Hz).
+inline constexpr double kCycle_s = 0.02;
+
+// Waits up to a minute for `path` to appear (a server's socket, which it makes after building a
+// simulation): a watchdog, not a timing. False when it did not.
+bool wait_for_path(const std::filesystem::path& path);
+
+// The message of the InputError f() throws; "no InputError" when it throws none.
+std::string input_error_of(const std::function<void()>& f);
+
+// `text` cut at its line ends, without them.
+std::vector<std::string> lines(const std::string& text);
 
 // Every file of an output folder but the run's bookkeeping (.resume/, .shards/, slurm/), by its
 // path inside the folder, with its bytes.

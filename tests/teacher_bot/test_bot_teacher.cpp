@@ -6,18 +6,17 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
-
-constexpr double kDt_s = 0.02;
-constexpr double kPi = 3.14159265358979323846;
 
 Observation upright(double t) {
   Observation o;
@@ -41,10 +40,11 @@ template <typename Teacher>
 auto watch_for(Teacher& teacher, double upright_s, double scene_s,
                const std::function<Observation(double)>& scene) {
   std::vector<std::pair<double, decltype(teacher.correct(Observation{}, 0.0))>> out;
-  const int before = static_cast<int>(std::lround(upright_s / kDt_s));
-  for (int k = 0; k < before; ++k) teacher.correct(upright(k * kDt_s), k * kDt_s);
-  for (int k = 0; k * kDt_s <= scene_s + 1e-9; ++k) {
-    const double t = before * kDt_s + k * kDt_s;
+  const int before = static_cast<int>(std::lround(upright_s / testing::kCycle_s));
+  for (int k = 0; k < before; ++k)
+    teacher.correct(upright(k * testing::kCycle_s), k * testing::kCycle_s);
+  for (int k = 0; k * testing::kCycle_s <= scene_s + 1e-9; ++k) {
+    const double t = before * testing::kCycle_s + k * testing::kCycle_s;
     out.push_back({t, teacher.correct(scene(t), t)});
   }
   return out;
@@ -206,7 +206,8 @@ TEST(BotTeacher, TheSwayOfTheStepsAveragesOutOfTheLean) {
     return largest;
   };
   // Side to side once a second, as the walk sways, against the same tilt held.
-  const double sway = largest_y([&](double t) { return amplitude_rad * std::sin(2 * kPi * t); });
+  const double sway =
+      largest_y([&](double t) { return amplitude_rad * std::sin(2 * std::numbers::pi * t); });
   const double held = largest_y([&](double) { return amplitude_rad; });
   EXPECT_GT(held, 0.9 * o.lean_roll_gain_mm_per_rad * amplitude_rad);
   EXPECT_LT(sway, 0.2 * held);
@@ -216,8 +217,8 @@ TEST(BotTeacher, ALeanTheRobotHadFromTheStartIsNotTrimmed) {
   const BotTeacherOptions o = trimming_teacher();
   BotTeacher teacher(o, 1);
   // Walking bent forward from the first step: that is how this robot walks well.
-  for (int k = 0; k * kDt_s < o.lean_reference_end_s + 5.0; ++k) {
-    const double t = k * kDt_s;
+  for (int k = 0; k * testing::kCycle_s < o.lean_reference_end_s + 5.0; ++k) {
+    const double t = k * testing::kCycle_s;
     const FootCorrection c = teacher.correct(tilted(t, 0.02, 0.05), t);
     EXPECT_NEAR(c.left_x_mm, 0.0, 1e-9) << t;
     EXPECT_NEAR(c.right_y_mm, 0.0, 1e-9) << t;
@@ -242,8 +243,8 @@ TEST(BotTeacher, ATeacherWhoWatchedTheWalkJudgesTheLeanAgainstIt) {
   BotTeacher teacher(o, 1);
   const double settle_s = o.lean_reference_end_s + 5.0 * o.lean_s;
   double upright_x_mm = 0.0;
-  for (int k = 0; k * kDt_s < settle_s + 6.0 * o.lean_s; ++k) {
-    const double t = k * kDt_s;
+  for (int k = 0; k * testing::kCycle_s < settle_s + 6.0 * o.lean_s; ++k) {
+    const double t = k * testing::kCycle_s;
     const FootCorrection c = teacher.correct(tilted(t, 0.0, t < settle_s ? 0.0 : -0.05), t);
     // Knowing the walk, it need not take a reference first: it trims once off the start.
     if (t < o.lean_reference_start_s) {
@@ -263,8 +264,8 @@ TEST(BotTeacher, ATeacherWhoWatchedTheWalkJudgesTheLeanAgainstIt) {
   // lean back is trimmed.
   BotTeacher unwatched(trimming_teacher(), 1);
   FootCorrection last;
-  for (int k = 0; k * kDt_s < settle_s + 6.0 * o.lean_s; ++k) {
-    const double t = k * kDt_s;
+  for (int k = 0; k * testing::kCycle_s < settle_s + 6.0 * o.lean_s; ++k) {
+    const double t = k * testing::kCycle_s;
     last = unwatched.correct(tilted(t, 0.0, t < settle_s ? 0.0 : -0.05), t);
   }
   EXPECT_NEAR(last.left_x_mm, -o.lean_pitch_gain_mm_per_rad * 0.05, 0.5);
@@ -279,8 +280,8 @@ TEST(BotTeacher, TrimsNothingBeforeItHasSeenTheRobotWalkWell) {
   const BotTeacherOptions o = trimming_teacher();
   BotTeacher teacher(o, 1);
   // Leaning more and more from the start: nothing to compare with until the reference is taken.
-  for (int k = 0; k * kDt_s < o.lean_reference_end_s; ++k) {
-    const double t = k * kDt_s;
+  for (int k = 0; k * testing::kCycle_s < o.lean_reference_end_s; ++k) {
+    const double t = k * testing::kCycle_s;
     EXPECT_TRUE(teacher.correct(tilted(t, 0.01 * t, 0.01 * t), t).is_zero()) << t;
   }
 }
@@ -437,7 +438,8 @@ TEST(BotHipTeacher, TheHandlesReachAndNoiseAreInHandleRadians) {
     double ss = 0.0;
     int n = 0;
     for (int k = 0; k < 5000; ++k) {
-      const double c = t.correct(upright(k * kDt_s), k * kDt_s).left_roll_rad;
+      const double c =
+          t.correct(upright(k * testing::kCycle_s), k * testing::kCycle_s).left_roll_rad;
       ss += c * c;
       ++n;
     }

@@ -3,22 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "robot/error.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
-
-constexpr double kDt_s = 0.02;
-constexpr double kPi = 3.14159265358979323846;
 
 // A robot walking forward at 0.1 m/s, swaying sideways with `sway_m` at 1 Hz and stepping
 // every half second: each foot is off the floor for 0.2 s of every second.
 Observation walking(double t, double sway_m) {
   Observation o;
   o.time_s = t;
-  o.torso_position_m = {0.1 * t, sway_m * std::sin(2 * kPi * t), 0.3};
+  o.torso_position_m = {0.1 * t, sway_m * std::sin(2 * std::numbers::pi * t), 0.3};
   const double phase = std::fmod(t, 1.0);
   o.left_contact = !(phase >= 0.1 && phase < 0.3);
   o.right_contact = !(phase >= 0.6 && phase < 0.8);
@@ -30,7 +29,7 @@ Observation walking(double t, double sway_m) {
 
 TEST(TrialWatcher, SeesDistanceAndSwayOfAnOrdinaryWalk) {
   TrialWatcher watcher;
-  for (int k = 0; k <= 500; ++k) watcher.see(walking(k * kDt_s, 0.03));
+  for (int k = 0; k <= 500; ++k) watcher.see(walking(k * testing::kCycle_s, 0.03));
   const SeenTrial t = watcher.summary();
   EXPECT_NEAR(t.distance_m, 1.0, 1e-9);
   EXPECT_FALSE(t.fell);
@@ -43,7 +42,7 @@ TEST(TrialWatcher, SeesDistanceAndSwayOfAnOrdinaryWalk) {
 TEST(TrialWatcher, ASwingFootThatTouchesForAnInstantIsAStumble) {
   TrialWatcher watcher;
   for (int k = 0; k <= 250; ++k) {
-    Observation o = walking(k * kDt_s, 0.01);
+    Observation o = walking(k * testing::kCycle_s, 0.01);
     if (k == 110) o.left_contact = true;  // t = 2.2 s, mid-swing of the left foot
     watcher.see(o);
   }
@@ -53,8 +52,8 @@ TEST(TrialWatcher, ASwingFootThatTouchesForAnInstantIsAStumble) {
 TEST(TrialWatcher, AFootDraggingOnTheFloorIsAStumble) {
   TrialWatcher watcher;
   for (int k = 0; k <= 250; ++k) {
-    Observation o = walking(k * kDt_s, 0.01);
-    if (k >= 150 && k < 160) o.right_sole_m.x() += 0.5 * (k - 150) * kDt_s;  // 0.5 m/s
+    Observation o = walking(k * testing::kCycle_s, 0.01);
+    if (k >= 150 && k < 160) o.right_sole_m.x() += 0.5 * (k - 150) * testing::kCycle_s;  // 0.5 m/s
     watcher.see(o);
   }
   EXPECT_EQ(watcher.summary().stumbles, 1);
@@ -72,12 +71,12 @@ TEST(TrialWatcher, SeesWhichWayTheRobotWentDown) {
                         {Eigen::Vector3d::UnitY(), -1.2, SeenFall::kBackward}};
   for (const Case& c : cases) {
     TrialWatcher watcher;
-    for (int k = 0; k < 100; ++k) watcher.see(walking(k * kDt_s, 0.01));
-    Observation down = walking(100 * kDt_s, 0.01);
+    for (int k = 0; k < 100; ++k) watcher.see(walking(k * testing::kCycle_s, 0.01));
+    Observation down = walking(100 * testing::kCycle_s, 0.01);
     down.torso_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(c.angle_rad, c.axis));
     down.fallen = true;
     watcher.see(down);
-    watcher.see(walking(101 * kDt_s, 0.01));  // after the fall nothing counts
+    watcher.see(walking(101 * testing::kCycle_s, 0.01));  // after the fall nothing counts
     const SeenTrial t = watcher.summary();
     EXPECT_TRUE(t.fell);
     EXPECT_EQ(t.fall, c.expected) << to_string(c.expected);
@@ -92,7 +91,7 @@ TEST(TrialWatcher, RemembersHowTheWalkLookedWhileItWentWell) {
   TrialWatcher watcher;
   const int walk_end = 500, fall_at = 575;
   for (int k = 0; k <= fall_at; ++k) {
-    Observation o = walking(k * kDt_s, 0.01);
+    Observation o = walking(k * testing::kCycle_s, 0.01);
     o.torso_pitch_rad = k < 100 ? 0.1 : (k < walk_end ? -0.05 : -0.05 - 0.003 * (k - walk_end));
     o.torso_roll_rad = k < 100 ? 0.0 : 0.01;
     o.fallen = k == fall_at;
@@ -107,7 +106,7 @@ TEST(TrialWatcher, RemembersHowTheWalkLookedWhileItWentWell) {
   // A trial that fell before it had settled walked well for no time.
   TrialWatcher early;
   for (int k = 0; k <= 150; ++k) {
-    Observation o = walking(k * kDt_s, 0.01);
+    Observation o = walking(k * testing::kCycle_s, 0.01);
     o.fallen = k == 150;
     early.see(o);
   }

@@ -7,12 +7,11 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
-
-constexpr double kDt_s = 0.02;
 
 // The paper's mapping, axis by axis: Nunchuk yaw → left X, Nunchuk pitch → left Y, Wiimote yaw
 // → right X, Wiimote pitch → right Y, each γ × (angle − neutral).
@@ -75,8 +74,8 @@ HandOptions steady_hands() {
 template <typename F>
 std::vector<std::pair<double, HandleAngles>> drive(HandModel& hands, F desired, double end_s) {
   std::vector<std::pair<double, HandleAngles>> out;
-  for (int k = 0; k * kDt_s <= end_s + 1e-9; ++k) {
-    const double t = k * kDt_s;
+  for (int k = 0; k * testing::kCycle_s <= end_s + 1e-9; ++k) {
+    const double t = k * testing::kCycle_s;
     out.push_back({t, hands.move(desired(t), t)});
   }
   return out;
@@ -137,7 +136,7 @@ TEST(HandModel, HandlesTurnNoFasterThanTheWristCan) {
       hands, [](double t) { return pitch_only(t > 0 ? 0.5 : 0.0); }, 1.0);
   for (std::size_t k = 1; k < held.size(); ++k) {
     EXPECT_LE(held[k].second.wiimote_pitch_rad - held[k - 1].second.wiimote_pitch_rad,
-              1.0 * kDt_s + 1e-12);
+              1.0 * testing::kCycle_s + 1e-12);
   }
   // 0.5 rad at 1 rad/s: there after 0.5 s, not before.
   for (const auto& [t, a] : held) {

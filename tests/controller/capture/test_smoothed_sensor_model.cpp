@@ -17,23 +17,23 @@
 namespace gaitcoach {
 namespace {
 
-constexpr int kT = 4;
+constexpr int kModelT = 4;
 
 // A watched trial: `cycles` passes of a T = 4 cycle, one row per control cycle, AccX reading
 // `acc_x(row)`, every other channel 0, no fall.
 EvaluatedTrial watched(int cycles, const std::function<double(int)>& acc_x) {
   EvaluatedTrial trial;
   trial.recording = TrialRecording::kFull;
-  for (int row = 0; row < cycles * kT; ++row) {
+  for (int row = 0; row < cycles * kModelT; ++row) {
     TrialRecord r;
     r.cycle = row;
     r.time_s = 0.02 * row;
-    r.t = row % kT;
+    r.t = row % kModelT;
     r.sensors[kAccX] = acc_x(row);
     trial.record.push_back(r);
   }
   trial.result.fell = false;
-  trial.result.time_s = 0.02 * cycles * kT;
+  trial.result.time_s = 0.02 * cycles * kModelT;
   return trial;
 }
 
@@ -43,15 +43,15 @@ TEST(SmoothedSensorModel, IsTheModelOfTheRunningMeanTheControllerSees) {
   for (double offset : {-1.0, 0.0, 1.0}) {
     trials.push_back(watched(6, [offset](int row) { return offset + (row % 2 ? 4.0 : 0.0); }));
   }
-  const SensorModel raw = fit_sensor_model(trials, kT, 0.0);
-  const SensorModel smoothed = fit_sensor_model(trials, kT, 0.0, 2);
+  const SensorModel raw = fit_sensor_model(trials, kModelT, 0.0);
+  const SensorModel smoothed = fit_sensor_model(trials, kModelT, 0.0, 2);
   // Four full cycles a trial (the first two passes are the entry and the player's ramp):
   // offsets -1, 0, 1 four times each at every t.
   const double sigma = std::sqrt(8.0 / 11.0);
   // Smoothed over two rows, the first row after the ramp is left out too (its window still
   // holds a ramp reading): three at t = 0.
   const double sigma_t0 = std::sqrt(6.0 / 8.0);
-  for (int t = 0; t < kT; ++t) {
+  for (int t = 0; t < kModelT; ++t) {
     const auto k = static_cast<std::size_t>(t);
     // Unsmoothed: the swing itself at each position.
     EXPECT_DOUBLE_EQ(raw.mean[k][kAccX], t % 2 ? 4.0 : 0.0);
@@ -68,21 +68,21 @@ TEST(SmoothedSensorModel, IsTheModelOfTheRunningMeanTheControllerSees) {
     smoother.add(reading);
   }
   EXPECT_DOUBLE_EQ(smoother.mean()[kAccX], 2.0);
-  EXPECT_THROW(fit_sensor_model(trials, kT, 0.0, 0), InputError);
+  EXPECT_THROW(fit_sensor_model(trials, kModelT, 0.0, 0), InputError);
 }
 
-CycleDirectory small_cycle() {
+CycleDirectory small_smoothed_cycle() {
   CycleDirectory c;
-  c.cycle = testing::synthetic_walk_cycle(kT);
-  c.sensors.mean.assign(kT, {});
-  c.sensors.sigma.assign(kT, {});
+  c.cycle = testing::synthetic_walk_cycle(kModelT);
+  c.sensors.mean.assign(kModelT, {});
+  c.sensors.sigma.assign(kModelT, {});
   for (auto& s : c.sensors.sigma) s.fill(1.0);
   return c;
 }
 
 TEST(SmoothedSensorModel, TravelsWithTheCycleDirectory) {
   const auto base = testing::temp_dir("smoothed-cycle");
-  CycleDirectory c = small_cycle();
+  CycleDirectory c = small_smoothed_cycle();
   save_cycle_directory(base / "plain", c);
   EXPECT_FALSE(load_cycle_directory(base / "plain").smoothed);
 
@@ -132,7 +132,7 @@ TEST(SmoothedSensorModel, TravelsWithTheCycleDirectory) {
 }
 
 TEST(SmoothedSensorModel, TheGateComparesSWithTheModelOfItsOwnSmoothing) {
-  CycleDirectory c = small_cycle();
+  CycleDirectory c = small_smoothed_cycle();
   // A short running mean: the cycle's own model.
   EXPECT_EQ(&gate_model(c, SensorSmoother::kDefaultWindow), &c.sensors);
   EXPECT_EQ(&gate_model(c, 1), &c.sensors);

@@ -14,7 +14,7 @@
 namespace gaitcoach {
 namespace {
 
-constexpr int kT = 10;
+constexpr int kSelectionT = 10;
 constexpr double kTimestep_s = 0.02;
 
 // One stretch of a run: a whole cycle whose AccX stands `deviation_sigma` standard deviations
@@ -24,12 +24,12 @@ struct CycleSpec {
   double correction_mm;
 };
 
-// A run of whole cycles on the model of synthetic_sensor_model(kT, 0.5).
+// A run of whole cycles on the model of synthetic_sensor_model(kSelectionT, 0.5).
 void add_run(DemonstrationSet& set, const SensorModel& model, int run,
              const std::vector<CycleSpec>& cycles, double fall_s = kNoFall) {
   int k = 0;
   for (const CycleSpec& c : cycles) {
-    for (int t = 0; t < kT; ++t, ++k) {
+    for (int t = 0; t < kSelectionT; ++t, ++k) {
       Demonstration d;
       d.t = t;
       const auto& mu = model.mean[static_cast<std::size_t>(t)];
@@ -46,7 +46,7 @@ void add_run(DemonstrationSet& set, const SensorModel& model, int run,
 }
 
 TEST(CycleSelection, KeepsTheCyclesThatRecoverAndDropsTheOthers) {
-  const SensorModel model = testing::synthetic_sensor_model(kT, 0.5);
+  const SensorModel model = testing::synthetic_sensor_model(kSelectionT, 0.5);
   DemonstrationSet set;
   add_run(set, model, 0,
           {
@@ -63,28 +63,28 @@ TEST(CycleSelection, KeepsTheCyclesThatRecoverAndDropsTheOthers) {
   SelectionOptions o;
   ASSERT_EQ(o.rule, SelectionRule::kCycles) << "whole cycles are the default";
   const Selection s = select_good_examples(set, model, kTimestep_s, o);
-  ASSERT_EQ(s.kept.size(), 2u * kT);
-  for (int i = 0; i < kT; ++i) {
+  ASSERT_EQ(s.kept.size(), 2u * kSelectionT);
+  for (int i = 0; i < kSelectionT; ++i) {
     EXPECT_EQ(s.kept.points[static_cast<std::size_t>(i)].time_s,
               set.points[static_cast<std::size_t>(i)].time_s);
-    EXPECT_EQ(s.kept.points[static_cast<std::size_t>(kT + i)].time_s,
-              set.points[static_cast<std::size_t>(3 * kT + i)].time_s);
+    EXPECT_EQ(s.kept.points[static_cast<std::size_t>(kSelectionT + i)].time_s,
+              set.points[static_cast<std::size_t>(3 * kSelectionT + i)].time_s);
   }
   EXPECT_EQ(s.report.rule, "cycles");
   EXPECT_EQ(s.report.cycles, 8u);
   EXPECT_EQ(s.report.cycles_kept, 2u);
-  EXPECT_EQ(s.report.no_recovery, 1u * kT);
-  EXPECT_EQ(s.report.zero_correction, 1u * kT);
-  EXPECT_EQ(s.report.near_mean, 1u * kT);
-  EXPECT_EQ(s.report.unjudged, 1u * kT);
-  EXPECT_EQ(s.report.before_fall, 2u * kT);
+  EXPECT_EQ(s.report.no_recovery, 1u * kSelectionT);
+  EXPECT_EQ(s.report.zero_correction, 1u * kSelectionT);
+  EXPECT_EQ(s.report.near_mean, 1u * kSelectionT);
+  EXPECT_EQ(s.report.unjudged, 1u * kSelectionT);
+  EXPECT_EQ(s.report.before_fall, 2u * kSelectionT);
   EXPECT_EQ(s.report.total, set.size());
   const auto j = s.report.to_json();
   EXPECT_EQ(j["cycles_kept"], 2);
 }
 
 TEST(CycleSelection, ThePointRulesRemainAnOption) {
-  const SensorModel model = testing::synthetic_sensor_model(kT, 0.5);
+  const SensorModel model = testing::synthetic_sensor_model(kSelectionT, 0.5);
   DemonstrationSet set;
   add_run(set, model, 0, {{3.0, 5.0}, {1.5, 5.0}, {3.0, 5.0}, {1.0, 5.0}});
   SelectionOptions points;
@@ -104,7 +104,7 @@ TEST(CycleSelection, ReSmoothingTheRawReadingsGivesTheRunningMeanOfEachRun) {
   for (int run = 0; run < 2; ++run) {
     for (int k = 0; k < 6; ++k) {
       Demonstration d;
-      d.t = k % kT;
+      d.t = k % kSelectionT;
       d.run = run;
       d.time_s = k * kTimestep_s;
       d.raw = {static_cast<double>(k + 10 * run), -static_cast<double>(k)};

@@ -23,11 +23,8 @@
 namespace gaitcoach {
 namespace {
 
-constexpr double kCycle_s = 0.02;
+using testing::kCycle_s;
 
-WalkCycle tiny_cycle() {
-  return testing::tiny_cycle(kCycle_s);
-}
 using testing::bent_legs;
 
 DemonstrateSpec spec_for(double minutes) {
@@ -48,9 +45,9 @@ struct FakeLog {
 
 // A robot that walks forward at 0.1 m/s, reads a seeded wavy accelerometer and falls over at
 // its `fall_read`-th read (never when 0). Rolls a little, seeded, for the bot teacher to see.
-class FakeRobot : public ObservedRobot {
+class WavyRobot : public ObservedRobot {
  public:
-  FakeRobot(std::uint64_t seed, int fall_read, FakeLog& log)
+  WavyRobot(std::uint64_t seed, int fall_read, FakeLog& log)
       : rng_(seed), fall_read_(fall_read), log_(log), index_(log.written.size()) {
     log.seeds.push_back(seed);
     log.written.emplace_back();
@@ -90,7 +87,7 @@ class FakeRobot : public ObservedRobot {
 
 RobotFactory fake_factory(FakeLog& log, int fall_read) {
   return [&log, fall_read](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
-    return std::make_unique<FakeRobot>(seed, fall_read, log);
+    return std::make_unique<WavyRobot>(seed, fall_read, log);
   };
 }
 
@@ -115,7 +112,7 @@ const NaoKinematics& kinematics() {
 TEST(Demonstrate, RecordsOnePointPerCycleWithTheTeachersCorrection) {
   FakeLog log;
   ScriptedTeacher teacher;
-  const WalkCycle cycle = tiny_cycle();
+  const WalkCycle cycle = testing::tiny_cycle(kCycle_s);
   // Falls at the 26th read (0.5 s into a run): two runs fill 0.99 simulated seconds, the
   // second falling before the session ends.
   const auto rec = record_demonstrations(cycle, fake_factory(log, 26), teacher, kinematics(),
@@ -165,8 +162,8 @@ TEST(Demonstrate, AFallStartsAFreshRunUntilTheSessionIsUsedUp) {
   ScriptedTeacher teacher;
   DemonstrateSpec spec = spec_for(0.095);  // 5.7 simulated seconds each
   spec.sessions = 2;
-  const auto rec =
-      record_demonstrations(tiny_cycle(), fake_factory(log, 51), teacher, kinematics(), spec);
+  const auto rec = record_demonstrations(testing::tiny_cycle(kCycle_s), fake_factory(log, 51),
+                                         teacher, kinematics(), spec);
   // Each run falls after one second: five falls and the start of a sixth run per session, on
   // consecutive seeds.
   ASSERT_EQ(rec.runs.size(), 12u);
@@ -188,8 +185,8 @@ TEST(Demonstrate, AFallStartsAFreshRunUntilTheSessionIsUsedUp) {
 TEST(Demonstrate, ARunThatDoesNotFallEndsWithTheSessionOrTheField) {
   FakeLog log;
   ScriptedTeacher teacher;
-  const auto timed = record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher,
-                                           kinematics(), spec_for(1.21 / 60));
+  const auto timed = record_demonstrations(testing::tiny_cycle(kCycle_s), fake_factory(log, 0),
+                                           teacher, kinematics(), spec_for(1.21 / 60));
   ASSERT_EQ(timed.runs.size(), 1u);
   EXPECT_FALSE(timed.runs[0].fell);
   EXPECT_EQ(timed.demonstrations.size(), 61u);  // 0 s to 1.2 s
@@ -197,8 +194,8 @@ TEST(Demonstrate, ARunThatDoesNotFallEndsWithTheSessionOrTheField) {
 
   DemonstrateSpec field = spec_for(0.05);  // 3 s, but the field ends after 1 s at 0.1 m/s
   field.course_m = 0.1;
-  const auto short_field =
-      record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), field);
+  const auto short_field = record_demonstrations(
+      testing::tiny_cycle(kCycle_s), fake_factory(log, 0), teacher, kinematics(), field);
   ASSERT_EQ(short_field.runs.size(), 3u);
   EXPECT_TRUE(short_field.runs[0].reached_course_end);
   EXPECT_EQ(short_field.falls(), 0);
@@ -210,7 +207,8 @@ TEST(Demonstrate, IsDeterministicForASeed) {
     BotTeacher teacher;
     DemonstrateSpec spec = spec_for(0.05);
     spec.seed = seed;
-    return record_demonstrations(tiny_cycle(), fake_factory(log, 40), teacher, kinematics(), spec);
+    return record_demonstrations(testing::tiny_cycle(kCycle_s), fake_factory(log, 40), teacher,
+                                 kinematics(), spec);
   };
   auto flat = [](const DemonstrationRecording& r) {
     std::vector<double> v;
@@ -243,7 +241,7 @@ class ScriptedJointTeacher : public HipTeacher {
 TEST(Demonstrate, ThroughTheJointsTheTeachersHipOffsetsAreAddedAndRecorded) {
   FakeLog log, feet_log;
   ScriptedJointTeacher teacher;
-  const WalkCycle cycle = tiny_cycle();
+  const WalkCycle cycle = testing::tiny_cycle(kCycle_s);
   const auto rec =
       record_joint_demonstrations(cycle, fake_factory(log, 26), teacher, spec_for(0.99 / 60.0));
   // The same runs as through the feet: seeds, falls, points, S.
@@ -287,7 +285,7 @@ TEST(Demonstrate, ThroughTheJointsTheTeachersHipOffsetsAreAddedAndRecorded) {
 }
 
 TEST(Demonstrate, HipOffsetsStayWithinTheJointsLimits) {
-  const JointArray<double> q = tiny_cycle().at(0);
+  const JointArray<double> q = testing::tiny_cycle(kCycle_s).at(0);
   const JointArray<double> out = apply_hip_correction(q, {10.0, -10.0, -10.0, 10.0});
   EXPECT_EQ(out[LHipRoll], joint_info(LHipRoll).upper_rad);
   EXPECT_EQ(out[LHipPitch], joint_info(LHipPitch).lower_rad);
@@ -304,14 +302,14 @@ TEST(Demonstrate, RefusesAnEmptyCycleOrABadSpec) {
       record_demonstrations(WalkCycle{}, fake_factory(log, 0), teacher, kinematics(), spec_for(1)),
       InputError);
   DemonstrateSpec bad = spec_for(0);
-  EXPECT_THROW(
-      record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), bad),
-      InputError);
+  EXPECT_THROW(record_demonstrations(testing::tiny_cycle(kCycle_s), fake_factory(log, 0), teacher,
+                                     kinematics(), bad),
+               InputError);
   bad = spec_for(1);
   bad.smoothing_window = 0;
-  EXPECT_THROW(
-      record_demonstrations(tiny_cycle(), fake_factory(log, 0), teacher, kinematics(), bad),
-      InputError);
+  EXPECT_THROW(record_demonstrations(testing::tiny_cycle(kCycle_s), fake_factory(log, 0), teacher,
+                                     kinematics(), bad),
+               InputError);
 }
 
 // `gaitcoach demonstrate` as a user runs it, on the simulated Nao, for a few seconds.

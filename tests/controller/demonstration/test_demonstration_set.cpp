@@ -28,15 +28,6 @@ DemonstrationSet sample_set() {
   return set;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
-
 TEST(Demonstrations, TheTeachersMedianCorrectionSpeedIsOverConsecutivePointsOfARunThatMoved) {
   DemonstrationSet set;
   auto point = [&](int run, double time_s, double left_x, double right_y) {
@@ -91,7 +82,7 @@ TEST(Demonstrations, BadCellsAreNamedByFileLineAndColumn) {
   const std::string good = "1,0.1,0.2,1,2,3,4,0,0,0.5,inf\n";
   const auto write = [&](const std::string& body) {
     std::ofstream(dir / "d.csv") << header << good << body;
-    return error_of([&] { read_demonstrations_csv(dir / "d.csv", 10); });
+    return testing::input_error_of([&] { read_demonstrations_csv(dir / "d.csv", 10); });
   };
   const auto expect_mentions = [&](const std::string& message, const std::string& column) {
     EXPECT_NE(message.find("d.csv:3"), std::string::npos) << message;
@@ -106,10 +97,13 @@ TEST(Demonstrations, BadCellsAreNamedByFileLineAndColumn) {
   expect_mentions(write("1,0.1,0.2,1,2,3,4,0,0,0.5,-2\n"), "time_to_fall_s");
   expect_mentions(write("1,0.1,0.2,1,2,3\n"), "d.csv:3");
   std::ofstream(dir / "d.csv") << "t,acc_x_mps2\n1,2\n";
-  EXPECT_NE(error_of([&] { read_demonstrations_csv(dir / "d.csv"); }).find("missing column"),
+  EXPECT_NE(testing::input_error_of([&] {
+              read_demonstrations_csv(dir / "d.csv");
+            }).find("missing column"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_demonstrations_csv(dir / "none.csv"); }).find("none.csv"),
-            std::string::npos);
+  EXPECT_NE(
+      testing::input_error_of([&] { read_demonstrations_csv(dir / "none.csv"); }).find("none.csv"),
+      std::string::npos);
 }
 
 TEST(Demonstrations, JointDemonstrationCsvRoundTripIsExactAndBadCellsAreNamed) {
@@ -136,7 +130,8 @@ TEST(Demonstrations, JointDemonstrationCsvRoundTripIsExactAndBadCellsAreNamed) {
   EXPECT_EQ(back[0].time_to_fall_s, 0.75);
   EXPECT_EQ(back[1].sensors[1], 19.0);
   EXPECT_EQ(back[1].time_to_fall_s, kNoFall);
-  const auto t_error = error_of([&] { read_joint_demonstrations_csv(dir / "j.csv", 2); });
+  const auto t_error =
+      testing::input_error_of([&] { read_joint_demonstrations_csv(dir / "j.csv", 2); });
   EXPECT_NE(t_error.find("j.csv:2: column 't'"), std::string::npos) << t_error;  // t = 3 >= T
 
   std::ofstream(dir / "bad.csv")
@@ -144,7 +139,8 @@ TEST(Demonstrations, JointDemonstrationCsvRoundTripIsExactAndBadCellsAreNamed) {
          "right_hip_pitch_rad,session,run,time_s,time_to_fall_s\n"
       << "1,0.1,0.2,0,0,0,0,0,0,0,inf\n"
       << "1,0.1,0.2,0,nan,0,0,0,0,0.02,inf\n";
-  const auto cell_error = error_of([&] { read_joint_demonstrations_csv(dir / "bad.csv"); });
+  const auto cell_error =
+      testing::input_error_of([&] { read_joint_demonstrations_csv(dir / "bad.csv"); });
   EXPECT_NE(cell_error.find("bad.csv:3: column 'left_hip_pitch_rad'"), std::string::npos)
       << cell_error;
 }
@@ -175,7 +171,7 @@ TEST(Demonstrations, AJointDemoDirectoryRoundTripsAndAnUnknownInterfaceIsRefused
   nlohmann::json info = back.info;
   info["interface"] = "hands";
   std::ofstream(dir / "demo" / "demo.json") << info.dump();
-  const auto e = error_of([&] { load_demo_directory(dir / "demo"); });
+  const auto e = testing::input_error_of([&] { load_demo_directory(dir / "demo"); });
   EXPECT_NE(e.find("\"interface\" is \"hands\""), std::string::npos) << e;
   // A directory from before interfaces were recorded is of the feet.
   DemoDirectory old;
@@ -218,7 +214,7 @@ TEST(Demonstrations, DemoDirectoryRoundTripAndTruncation) {
   std::string csv = testing::read_file(base / "demos" / "demonstrations.csv");
   csv.resize(csv.rfind('\n', csv.size() - 2) + 1);  // the last row lost
   std::ofstream(base / "demos" / "demonstrations.csv") << csv;
-  EXPECT_NE(error_of([&] { load_demo_directory(base / "demos"); }).find("demo.json"),
+  EXPECT_NE(testing::input_error_of([&] { load_demo_directory(base / "demos"); }).find("demo.json"),
             std::string::npos);
   EXPECT_THROW(load_demo_directory(base / "nothing"), InputError);
 }

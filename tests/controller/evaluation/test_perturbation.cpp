@@ -26,7 +26,7 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
-constexpr double kCycle_s = 0.02;
+using testing::kCycle_s;
 
 struct Written {
   double time_s;

@@ -16,19 +16,15 @@
 namespace gaitcoach {
 namespace {
 
-constexpr double kCycle_s = 0.02;
+using testing::kCycle_s;
 constexpr double kFall_s = 6.0;
-
-WalkCycle tiny_cycle() {
-  return testing::tiny_cycle(kCycle_s);
-}
 
 // Walks forward at 0.1 m/s. On an odd seed it falls at kFall_s unless, between 2.5 s and 1.5 s
 // before that, it was told to bend a knee other than the cycle's (any displacement of the feet
 // does that); on an even seed it never falls.
-class FakeRobot : public ObservedRobot {
+class RescuableRobot : public ObservedRobot {
  public:
-  explicit FakeRobot(std::uint64_t seed) : falls_(seed % 2 == 1) {}
+  explicit RescuableRobot(std::uint64_t seed) : falls_(seed % 2 == 1) {}
   SensorFrame read() override {
     SensorFrame f;
     f.time_s = time_s_ = reads_++ * kCycle_s;
@@ -67,16 +63,17 @@ RescueSpec small_spec(int threads) {
   return s;
 }
 
-RobotFactory fake_factory() {
+RobotFactory rescuable_factory() {
   return [](std::uint64_t seed) -> std::unique_ptr<ObservedRobot> {
-    return std::make_unique<FakeRobot>(seed);
+    return std::make_unique<RescuableRobot>(seed);
   };
 }
 
 TEST(Rescue, ReplaysEachFallWithEachShiftAndFindsWhichCameInTime) {
   const NaoKinematics kinematics(builtin_nao_model());
   const RescueSpec spec = small_spec(1);
-  const auto trials = probe_rescues(tiny_cycle(), kinematics, fake_factory(), spec);
+  const auto trials =
+      probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), spec);
   ASSERT_EQ(trials.size(), 4u);
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const bool odd = (spec.trials.seed + i) % 2 == 1;
@@ -106,11 +103,13 @@ TEST(Rescue, ReplaysEachFallWithEachShiftAndFindsWhichCameInTime) {
 
 TEST(Rescue, IsTheSameAtAnyThreadCount) {
   const NaoKinematics kinematics(builtin_nao_model());
-  const auto one = to_json(probe_rescues(tiny_cycle(), kinematics, fake_factory(), small_spec(1)),
-                           small_spec(1));
+  const auto one = to_json(
+      probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), small_spec(1)),
+      small_spec(1));
   auto two_spec = small_spec(3);
-  const auto two =
-      to_json(probe_rescues(tiny_cycle(), kinematics, fake_factory(), two_spec), small_spec(1));
+  const auto two = to_json(
+      probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), two_spec),
+      small_spec(1));
   EXPECT_EQ(one.dump(), two.dump());
 }
 
@@ -118,27 +117,33 @@ TEST(Rescue, RefusesABadSpec) {
   const NaoKinematics kinematics(builtin_nao_model());
   auto bad = small_spec(1);
   bad.leads_s = {};
-  EXPECT_THROW(probe_rescues(tiny_cycle(), kinematics, fake_factory(), bad), InputError);
+  EXPECT_THROW(probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), bad),
+               InputError);
   bad = small_spec(1);
   bad.leads_s = {1.0, -0.5};
-  EXPECT_THROW(probe_rescues(tiny_cycle(), kinematics, fake_factory(), bad), InputError);
+  EXPECT_THROW(probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), bad),
+               InputError);
   bad = small_spec(1);
   bad.shifts = {};
-  EXPECT_THROW(probe_rescues(tiny_cycle(), kinematics, fake_factory(), bad), InputError);
+  EXPECT_THROW(probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), bad),
+               InputError);
   bad = small_spec(1);
   bad.hold_s = -1.0;
-  EXPECT_THROW(probe_rescues(tiny_cycle(), kinematics, fake_factory(), bad), InputError);
+  EXPECT_THROW(probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), bad),
+               InputError);
   bad = small_spec(1);
   bad.saved_after_s = 0.0;
-  EXPECT_THROW(probe_rescues(tiny_cycle(), kinematics, fake_factory(), bad), InputError);
-  EXPECT_THROW(probe_rescues(WalkCycle{}, kinematics, fake_factory(), small_spec(1)), InputError);
+  EXPECT_THROW(probe_rescues(testing::tiny_cycle(kCycle_s), kinematics, rescuable_factory(), bad),
+               InputError);
+  EXPECT_THROW(probe_rescues(WalkCycle{}, kinematics, rescuable_factory(), small_spec(1)),
+               InputError);
 }
 
 TEST(CliRescue, NamesABadLeadOrShiftAndWritesNothing) {
   namespace fs = std::filesystem;
   const fs::path dir = testing::temp_dir("cli_rescue");
   CycleDirectory cycle;
-  cycle.cycle = tiny_cycle();
+  cycle.cycle = testing::tiny_cycle(kCycle_s);
   cycle.sensors.mean.assign(4, {});
   cycle.sensors.sigma.assign(4, {});
   save_cycle_directory(dir / "cycle", cycle);

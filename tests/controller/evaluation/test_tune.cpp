@@ -12,6 +12,7 @@
 
 #include "robot/error.hpp"
 #include "tests/support/cycle_fixtures.hpp"
+#include "tests/support/test_support.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
@@ -19,7 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kCycle_s = 0.02;
+using testing::kCycle_s;
 
 // Walks forward at 0.1 m/s with the torso rolled 0.1 rad, and falls sooner the further the
 // commanded left hip roll is from 0.03 rad: a hand-tuned B of 0.03 (A = 0) walks furthest.

@@ -123,7 +123,8 @@ class StubCorrection : public CorrectionFunction {
   mutable std::mutex mutex_;
 };
 
-SensorFrame frame_with(const std::array<double, kSensorChannelCount>& channels, double time_s) {
+SensorFrame frame_of_channels(const std::array<double, kSensorChannelCount>& channels,
+                              double time_s) {
   SensorFrame f;
   f.time_s = time_s;
   for (int k = 0; k < 3; ++k) {
@@ -159,7 +160,7 @@ TEST(ClosedLoop, AppliesExactlyTheGatedCorrections) {
     auto channels = model.mean[static_cast<std::size_t>(std::max(t, 0))];
     const bool spike = k % 7 == 3;
     if (spike) channels[kAccY] += 2.0;
-    const JointCommand command = controller->step(frame_with(channels, 0.02 * k));
+    const JointCommand command = controller->step(frame_of_channels(channels, 0.02 * k));
     ASSERT_EQ(controller->cycle_position(), t) << k;
     EXPECT_EQ(command.stiffness[LKneePitch], 1.0);
     if (t < 0) {
@@ -206,7 +207,7 @@ TEST(ClosedLoop, ARateLimitMakesTheGatedCorrectionComeAndGoGradually) {
     auto channels = model.mean[static_cast<std::size_t>(std::max(t, 0))];
     const bool open = k >= blend_steps && k < blend_steps + 10;
     if (open) channels[kAccY] += 2.0;
-    const JointCommand command = controller->step(frame_with(channels, 0.02 * k));
+    const JointCommand command = controller->step(frame_of_channels(channels, 0.02 * k));
     if (t < 0) continue;
     EXPECT_EQ(controller->gate_fired(), open) << k;
     const auto applied = controller->last_correction().as_array();
@@ -251,7 +252,7 @@ TEST(ClosedLoop, TheCorrectionSeesTheRunningMeanOfTheLastNReadings) {
     channels[kAccX] = 5.0 + std::sin(0.7 * k);
     channels[kAccY] = -3.0 + 0.1 * k;
     readings.push_back({channels[kAccX], channels[kAccY]});
-    controller->step(frame_with(channels, 0.02 * k));
+    controller->step(frame_of_channels(channels, 0.02 * k));
     if (controller->cycle_position() < 0) continue;
     // The first two cycles of the full cycle: S still holds a reading from the blend.
     if (++playing < 3) {
@@ -277,7 +278,7 @@ struct FarOffLoop {
   std::size_t run_to(int end) {
     std::array<double, kSensorChannelCount> far{};
     far[kAccX] = 50.0;
-    for (; k < end; ++k) controller->step(frame_with(far, 0.02 * k));
+    for (; k < end; ++k) controller->step(frame_of_channels(far, 0.02 * k));
     return stub->calls.size();
   }
   WalkCycle wc = synthetic_walk_cycle(10);
@@ -326,7 +327,7 @@ TEST(ClosedLoop, RunsAtAnotherControlRate) {
   for (int k = 0; k < 200; ++k) {
     auto channels = model.mean[0];
     channels[kAccX] += k % 50 < 10 ? 3.0 : 0.0;
-    const JointCommand c = controller->step(frame_with(channels, 0.012 * k));
+    const JointCommand c = controller->step(frame_of_channels(channels, 0.012 * k));
     for (double q : c.position_rad) ASSERT_TRUE(std::isfinite(q));
     EXPECT_LT(controller->cycle_position(), T);
   }

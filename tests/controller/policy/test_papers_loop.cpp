@@ -19,7 +19,7 @@
 namespace gaitcoach {
 namespace {
 
-constexpr int kT = 24;
+constexpr int kLoopT = 24;
 constexpr int kWindow = 3;
 constexpr double kDt = 0.02;
 
@@ -27,7 +27,7 @@ constexpr double kDt = 0.02;
 // correction that depends on where its reading lies.
 std::vector<Demonstration> demonstrations(const SensorModel& model) {
   std::vector<Demonstration> out;
-  for (int t = 0; t < kT; ++t) {
+  for (int t = 0; t < kLoopT; ++t) {
     const auto& mu = model.mean[static_cast<std::size_t>(t)];
     for (int i = 0; i < 8; ++i) {
       const double dx = 0.6 * std::sin(1.3 * i + t), dy = 0.5 * std::cos(0.7 * i - t);
@@ -36,7 +36,7 @@ std::vector<Demonstration> demonstrations(const SensorModel& model) {
       d.sensors = {mu[kAccX] + dx, mu[kAccY] + dy};
       d.raw = d.sensors;
       d.correction = {-10 * dx, 5 * dy, 3 * dx + 1, -2 * dy + 0.1 * t};
-      d.time_s = 0.02 * (t + kT * i);
+      d.time_s = 0.02 * (t + kLoopT * i);
       out.push_back(d);
     }
   }
@@ -50,7 +50,7 @@ std::vector<SensorFrame> stream(const SensorModel& model, int steps) {
   for (int k = 0; k < steps; ++k) {
     SensorFrame f;
     f.time_s = kDt * k;
-    const auto& mu = model.mean[static_cast<std::size_t>(k % kT)];
+    const auto& mu = model.mean[static_cast<std::size_t>(k % kLoopT)];
     f.accelerometer_mps2 = {mu[kAccX] + 1.1 * std::sin(0.13 * k) + (k % 37 < 6 ? 2.2 : 0.0),
                             mu[kAccY] + 0.9 * std::cos(0.07 * k) - (k % 53 < 4 ? 2.0 : 0.0), 9.81};
     frames.push_back(f);
@@ -141,21 +141,21 @@ double max_difference(const std::vector<Step>& a, const std::vector<Step>& b) {
 
 struct Fixture {
   Fixture() {
-    cycle.cycle = testing::synthetic_walk_cycle(kT, kDt);
-    cycle.sensors = testing::synthetic_sensor_model(kT, 0.5);
-    SensorModel refitted = testing::synthetic_sensor_model(kT, 0.35);
+    cycle.cycle = testing::synthetic_walk_cycle(kLoopT, kDt);
+    cycle.sensors = testing::synthetic_sensor_model(kLoopT, 0.5);
+    SensorModel refitted = testing::synthetic_sensor_model(kLoopT, 0.35);
     for (auto& mu : refitted.mean) mu[kAccX] += 0.4;
     cycle.refitted_sensors = refitted;
     // A directory of each test's own: ctest runs the tests of one suite in parallel.
     dir = testing::temp_dir(std::string("papers_loop_") +
                             ::testing::UnitTest::GetInstance()->current_test_info()->name()) /
           "policy";
-    lwr = std::make_shared<LwrPolicy>(kT, demonstrations(cycle.sensors));
+    lwr = std::make_shared<LwrPolicy>(kLoopT, demonstrations(cycle.sensors));
     save_policy_directory(dir, *lwr,
                           {{"smoothing_window", kWindow},
                            {"median_correction_speed_mm_per_s", 20.0},
                            {"selection", {{"rule", "cycles"}}}});
-    frames = stream(cycle.sensors, 50 + 2 * kT + 8 * kT);
+    frames = stream(cycle.sensors, 50 + 2 * kLoopT + 8 * kLoopT);
   }
   Reference papers() const {
     Reference r;
@@ -191,7 +191,7 @@ TEST(PapersLoop, ClosedLoopWithEveryAdditionOffIsAlgorithmOneStepByStep) {
   EXPECT_GT(corrected, 10);
   EXPECT_LT(corrected, static_cast<int>(papers.size()) - 100);
   EXPECT_GE(first, 50);
-  EXPECT_LT(first, 50 + 2 * kT);
+  EXPECT_LT(first, 50 + 2 * kLoopT);
   const auto described = make_policy("closed-loop", f.cycle, f.dir, {})->describe();
   for (const char* addition : {"correction_start", "refitted_gate", "sigma_floor",
                                "linear_local_model", "rate_limit", "gaussian_kernel"}) {
@@ -210,7 +210,7 @@ TEST(PapersLoop, EachAdditionChangesExactlyWhatItNames) {
     std::function<void(Reference&)> change;
   };
   const auto gaussian =
-      std::make_shared<LwrPolicy>(kT, demonstrations(f.cycle.sensors), LwrKernel{0.7});
+      std::make_shared<LwrPolicy>(kLoopT, demonstrations(f.cycle.sensors), LwrKernel{0.7});
   std::vector<Case> cases;
   {
     Case c{"correction_start", {}, [](Reference& r) { r.correction_start = true; }};

@@ -42,7 +42,7 @@ Scenario load(const Tree& t, const std::string& text) {
   return load_scenario(t.file);
 }
 
-std::string error_of(const Tree& t, const std::string& text) {
+std::string scenario_error_of(const Tree& t, const std::string& text) {
   try {
     load(t, text);
   } catch (const InputError& e) {
@@ -138,56 +138,56 @@ TEST(Scenario, MistakesNameTheFileTheCellTheFieldAndTheLine) {
   const std::string file = t.file.string();
   const std::string head = "cells:\n  - name: zmp\n    cycle: ../runs/base/cycles/zmp\n";
 
-  std::string e = error_of(t, head + "    trails: 30\n");
+  std::string e = scenario_error_of(t, head + "    trails: 30\n");
   EXPECT_THAT(e, HasSubstr(file));
   EXPECT_THAT(e, HasSubstr("line 4"));
   EXPECT_THAT(e, HasSubstr("cell 'zmp'"));
   EXPECT_THAT(e, HasSubstr("unknown field 'trails'"));
 
-  e = error_of(t, head + "    trials: many\n");
+  e = scenario_error_of(t, head + "    trials: many\n");
   EXPECT_THAT(e, HasSubstr("cell 'zmp', field 'trials' must be a whole number"));
   EXPECT_THAT(e, HasSubstr("line 4"));
-  e = error_of(t, head + "    trials: 2.5\n");
+  e = scenario_error_of(t, head + "    trials: 2.5\n");
   EXPECT_THAT(e, HasSubstr("field 'trials' must be a whole number"));
-  e = error_of(t, head + "    trials: 0\n");
+  e = scenario_error_of(t, head + "    trials: 0\n");
   EXPECT_THAT(e, HasSubstr("field 'trials' must lie in [1, 100000]"));
-  e = error_of(t, head + "    course_m: [1, 2]\n");
+  e = scenario_error_of(t, head + "    course_m: [1, 2]\n");
   EXPECT_THAT(e, HasSubstr("field 'course_m' must be a finite number, not a list"));
-  e = error_of(t, head + "    course_m: -3\n");
+  e = scenario_error_of(t, head + "    course_m: -3\n");
   EXPECT_THAT(e, HasSubstr("field 'course_m' must be a length"));
-  e = error_of(t, head + "    seed: -1\n");
+  e = scenario_error_of(t, head + "    seed: -1\n");
   EXPECT_THAT(e, HasSubstr("field 'seed' must lie in"));
-  e = error_of(t, head + "    policy: {a: 1}\n");
+  e = scenario_error_of(t, head + "    policy: {a: 1}\n");
   EXPECT_THAT(e, HasSubstr("field 'policy' must be a string, not a mapping"));
-  e = error_of(t, head + "    policy: best-ever\n");
+  e = scenario_error_of(t, head + "    policy: best-ever\n");
   EXPECT_THAT(e, HasSubstr("unknown policy 'best-ever'"));
-  e = error_of(t, head + "    trials: 3\n    trials: 4\n");
+  e = scenario_error_of(t, head + "    trials: 3\n    trials: 4\n");
   EXPECT_THAT(e, HasSubstr("gives the field 'trials' twice"));
-  e = error_of(t, head + "    uncertainty: stormy.json\n");
+  e = scenario_error_of(t, head + "    uncertainty: stormy.json\n");
   EXPECT_THAT(e, HasSubstr("field 'uncertainty' is neither none, default nor a file"));
-  e = error_of(t, head + "    gate_k: 0\n");
+  e = scenario_error_of(t, head + "    gate_k: 0\n");
   EXPECT_THAT(e, HasSubstr("field 'gate_k' must be positive"));
-  e = error_of(t, head + "    correction_rate_mm_per_s: -1\n");
+  e = scenario_error_of(t, head + "    correction_rate_mm_per_s: -1\n");
   EXPECT_THAT(e, HasSubstr("field 'correction_rate_mm_per_s' must not be negative"));
-  e = error_of(t, head + "    correction_interval: 2.5\n");
+  e = scenario_error_of(t, head + "    correction_interval: 2.5\n");
   EXPECT_THAT(e, HasSubstr("field 'correction_interval' must be a whole number"));
-  e = error_of(t, head + "    physics: ode\n");
+  e = scenario_error_of(t, head + "    physics: ode\n");
   EXPECT_THAT(e, HasSubstr("cell 'zmp', field 'physics' names an unknown physics engine 'ode'"));
   EXPECT_THAT(e, HasSubstr("line 4"));
-  e = error_of(t, head + "    policy_dir: ../runs/base/policies/missing\n");
+  e = scenario_error_of(t, head + "    policy_dir: ../runs/base/policies/missing\n");
   EXPECT_THAT(e, HasSubstr("field 'policy_dir'"));
   EXPECT_THAT(e, HasSubstr("does not exist"));
 
-  e = error_of(t, "cells:\n  - name: zmp\n    cycle: ../runs/base/cycles/gone\n");
+  e = scenario_error_of(t, "cells:\n  - name: zmp\n    cycle: ../runs/base/cycles/gone\n");
   EXPECT_THAT(e, HasSubstr("cell 'zmp', field 'cycle'"));
   EXPECT_THAT(e, HasSubstr("runs/base/cycles/gone' does not exist"));
-  e = error_of(t, "cells:\n  - name: zmp\n");
+  e = scenario_error_of(t, "cells:\n  - name: zmp\n");
   EXPECT_THAT(e, HasSubstr("cell 'zmp' has no 'cycle'"));
-  e = error_of(t, "cells:\n  - cycle: ../runs/base/cycles/zmp\n");
+  e = scenario_error_of(t, "cells:\n  - cycle: ../runs/base/cycles/zmp\n");
   EXPECT_THAT(e, HasSubstr("cell 1 of the list has no 'name'"));
-  e = error_of(t, "cells:\n  - name: a/b\n    cycle: ../runs/base/cycles/zmp\n");
+  e = scenario_error_of(t, "cells:\n  - name: a/b\n    cycle: ../runs/base/cycles/zmp\n");
   EXPECT_THAT(e, HasSubstr("may hold only letters"));
-  e = error_of(t, head + "  - name: zmp\n    cycle: ../runs/base/cycles/sine\n");
+  e = scenario_error_of(t, head + "  - name: zmp\n    cycle: ../runs/base/cycles/sine\n");
   EXPECT_THAT(e, HasSubstr("cell 2 repeats the name 'zmp' of cell 1"));
   EXPECT_THAT(e, HasSubstr("line 4"));
 }
@@ -207,19 +207,20 @@ TEST(Scenario, ACellNamesItsPhysicsEngineBySimulationsNames) {
 
 TEST(Scenario, AFileThatIsNotAScenarioSaysSo) {
   const Tree t = tree("not-a-scenario");
-  std::string e = error_of(t, "");
+  std::string e = scenario_error_of(t, "");
   EXPECT_THAT(e, HasSubstr("is empty; expected a 'cells:' list"));
-  e = error_of(t, "cells: [\n  {name: zmp,\n");
+  e = scenario_error_of(t, "cells: [\n  {name: zmp,\n");
   EXPECT_THAT(e, HasSubstr(t.file.string()));
   EXPECT_THAT(e, HasSubstr("not valid YAML or JSON"));
   EXPECT_THAT(e, HasSubstr("line "));
-  e = error_of(t, "- name: zmp\n");
+  e = scenario_error_of(t, "- name: zmp\n");
   EXPECT_THAT(e, HasSubstr("expected a mapping with a 'cells:' list, not a list"));
-  e = error_of(t, "cells: []\n");
+  e = scenario_error_of(t, "cells: []\n");
   EXPECT_THAT(e, HasSubstr("'cells' must be a non-empty list"));
-  e = error_of(t, "cell:\n  - name: zmp\n");
+  e = scenario_error_of(t, "cell:\n  - name: zmp\n");
   EXPECT_THAT(e, HasSubstr("unknown top-level field 'cell'"));
-  e = error_of(t, "{\"cells\": [{\"name\": \"zmp\", \"cycle\": \"../runs/base/cycles/zmp\",}");
+  e = scenario_error_of(
+      t, "{\"cells\": [{\"name\": \"zmp\", \"cycle\": \"../runs/base/cycles/zmp\",}");
   EXPECT_THAT(e, HasSubstr("not valid YAML or JSON"));
   try {
     load_scenario(t.root / "matrix/absent.yaml");

@@ -15,12 +15,13 @@
 #include "controller/loop/trial_record.hpp"
 #include "controller/runtime/safety_leds.hpp"
 #include "robot/error.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
 namespace {
 
-JointArray<double> standing() {
+JointArray<double> bent_posture() {
   JointArray<double> q{};
   q[LHipPitch] = q[RHipPitch] = -0.3;
   q[LKneePitch] = q[RKneePitch] = 0.6;
@@ -32,13 +33,13 @@ JointArray<double> standing() {
 }
 
 // Stands in for the simulation or the LoLA client. `spoil` may change the frame of read n.
-class FakeRobot : public RobotInterface {
+class LoopRobot : public RobotInterface {
  public:
-  explicit FakeRobot(double cycle_s) : cycle_s_(cycle_s) {}
+  explicit LoopRobot(double cycle_s) : cycle_s_(cycle_s) {}
   SensorFrame read() override {
     SensorFrame frame;
     frame.time_s = static_cast<double>(reads) * cycle_s_;
-    frame.joint_position_rad = standing();
+    frame.joint_position_rad = bent_posture();
     if (spoil) spoil(reads, frame);
     ++reads;
     return frame;
@@ -93,28 +94,24 @@ class ProbePolicy : public WalkPolicy {
   JointArray<double> target_;
 };
 
-double max_stiffness(const JointCommand& c) {
-  return *std::max_element(c.stiffness.begin(), c.stiffness.end());
-}
-
 // The cycles the robot held its first posture while stiffness ramped up: up to and including
 // the first at full stiffness.
-long hold_cycles(const FakeRobot& robot) {
+long hold_cycles(const LoopRobot& robot) {
   for (std::size_t n = 0; n < robot.written.size(); ++n) {
-    if (max_stiffness(robot.written[n]) == 1.0) return static_cast<long>(n) + 1;
+    if (testing::max_stiffness(robot.written[n]) == 1.0) return static_cast<long>(n) + 1;
   }
   return static_cast<long>(robot.written.size());
 }
 
 JointArray<double> bent_knees() {
-  JointArray<double> q = standing();
+  JointArray<double> q = bent_posture();
   q[LKneePitch] = q[RKneePitch] = 0.9;
   return q;
 }
 
 TEST(RunLoop, WalksForTheSecondsOfRobotTimeThenRampsDownToZero) {
   for (double cycle_s : {0.02, 0.012}) {
-    FakeRobot robot(cycle_s);
+    LoopRobot robot(cycle_s);
     Probe probe;
     ProbePolicy policy(probe, bent_knees());
     RunOptions options;
@@ -131,38 +128,39 @@ TEST(RunLoop, WalksForTheSecondsOfRobotTimeThenRampsDownToZero) {
     EXPECT_EQ(probe.steps, s.walk_cycles - held)
         << "the controller is asked once per cycle after the ramp-up";
     for (long n = 0; n < held; ++n) {
-      EXPECT_EQ(robot.written[n].position_rad, standing()) << "held while ramping up, " << n;
+      EXPECT_EQ(robot.written[n].position_rad, bent_posture()) << "held while ramping up, " << n;
     }
     EXPECT_GE(s.stop_s(), 1.0 - 1e-9) << "stiffness ramps down over at least 1 s";
     EXPECT_EQ(static_cast<long>(robot.written.size()), s.walk_cycles + s.stop_cycles);
-    EXPECT_EQ(max_stiffness(robot.written[s.walk_cycles - 1]), 1.0) << "walking at full stiffness";
+    EXPECT_EQ(testing::max_stiffness(robot.written[s.walk_cycles - 1]), 1.0)
+        << "walking at full stiffness";
     EXPECT_NEAR(robot.written[s.walk_cycles - 1].position_rad[LKneePitch], 0.9, 1e-12)
         << "the controller's posture was followed";
-    EXPECT_EQ(max_stiffness(robot.written.back()), 0.0) << "the run ends limp";
+    EXPECT_EQ(testing::max_stiffness(robot.written.back()), 0.0) << "the run ends limp";
     EXPECT_EQ(s.fault.reason, SafetyReason::kNone);
     EXPECT_NE(s.why().find("2.0"), std::string::npos) << s.why();
     EXPECT_NE(s.why().find("elapsed"), std::string::npos) << s.why();
   }
 }
 
-struct Trigger {
+struct StopTrigger {
   const char* name;
   void (*spoil)(SensorFrame&);
   SafetyReason reason;
 };
 
-void PrintTo(const Trigger& t, std::ostream* os) {
+void PrintTo(const StopTrigger& t, std::ostream* os) {
   *os << t.name;
 }
 
-class RunLoopTrigger : public ::testing::TestWithParam<Trigger> {};
+class RunLoopTrigger : public ::testing::TestWithParam<StopTrigger> {};
 
 // The run that meets a fault stops walking in that very cycle, holds the safe stiffness, ramps
 // down from there to 0 and reports the safety layer's sentence.
 TEST_P(RunLoopTrigger, EndsTheRunInTheSafeStateAndSaysWhy) {
-  const Trigger& t = GetParam();
+  const StopTrigger& t = GetParam();
   constexpr int kFaultAt = 150;  // after the 1 s ramp-up, walking at full stiffness
-  FakeRobot robot(0.012);
+  LoopRobot robot(0.012);
   robot.spoil = [&t](int n, SensorFrame& f) {
     if (n >= kFaultAt) t.spoil(f);
   };
@@ -180,33 +178,33 @@ TEST_P(RunLoopTrigger, EndsTheRunInTheSafeStateAndSaysWhy) {
   EXPECT_NE(s.why().find(s.fault.text), std::string::npos) << s.why();
   EXPECT_FALSE(s.fault.text.empty());
   ASSERT_EQ(static_cast<long>(robot.written.size()), s.walk_cycles + s.stop_cycles);
-  EXPECT_EQ(max_stiffness(robot.written[kFaultAt - 1]), 1.0);
+  EXPECT_EQ(testing::max_stiffness(robot.written[kFaultAt - 1]), 1.0);
   for (std::size_t n = kFaultAt; n < robot.written.size(); ++n) {
-    EXPECT_LE(max_stiffness(robot.written[n]), 0.1) << "cycle " << n;
+    EXPECT_LE(testing::max_stiffness(robot.written[n]), 0.1) << "cycle " << n;
   }
-  EXPECT_EQ(max_stiffness(robot.written[kFaultAt]), 0.1) << "the safe stiffness at once";
-  EXPECT_EQ(max_stiffness(robot.written.back()), 0.0);
+  EXPECT_EQ(testing::max_stiffness(robot.written[kFaultAt]), 0.1) << "the safe stiffness at once";
+  EXPECT_EQ(testing::max_stiffness(robot.written.back()), 0.0);
   EXPECT_GE(s.stop_s(), 1.0 - 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     RunLoop, RunLoopTrigger,
-    ::testing::Values(Trigger{"fall", [](SensorFrame& f) { f.torso_angle_rad[1] = 1.2; },
-                              SafetyReason::kFallPitch},
-                      Trigger{"lost", [](SensorFrame& f) { f.status = FrameStatus::kLost; },
-                              SafetyReason::kSensorLost},
-                      Trigger{"malformed",
-                              [](SensorFrame& f) { f.status = FrameStatus::kMalformed; },
-                              SafetyReason::kSensorMalformed},
-                      Trigger{"battery_critical",
-                              [](SensorFrame& f) { f.status = FrameStatus::kBatteryCritical; },
-                              SafetyReason::kBatteryCritical},
-                      Trigger{"battery_low", [](SensorFrame& f) { f.battery_charge = 0.05; },
-                              SafetyReason::kBatteryLow}),
-    [](const ::testing::TestParamInfo<Trigger>& info) { return std::string(info.param.name); });
+    ::testing::Values(StopTrigger{"fall", [](SensorFrame& f) { f.torso_angle_rad[1] = 1.2; },
+                                  SafetyReason::kFallPitch},
+                      StopTrigger{"lost", [](SensorFrame& f) { f.status = FrameStatus::kLost; },
+                                  SafetyReason::kSensorLost},
+                      StopTrigger{"malformed",
+                                  [](SensorFrame& f) { f.status = FrameStatus::kMalformed; },
+                                  SafetyReason::kSensorMalformed},
+                      StopTrigger{"battery_critical",
+                                  [](SensorFrame& f) { f.status = FrameStatus::kBatteryCritical; },
+                                  SafetyReason::kBatteryCritical},
+                      StopTrigger{"battery_low", [](SensorFrame& f) { f.battery_charge = 0.05; },
+                                  SafetyReason::kBatteryLow}),
+    [](const ::testing::TestParamInfo<StopTrigger>& info) { return std::string(info.param.name); });
 
 TEST(RunLoop, ANonFiniteCommandEndsTheRunWithoutEverBeingSent) {
-  FakeRobot robot(0.012);
+  LoopRobot robot(0.012);
   Probe probe;
   probe.on_step = [](int n, JointCommand& c) {
     if (n == 100) c.position_rad[LHipRoll] = std::numeric_limits<double>::quiet_NaN();
@@ -221,7 +219,7 @@ TEST(RunLoop, ANonFiniteCommandEndsTheRunWithoutEverBeingSent) {
   for (const JointCommand& c : robot.written) {
     for (double q : c.position_rad) ASSERT_TRUE(std::isfinite(q));
   }
-  EXPECT_EQ(max_stiffness(robot.written.back()), 0.0);
+  EXPECT_EQ(testing::max_stiffness(robot.written.back()), 0.0);
 }
 
 TEST(RunLoop, StopSignalEndsTheRunWithAControlledRampDown) {
@@ -232,7 +230,7 @@ TEST(RunLoop, StopSignalEndsTheRunWithAControlledRampDown) {
   clear_stop_signal();
   install_stop_signal_handlers();
 
-  FakeRobot robot(0.012);
+  LoopRobot robot(0.012);
   Probe probe;
   probe.on_step = [](int n, JointCommand&) {
     if (n == 200) std::raise(SIGINT);  // Ctrl-C while walking
@@ -248,12 +246,12 @@ TEST(RunLoop, StopSignalEndsTheRunWithAControlledRampDown) {
   EXPECT_EQ(s.end, RunEnd::kStopSignal);
   EXPECT_EQ(s.walk_cycles, hold_cycles(robot) + 200) << "the signal came during that write";
   EXPECT_GE(s.stop_s(), 1.0 - 1e-9);
-  EXPECT_EQ(max_stiffness(robot.written.back()), 0.0);
+  EXPECT_EQ(testing::max_stiffness(robot.written.back()), 0.0);
   EXPECT_NE(s.why().find("SIGINT"), std::string::npos) << s.why();
 }
 
 TEST(RunLoop, AStopRequestFromAnotherThreadEndsTheRunLikeASignal) {
-  FakeRobot robot(0.02);
+  LoopRobot robot(0.02);
   std::atomic<bool> stop{false};
   Probe probe;
   probe.on_step = [&stop](int n, JointCommand&) {
@@ -265,12 +263,12 @@ TEST(RunLoop, AStopRequestFromAnotherThreadEndsTheRunLikeASignal) {
   const RunSummary s = run_policy(robot, policy, options);
   EXPECT_EQ(s.end, RunEnd::kStopRequest);
   EXPECT_EQ(s.walk_cycles, hold_cycles(robot) + 61);
-  EXPECT_EQ(max_stiffness(robot.written.back()), 0.0);
+  EXPECT_EQ(testing::max_stiffness(robot.written.back()), 0.0);
 }
 
 TEST(RunLoop, ShowsGreenWhileWalkingRedFromTheFaultOnAndBlueWhenAskedToStop) {
   for (bool fault : {false, true}) {
-    FakeRobot robot(0.012);
+    LoopRobot robot(0.012);
     if (fault) {
       robot.spoil = [](int n, SensorFrame& f) {
         if (n >= 120) f.torso_angle_rad[0] = -0.9;
@@ -307,7 +305,7 @@ TEST(RunLoop, LedStateOfEverySafetyState) {
 }
 
 TEST(RunLoop, RecordsEveryCycleWithWhatWasSentAndWhatWasMeasured) {
-  FakeRobot robot(0.012);
+  LoopRobot robot(0.012);
   robot.spoil = [](int n, SensorFrame& f) { f.joint_position_rad[LHipRoll] = 0.001 * n; };
   Probe probe;
   ProbePolicy policy(probe, bent_knees());
@@ -336,7 +334,7 @@ TEST(RunLoop, RecordsEveryCycleWithWhatWasSentAndWhatWasMeasured) {
   const std::size_t state = table.column("safety_state");
   const std::size_t stiffness = table.column("stiffness_max");
   for (std::size_t n = 0; n < cycles.size(); ++n) {
-    EXPECT_EQ(table.rows[n][stiffness], max_stiffness(robot.written[n])) << n;
+    EXPECT_EQ(table.rows[n][stiffness], testing::max_stiffness(robot.written[n])) << n;
   }
   const std::size_t last_walk = static_cast<std::size_t>(s.walk_cycles - 1);
   EXPECT_EQ(table.rows[last_walk][cmd_knee], robot.written[last_walk].position_rad[LKneePitch]);
@@ -345,7 +343,7 @@ TEST(RunLoop, RecordsEveryCycleWithWhatWasSentAndWhatWasMeasured) {
 }
 
 TEST(RunLoop, RejectsANegativeWalkingTime) {
-  FakeRobot robot(0.012);
+  LoopRobot robot(0.012);
   Probe probe;
   ProbePolicy policy(probe, bent_knees());
   RunOptions options;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "robot/error.hpp"
+#include "tests/support/cycle_fixtures.hpp"
 #include "tests/support/uses.hpp"
 
 namespace gaitcoach {
@@ -15,8 +16,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A standing posture well inside every joint's limits.
-JointArray<double> standing() {
+// A mid_range_posture posture well inside every joint's limits.
+JointArray<double> mid_range_posture() {
   JointArray<double> q{};
   for (const JointInfo& info : joint_table())
     q[info.joint] = 0.5 * (info.lower_rad + info.upper_rad);
@@ -29,10 +30,10 @@ JointArray<double> standing() {
 
 // Stands in for the simulation or the LoLA client: hands out `next` with a clock that advances
 // one cycle per read (unless the test sets times itself) and keeps every command written.
-class FakeRobot : public RobotInterface {
+class SafetyRobot : public RobotInterface {
  public:
-  explicit FakeRobot(double cycle_s = 0.02) : cycle_s_(cycle_s) {
-    next.joint_position_rad = standing();
+  explicit SafetyRobot(double cycle_s = 0.02) : cycle_s_(cycle_s) {
+    next.joint_position_rad = mid_range_posture();
   }
   SensorFrame read() override {
     SensorFrame frame = next;
@@ -59,22 +60,16 @@ JointCommand command_at(const JointArray<double>& position_rad, double stiffness
   return c;
 }
 
-const JointCommand& cycle(SafeRobot& safe, FakeRobot& robot, const JointCommand& command) {
+const JointCommand& cycle(SafeRobot& safe, SafetyRobot& robot, const JointCommand& command) {
   safe.read();
   safe.write(command);
   return robot.written.back();
 }
 
-void run_until_active(SafeRobot& safe, FakeRobot& robot) {
-  const JointCommand stand = command_at(standing());
+void run_until_active(SafeRobot& safe, SafetyRobot& robot) {
+  const JointCommand stand = command_at(mid_range_posture());
   for (int i = 0; i < 1000 && safe.state() != SafetyState::kActive; ++i) cycle(safe, robot, stand);
   ASSERT_EQ(safe.state(), SafetyState::kActive);
-}
-
-double max_stiffness(const JointCommand& c) {
-  double k = 0.0;
-  for (double v : c.stiffness) k = std::max(k, v);
-  return k;
 }
 
 bool all_finite(const JointCommand& c) {
@@ -85,7 +80,7 @@ bool all_finite(const JointCommand& c) {
 }
 
 TEST(SafeRobot, NeverForwardsAPositionOutsideTheJointLimits) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   JointArray<double> beyond_upper{}, beyond_lower{};
   for (const JointInfo& info : joint_table()) {
@@ -111,13 +106,13 @@ TEST(SafeRobot, NeverForwardsAPositionOutsideTheJointLimits) {
 
 TEST(SafeRobot, LimitsEachCycleChangeToVelocityTimesCycle) {
   for (double cycle_s : {0.02, 0.012}) {
-    FakeRobot robot(cycle_s);
+    SafetyRobot robot(cycle_s);
     SafeRobot safe(robot);
     JointArray<double> far{};
     for (const JointInfo& info : joint_table()) far[info.joint] = info.upper_rad;
     far[RHipYawPitch] = far[LHipYawPitch];
 
-    JointArray<double> previous = standing();
+    JointArray<double> previous = mid_range_posture();
     bool moving = true;
     for (int i = 0; i < 200 && moving; ++i) {
       const JointCommand out = cycle(safe, robot, command_at(far));
@@ -139,9 +134,9 @@ TEST(SafeRobot, LimitsEachCycleChangeToVelocityTimesCycle) {
 }
 
 TEST(SafeRobot, RHipYawPitchAlwaysEqualsLHipYawPitch) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
-  JointArray<double> q = standing();
+  JointArray<double> q = mid_range_posture();
   for (int i = 0; i < 120; ++i) {
     q[LHipYawPitch] = -0.4 * std::sin(0.1 * i);
     q[RHipYawPitch] = i % 2 ? 0.7 : kNaN;  // ignored, whatever it says
@@ -159,16 +154,16 @@ TEST(SafeRobot, StiffnessRampReachesOneAfterTheRampTimeAndNotBefore) {
     double cycle_s, ramp_s;
   };
   for (Case c : {Case{0.02, 1.0}, Case{0.012, 1.0}, Case{0.02, 1.5}}) {
-    FakeRobot robot(c.cycle_s);
+    SafetyRobot robot(c.cycle_s);
     SafetyConfig config;
     config.ramp_up_s = c.ramp_s;
     SafeRobot safe(robot, config);
-    const JointCommand stand = command_at(standing());
+    const JointCommand stand = command_at(mid_range_posture());
     double previous = -1.0;
     int first_full = -1;
     for (int n = 0; n < 400 && first_full < 0; ++n) {
       EXPECT_EQ(safe.state(), SafetyState::kRampingUp);
-      const double k = max_stiffness(cycle(safe, robot, stand));
+      const double k = testing::max_stiffness(cycle(safe, robot, stand));
       if (n == 0) {
         EXPECT_EQ(k, 0.0) << "stiffness starts at 0";
       }
@@ -190,15 +185,15 @@ TEST(SafeRobot, StiffnessRampReachesOneAfterTheRampTimeAndNotBefore) {
 }
 
 TEST(SafeRobot, RampsStiffnessDownOverAtLeastOneSecondAfterRequestStop) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   safe.request_stop();
-  const JointCommand stand = command_at(standing());
+  const JointCommand stand = command_at(mid_range_posture());
   double previous = 1.0;
   int cycles = 0;
   while (!safe.finished() && cycles < 500) {
-    const double k = max_stiffness(cycle(safe, robot, stand));
+    const double k = testing::max_stiffness(cycle(safe, robot, stand));
     ++cycles;
     EXPECT_LT(k, previous);
     EXPECT_LE(previous - k, robot.cycle_s() / 1.0 + 1e-12);
@@ -216,7 +211,7 @@ TEST(SafeRobot, RampsStiffnessDownOverAtLeastOneSecondAfterRequestStop) {
   const JointArray<double> crouch = crouch_posture();
   EXPECT_NEAR(robot.written.back().position_rad[LKneePitch], crouch[LKneePitch], 1e-12);
   // Stopped stays stopped and limp.
-  EXPECT_EQ(max_stiffness(cycle(safe, robot, stand)), 0.0);
+  EXPECT_EQ(testing::max_stiffness(cycle(safe, robot, stand)), 0.0);
   EXPECT_TRUE(safe.finished());
 }
 
@@ -228,12 +223,12 @@ TEST(SafeRobot, StopSignalStartsTheRampDown) {
   clear_stop_signal();
   install_stop_signal_handlers();
 
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   std::raise(SIGTERM);
   EXPECT_TRUE(stop_signal_received());
-  cycle(safe, robot, command_at(standing()));
+  cycle(safe, robot, command_at(mid_range_posture()));
   EXPECT_EQ(safe.state(), SafetyState::kRampingDown);
 
   clear_stop_signal();
@@ -241,18 +236,18 @@ TEST(SafeRobot, StopSignalStartsTheRampDown) {
   sigaction(SIGTERM, &old_term, nullptr);
 }
 
-struct Trigger {
+struct SafetyTrigger {
   const char* name;
   void (*spoil)(SensorFrame&);
   SafetyReason reason;
   const char* text;
 };
 
-class SafeStateTrigger : public ::testing::TestWithParam<Trigger> {};
+class SafeStateTrigger : public ::testing::TestWithParam<SafetyTrigger> {};
 
 TEST_P(SafeStateTrigger, SwitchesToSafeAtOnceAndSaysWhy) {
-  const Trigger& t = GetParam();
-  FakeRobot robot;
+  const SafetyTrigger& t = GetParam();
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   const JointArray<double> before = robot.written.back().position_rad;
@@ -268,7 +263,7 @@ TEST_P(SafeStateTrigger, SwitchesToSafeAtOnceAndSaysWhy) {
   for (const JointInfo& info : joint_table()) wild[info.joint] = info.upper_rad;
   safe.write(command_at(wild));
   const JointCommand& out = robot.written.back();
-  EXPECT_EQ(max_stiffness(out), 0.1);
+  EXPECT_EQ(testing::max_stiffness(out), 0.1);
   const JointArray<double> crouch = crouch_posture();
   for (const JointInfo& info : joint_table()) {
     const double change = out.position_rad[info.joint] - before[info.joint];
@@ -281,50 +276,52 @@ TEST_P(SafeStateTrigger, SwitchesToSafeAtOnceAndSaysWhy) {
 INSTANTIATE_TEST_SUITE_P(
     SafeRobot, SafeStateTrigger,
     ::testing::Values(
-        Trigger{"fall_roll", [](SensorFrame& f) { f.torso_angle_rad[0] = -0.75; },
-                SafetyReason::kFallRoll, "fall detected: AngleX = -0.75 rad beyond -0.70"},
-        Trigger{"fall_pitch", [](SensorFrame& f) { f.torso_angle_rad[1] = 0.81; },
-                SafetyReason::kFallPitch, "fall detected: AngleY = 0.81 rad beyond 0.70"},
-        Trigger{"lost", [](SensorFrame& f) { f.status = FrameStatus::kLost; },
-                SafetyReason::kSensorLost, "sensor stream lost"},
-        Trigger{"malformed", [](SensorFrame& f) { f.status = FrameStatus::kMalformed; },
-                SafetyReason::kSensorMalformed, "malformed sensor frame"},
-        Trigger{"nan_angle", [](SensorFrame& f) { f.torso_angle_rad[1] = kNaN; },
-                SafetyReason::kSensorMalformed, "malformed sensor frame: AngleY = nan"},
-        Trigger{"battery_critical",
-                [](SensorFrame& f) { f.status = FrameStatus::kBatteryCritical; },
-                SafetyReason::kBatteryCritical, "battery critical (reported by the robot)"},
-        Trigger{"battery_low", [](SensorFrame& f) { f.battery_charge = 0.04; },
-                SafetyReason::kBatteryLow, "battery low: charge 0.04 below 0.10"}),
-    [](const ::testing::TestParamInfo<Trigger>& info) { return std::string(info.param.name); });
+        SafetyTrigger{"fall_roll", [](SensorFrame& f) { f.torso_angle_rad[0] = -0.75; },
+                      SafetyReason::kFallRoll, "fall detected: AngleX = -0.75 rad beyond -0.70"},
+        SafetyTrigger{"fall_pitch", [](SensorFrame& f) { f.torso_angle_rad[1] = 0.81; },
+                      SafetyReason::kFallPitch, "fall detected: AngleY = 0.81 rad beyond 0.70"},
+        SafetyTrigger{"lost", [](SensorFrame& f) { f.status = FrameStatus::kLost; },
+                      SafetyReason::kSensorLost, "sensor stream lost"},
+        SafetyTrigger{"malformed", [](SensorFrame& f) { f.status = FrameStatus::kMalformed; },
+                      SafetyReason::kSensorMalformed, "malformed sensor frame"},
+        SafetyTrigger{"nan_angle", [](SensorFrame& f) { f.torso_angle_rad[1] = kNaN; },
+                      SafetyReason::kSensorMalformed, "malformed sensor frame: AngleY = nan"},
+        SafetyTrigger{"battery_critical",
+                      [](SensorFrame& f) { f.status = FrameStatus::kBatteryCritical; },
+                      SafetyReason::kBatteryCritical, "battery critical (reported by the robot)"},
+        SafetyTrigger{"battery_low", [](SensorFrame& f) { f.battery_charge = 0.04; },
+                      SafetyReason::kBatteryLow, "battery low: charge 0.04 below 0.10"}),
+    [](const ::testing::TestParamInfo<SafetyTrigger>& info) {
+      return std::string(info.param.name);
+    });
 
 TEST(SafeRobot, HoldsThePostureWhileTheStreamIsLost) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   const JointArray<double> held = robot.written.back().position_rad;
   robot.next.status = FrameStatus::kLost;
   for (int i = 0; i < 20; ++i) {
-    const JointCommand& out = cycle(safe, robot, command_at(standing()));
+    const JointCommand& out = cycle(safe, robot, command_at(mid_range_posture()));
     EXPECT_EQ(out.position_rad, held) << "cycle " << i << ": no robot cycle, no step";
-    EXPECT_LE(max_stiffness(out), 0.1);
+    EXPECT_LE(testing::max_stiffness(out), 0.1);
   }
 }
 
 TEST(SafeRobot, TiltWithinTheFallAngleIsNoFall) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   robot.next.torso_angle_rad = {0.69, -0.69};
-  cycle(safe, robot, command_at(standing()));
+  cycle(safe, robot, command_at(mid_range_posture()));
   EXPECT_EQ(safe.state(), SafetyState::kActive);
 }
 
 TEST(SafeRobot, SeveralConsecutiveMissingFramesAreAFault) {
-  FakeRobot robot;
+  SafetyRobot robot;
   robot.auto_clock = false;
   SafeRobot safe(robot);
-  const JointCommand stand = command_at(standing());
+  const JointCommand stand = command_at(mid_range_posture());
   double t = 0.0;
   auto at = [&](double time_s) {
     robot.next.time_s = time_s;
@@ -342,11 +339,11 @@ TEST(SafeRobot, SeveralConsecutiveMissingFramesAreAFault) {
 }
 
 TEST(SafeRobot, AFrameClockStandingStillIsAFault) {
-  FakeRobot robot;
+  SafetyRobot robot;
   robot.auto_clock = false;
   robot.next.time_s = 5.0;
   SafeRobot safe(robot);
-  const JointCommand stand = command_at(standing());
+  const JointCommand stand = command_at(mid_range_posture());
   for (int i = 0; i < 3; ++i) cycle(safe, robot, stand);
   EXPECT_EQ(safe.state(), SafetyState::kRampingUp) << "two repeats tolerated";
   cycle(safe, robot, stand);
@@ -355,17 +352,17 @@ TEST(SafeRobot, AFrameClockStandingStillIsAFault) {
 }
 
 TEST(SafeRobot, SafeStateLatchesUntilReset) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   robot.next.torso_angle_rad[1] = 1.2;
-  cycle(safe, robot, command_at(standing()));
+  cycle(safe, robot, command_at(mid_range_posture()));
   robot.next.torso_angle_rad[1] = 0.0;  // upright again: still safe
   const JointArray<double> crouch = crouch_posture();
   for (int i = 0; i < 100; ++i) {
-    const JointCommand& out = cycle(safe, robot, command_at(standing()));
+    const JointCommand& out = cycle(safe, robot, command_at(mid_range_posture()));
     EXPECT_EQ(safe.state(), SafetyState::kSafe);
-    EXPECT_EQ(max_stiffness(out), 0.1);
+    EXPECT_EQ(testing::max_stiffness(out), 0.1);
   }
   for (const JointInfo& info : joint_table()) {
     EXPECT_NEAR(robot.written.back().position_rad[info.joint], crouch[info.joint], 1e-12)
@@ -376,17 +373,17 @@ TEST(SafeRobot, SafeStateLatchesUntilReset) {
   ASSERT_TRUE(safe.reset());
   EXPECT_EQ(safe.state(), SafetyState::kRampingUp);
   EXPECT_EQ(safe.fault().reason, SafetyReason::kNone);
-  const JointCommand& out = cycle(safe, robot, command_at(standing()));
-  EXPECT_NEAR(max_stiffness(out), 0.1, 1e-12) << "ramps up again from the safe stiffness";
+  const JointCommand& out = cycle(safe, robot, command_at(mid_range_posture()));
+  EXPECT_NEAR(testing::max_stiffness(out), 0.1, 1e-12) << "ramps up again from the safe stiffness";
   run_until_active(safe, robot);
 }
 
 TEST(SafeRobot, ResetIsRefusedWhileTheFrameIsStillBad) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   robot.next.status = FrameStatus::kLost;
-  cycle(safe, robot, command_at(standing()));
+  cycle(safe, robot, command_at(mid_range_posture()));
   EXPECT_FALSE(safe.reset());
   EXPECT_EQ(safe.state(), SafetyState::kSafe);
   EXPECT_EQ(safe.fault().reason, SafetyReason::kSensorLost);
@@ -394,17 +391,17 @@ TEST(SafeRobot, ResetIsRefusedWhileTheFrameIsStillBad) {
 
 TEST(SafeRobot, NonFiniteCommandIsNeverForwardedAndHoldsTheLastPosition) {
   for (bool in_stiffness : {false, true}) {
-    FakeRobot robot;
+    SafetyRobot robot;
     SafeRobot safe(robot);
     run_until_active(safe, robot);
     const JointArray<double> held = robot.written.back().position_rad;
-    JointCommand bad = command_at(standing());
+    JointCommand bad = command_at(mid_range_posture());
     (in_stiffness ? bad.stiffness : bad.position_rad)[LKneePitch] = kNaN;
     for (int i = 0; i < 20; ++i) {
       const JointCommand& out = cycle(safe, robot, bad);
       EXPECT_TRUE(all_finite(out));
       EXPECT_EQ(out.position_rad, held);
-      EXPECT_EQ(max_stiffness(out), 0.1);
+      EXPECT_EQ(testing::max_stiffness(out), 0.1);
     }
     EXPECT_EQ(safe.state(), SafetyState::kSafe);
     EXPECT_EQ(safe.fault().reason, SafetyReason::kNonFiniteCommand);
@@ -414,26 +411,26 @@ TEST(SafeRobot, NonFiniteCommandIsNeverForwardedAndHoldsTheLastPosition) {
 }
 
 TEST(SafeRobot, ARobotFoundFallenAtStartIsNeverStiffened) {
-  FakeRobot robot;
+  SafetyRobot robot;
   robot.next.torso_angle_rad[1] = -1.5;  // lying on its back
   SafeRobot safe(robot);
   for (int i = 0; i < 100; ++i) {
-    const JointCommand& out = cycle(safe, robot, command_at(standing()));
-    EXPECT_EQ(max_stiffness(out), 0.0);
+    const JointCommand& out = cycle(safe, robot, command_at(mid_range_posture()));
+    EXPECT_EQ(testing::max_stiffness(out), 0.0);
   }
   EXPECT_EQ(safe.state(), SafetyState::kSafe);
   EXPECT_EQ(safe.fault().reason, SafetyReason::kFallPitch);
 }
 
 TEST(SafeRobot, MovesToTheCrouchAtTheRateLimitOfTheSlowestJoint) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   robot.next.status = FrameStatus::kMalformed;  // frames still arrive: each cycle is the robot's
   JointArray<double> previous = robot.written.back().position_rad;
   const JointArray<double> crouch = crouch_posture();
   for (int i = 0; i < 100; ++i) {
-    const JointArray<double> out = cycle(safe, robot, command_at(standing())).position_rad;
+    const JointArray<double> out = cycle(safe, robot, command_at(mid_range_posture())).position_rad;
     double worst_ratio = 0.0;  // largest change as a fraction of its joint's limit
     bool arrived = true;
     for (const JointInfo& info : joint_table()) {
@@ -449,39 +446,40 @@ TEST(SafeRobot, MovesToTheCrouchAtTheRateLimitOfTheSlowestJoint) {
 }
 
 TEST(SafeRobot, StopFromTheSafeStateFinishesAndKeepsTheReason) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   robot.next.battery_charge = 0.02;
-  cycle(safe, robot, command_at(standing()));
+  cycle(safe, robot, command_at(mid_range_posture()));
   ASSERT_EQ(safe.state(), SafetyState::kSafe);
   safe.request_stop();
   int cycles = 0;
   while (!safe.finished() && cycles < 500) {
-    EXPECT_LE(max_stiffness(cycle(safe, robot, command_at(standing()))), 0.1);
+    EXPECT_LE(testing::max_stiffness(cycle(safe, robot, command_at(mid_range_posture()))), 0.1);
     ++cycles;
   }
   EXPECT_TRUE(safe.finished());
-  EXPECT_EQ(max_stiffness(robot.written.back()), 0.0);
+  EXPECT_EQ(testing::max_stiffness(robot.written.back()), 0.0);
   EXPECT_EQ(safe.fault().reason, SafetyReason::kBatteryLow);
 }
 
 TEST(SafeRobot, FaultDuringRampDownCapsStiffnessButStillFinishes) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
   run_until_active(safe, robot);
   safe.request_stop();
-  for (int i = 0; i < 5; ++i) cycle(safe, robot, command_at(standing()));
-  EXPECT_GT(max_stiffness(robot.written.back()), 0.5);
+  for (int i = 0; i < 5; ++i) cycle(safe, robot, command_at(mid_range_posture()));
+  EXPECT_GT(testing::max_stiffness(robot.written.back()), 0.5);
   robot.next.torso_angle_rad[0] = 0.9;
-  EXPECT_LE(max_stiffness(cycle(safe, robot, command_at(standing()))), 0.1);
+  EXPECT_LE(testing::max_stiffness(cycle(safe, robot, command_at(mid_range_posture()))), 0.1);
   EXPECT_EQ(safe.fault().reason, SafetyReason::kFallRoll);
-  for (int i = 0; i < 500 && !safe.finished(); ++i) cycle(safe, robot, command_at(standing()));
+  for (int i = 0; i < 500 && !safe.finished(); ++i)
+    cycle(safe, robot, command_at(mid_range_posture()));
   EXPECT_TRUE(safe.finished());
 }
 
 TEST(SafeRobot, RejectsUnsafeConfigurations) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafetyConfig short_ramp;
   short_ramp.ramp_up_s = 0.5;
   EXPECT_THROW(SafeRobot(robot, short_ramp), InputError);
@@ -503,9 +501,9 @@ TEST(SafeRobot, RejectsUnsafeConfigurations) {
 }
 
 TEST(SafeRobot, WriteBeforeReadIsAProgrammingError) {
-  FakeRobot robot;
+  SafetyRobot robot;
   SafeRobot safe(robot);
-  EXPECT_THROW(safe.write(command_at(standing())), std::logic_error);
+  EXPECT_THROW(safe.write(command_at(mid_range_posture())), std::logic_error);
   EXPECT_TRUE(robot.written.empty());
 }
 

@@ -159,7 +159,7 @@ std::set<std::string> files_in(const fs::path& dir, const std::string& extension
   return out;
 }
 
-std::string error_of(const fs::path& run, const fs::path& out) {
+std::string report_error_of(const fs::path& run, const fs::path& out) {
   try {
     write_run_report(run, out);
   } catch (const InputError& e) {
@@ -326,7 +326,7 @@ TEST(RunReport, EachPolicyIsComparedTrialByTrialWithThePlaybackItChanges) {
 TEST(RunReport, AMissingRunFolderIsAClearErrorAndWritesNothing) {
   const fs::path base = testing::temp_dir("run-report-missing");
   const fs::path out = base / "report";
-  EXPECT_THAT(error_of(base / "no-such-run", out), HasSubstr("does not exist"));
+  EXPECT_THAT(report_error_of(base / "no-such-run", out), HasSubstr("does not exist"));
   EXPECT_TRUE(fs::is_empty(base));
 }
 
@@ -339,7 +339,7 @@ TEST(RunReport, AnEmptyEvaluationIsAClearErrorAndTheOldReportSurvives) {
   auto summary = nlohmann::json::parse(testing::read_file(run / "summary.json"));
   summary["policies"][0].erase("distances_cm");
   write_json(run / "summary.json", summary);
-  EXPECT_THAT(error_of(run, out), HasSubstr("the evaluation has no trials"));
+  EXPECT_THAT(report_error_of(run, out), HasSubstr("the evaluation has no trials"));
   EXPECT_EQ(testing::read_file(out / "index.html"), before);
   EXPECT_EQ(std::distance(fs::directory_iterator(run.parent_path()), fs::directory_iterator{}), 2)
       << "no temporary folder left beside the report";
@@ -351,7 +351,7 @@ TEST(RunReport, ANaNDistanceIsAClearErrorAndWritesNothing) {
   summary["policies"][0]["distances_cm"][1] = nullptr;  // how JSON writes NaN
   write_json(run / "summary.json", summary);
   const fs::path out = run.parent_path() / "report";
-  EXPECT_THAT(error_of(run, out), HasSubstr("distance 1 is not a finite number"));
+  EXPECT_THAT(report_error_of(run, out), HasSubstr("distance 1 is not a finite number"));
   EXPECT_FALSE(fs::exists(out));
 
   const fs::path run2 = make_run("run-report-nan-eval");
@@ -359,7 +359,8 @@ TEST(RunReport, ANaNDistanceIsAClearErrorAndWritesNothing) {
       nlohmann::json::parse(testing::read_file(run2 / "evaluations/zmp-open-loop/evaluation.json"));
   e["trials"][2]["distance_cm"] = nullptr;
   write_json(run2 / "evaluations/zmp-open-loop/evaluation.json", e);
-  EXPECT_THAT(error_of(run2, run2.parent_path() / "report"), HasSubstr("trial 2: distance_cm"));
+  EXPECT_THAT(report_error_of(run2, run2.parent_path() / "report"),
+              HasSubstr("trial 2: distance_cm"));
   EXPECT_FALSE(fs::exists(run2.parent_path() / "report"));
 }
 
