@@ -20,10 +20,16 @@ foreach(room robot sim teacher_bot reports controller cli)
   file(GLOB_RECURSE _tests_${room} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
   list(REMOVE_ITEM _tests_${room} ${_slow_tests} ${_long_tests})
 endforeach()
+# The test programs' own code is compiled at -O2 in a Release build, not CMake's -O3: what they
+# test is the libraries, linked as the binary links them, and -O3 costs a batch of test files
+# 28 % more compile time (docs/performance.md, "The build") for scaffolding whose speed does not
+# matter. The benchmarks keep the build's flags.
+set(_test_optimization $<$<CONFIG:Release>:-O2>)
 # The tests' helpers (tests/support/), compiled once for every test program.
 add_library(gaitcoach_test_support OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cc)
 target_include_directories(gaitcoach_test_support PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gaitcoach_test_support PRIVATE GTest::gtest gaitcoach_warnings)
+target_compile_options(gaitcoach_test_support PRIVATE ${_test_optimization})
 target_compile_definitions(gaitcoach_test_support PRIVATE
   GAITCOACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAITCOACH_BINARY="$<TARGET_FILE:gaitcoach>"
@@ -32,6 +38,7 @@ foreach(room robot sim controller cli teacher_bot reports end_to_end long)
   if(_tests_${room})
     add_executable(test_${room} ${_tests_${room}} $<TARGET_OBJECTS:gaitcoach_test_support>)
     target_include_directories(test_${room} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_options(test_${room} PRIVATE ${_test_optimization})
     target_link_libraries(test_${room} PRIVATE ${_libs_${room}} GTest::gtest GTest::gtest_main
                                                GTest::gmock gaitcoach_warnings)
     target_compile_definitions(test_${room} PRIVATE
@@ -67,6 +74,7 @@ set(_slurm_state ${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster)
 add_executable(test_slurm ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.cpp
                           $<TARGET_OBJECTS:gaitcoach_test_support>)
 target_include_directories(test_slurm PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(test_slurm PRIVATE ${_test_optimization})
 target_link_libraries(test_slurm PRIVATE gaitcoach_cli GTest::gtest GTest::gtest_main GTest::gmock
                                          gaitcoach_warnings)
 target_compile_definitions(test_slurm PRIVATE
