@@ -170,7 +170,8 @@ TEST(History, RunRecordedAgainUnderItsKeyIsKeptOnce) {
   RunInfo keyed = info("cell");
   keyed.run_key = "0f1e2d3c";
   const std::int64_t first = h.record(seeded_evaluation(1, 3, 1), keyed);
-  EXPECT_EQ(h.record(seeded_evaluation(1, 3, 1), info("cell")), first + 1);  // no key: a run of its own
+  EXPECT_EQ(h.record(seeded_evaluation(1, 3, 1), info("cell")),
+            first + 1);  // no key: a run of its own
   EXPECT_EQ(h.record(seeded_evaluation(1, 3, 1), keyed), first);
   EXPECT_EQ(h.runs().size(), 2u);
   keyed.run_key = "another";
