@@ -1,6 +1,5 @@
 #include "robot/hip_correction.hpp"
 
-#include <algorithm>
 #include <utility>
 
 namespace gaitcoach::robot {
@@ -12,10 +11,8 @@ JointArray<double> apply_hip_correction(const JointArray<double>& joints, const 
                                               {LHipPitch, c.left_pitch_rad},
                                               {RHipRoll, c.right_roll_rad},
                                               {RHipPitch, c.right_pitch_rad}};
-  for (const auto& [joint, offset] : offsets) {
-    const JointInfo& info = joint_info(joint);
-    out[joint] = std::clamp(out[joint] + offset, info.lower_rad, info.upper_rad);
-  }
+  for (const auto& [joint, offset] : offsets)
+    out[joint] = clamp_to_limits(joint, out[joint] + offset);
   return out;
 }
 

@@ -22,7 +22,7 @@ foreach(room robot sim teacher_bot reports controller cli)
 endforeach()
 # The test programs' own code is compiled at -O2 in a Release build, not CMake's -O3: what they
 # test is the libraries, linked as the binary links them, and -O3 costs a batch of test files
-# 28 % more compile time (docs/performance.md, "The build") for scaffolding whose speed does not
+# 27 % more compile time (docs/performance.md, "The build") for scaffolding whose speed does not
 # matter. The benchmarks keep the build's flags.
 set(_test_optimization $<$<CONFIG:Release>:-O2>)
 # The tests' helpers (tests/support/), compiled once for every test program.

@@ -1,6 +1,5 @@
 #include "controller/advice/advice_operators.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "controller/uses.hpp"
@@ -112,11 +111,9 @@ WalkCycle set_arms(const WalkCycle& cycle, double angle_rad) {
   check_advice(a);
   require_cycle(cycle, a);
   WalkCycle out = cycle;
-  const JointInfo& left = joint_info(LShoulderRoll);
-  const JointInfo& right = joint_info(RShoulderRoll);
   for (auto& q : out.commands) {
-    q[LShoulderRoll] = std::clamp(q[LShoulderRoll] + angle_rad, left.lower_rad, left.upper_rad);
-    q[RShoulderRoll] = std::clamp(q[RShoulderRoll] - angle_rad, right.lower_rad, right.upper_rad);
+    q[LShoulderRoll] = clamp_to_limits(LShoulderRoll, q[LShoulderRoll] + angle_rad);
+    q[RShoulderRoll] = clamp_to_limits(RShoulderRoll, q[RShoulderRoll] - angle_rad);
   }
   return out;
 }
